@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(lobatto VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(cmake/Dependencies.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# One shared library: problems, transcriptions and solvers register themselves from static
+# initialisers, which a shared library runs on load (a static archive would drop them).
+add_library(lobatto SHARED
+  framework/nlp.cpp
+  framework/phase.cpp
+  framework/problem.cpp
+  framework/propagate.cpp
+  framework/registry.cpp
+  framework/scaling.cpp
+  framework/settings.cpp
+  framework/solution_io.cpp
+  framework/solve.cpp
+  framework/trajectory.cpp
+  transcriptions/collocation_nlp.cpp
+  transcriptions/collocation_scheme.cpp
+  transcriptions/local_collocation.cpp
+  solvers/solver.cpp
+  solvers/ipopt_solver.cpp
+  apps/cli.cpp
+  bench/bench_command.cpp
+  problems/brachistochrone/brachistochrone.cpp
+  problems/bryson_denham/bryson_denham.cpp
+  problems/orbit_raising/orbit_raising.cpp
+)
+add_library(lobatto::lobatto ALIAS lobatto)
+target_include_directories(lobatto PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/lobatto>)
+target_link_libraries(lobatto
+  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json Boost::headers
+  PRIVATE PkgConfig::IPOPT)
+
+add_executable(lobatto_cli apps/main.cpp)
+set_target_properties(lobatto_cli PROPERTIES OUTPUT_NAME lobatto)
+target_link_libraries(lobatto_cli PRIVATE lobatto)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

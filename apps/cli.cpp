@@ -1,0 +1,197 @@
+#include "apps/cli.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "framework/errors.h"
+#include "framework/solution_io.h"
+#include "framework/solve.h"
+
+namespace lobatto {
+
+int run_bench(const std::vector<std::string>& args);  // bench/bench_command.cpp
+
+namespace {
+
+const char* kUsage = R"(usage: lobatto <command> [options]
+
+commands:
+  list                         problems (with cases and settings), transcriptions, solvers
+  solve PROBLEM [options]      solve a registered problem
+  bench [options]              benchmarks (see 'lobatto bench --help')
+  help                         this text
+
+solve options:
+  --case NAME                  a preset of settings defined by the problem
+  --set KEY=VALUE              a problem setting (repeatable)
+  --transcription NAME         trapezoid | hermite-simpson | gauss-lobatto-7 (default: the problem's)
+  --solver NAME                NLP back end (default: ipopt)
+  --segments N[,N...]          segments for every phase, or one value per phase
+  --solver-option KEY=VALUE    passed to the back end, checked first (repeatable)
+  --scaling auto|none          automatic variable/constraint scaling (default: auto)
+  --no-verify                  skip re-integration of the solution
+  --guess FILE                 start from a previous solution.json
+  --out DIR                    where solution.json and the per-phase CSVs go (default: .)
+  --force                      overwrite a converged solution.json with a failed one
+  --quiet                      no per-iteration progress on stderr
+)";
+
+std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(flag + " takes KEY=VALUE, got '" + s + "'");
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
+std::vector<int> parse_segments(const std::string& s) {
+  std::vector<int> r;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      size_t used = 0;
+      const int v = std::stoi(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      if (v < 1) throw InputError("--segments values must be at least 1, got " + item);
+      r.push_back(v);
+    } catch (const std::logic_error&) {
+      throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
+    }
+  }
+  if (r.empty()) throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
+  return r;
+}
+
+int cmd_list() {
+  std::printf("problems:\n");
+  for (const auto* e : problem_registry().list()) {
+    const ProblemInfo info = e->factory();
+    std::printf("  %-18s %s\n", e->name.c_str(), info.description.c_str());
+    for (const auto& s : info.settings)
+      std::printf("      setting %-20s default %-10s %s\n", s.name.c_str(), s.default_value.c_str(),
+                  s.description.c_str());
+    for (const auto& c : info.cases) std::printf("      case %-23s %s\n", c.name.c_str(), c.description.c_str());
+  }
+  std::printf("transcriptions:\n");
+  for (const auto* e : transcription_registry().list())
+    std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
+  std::printf("solvers:\n");
+  for (const auto* e : solver_registry().list()) std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
+  return 0;
+}
+
+void print_summary(const SolveOutcome& o) {
+  std::printf("problem        %s%s\n", o.request.problem.c_str(),
+              o.request.case_name.empty() ? "" : (" (case " + o.request.case_name + ")").c_str());
+  std::printf("transcription  %s, segments", o.transcription.c_str());
+  for (int s : o.segments) std::printf(" %d", s);
+  std::printf("\nsolver         %s: %s\n", o.request.solver.c_str(), o.result.message.c_str());
+  std::printf("status         %s\n", to_string(o.result.status).c_str());
+  std::printf("objective      %.10g", o.objective);
+  if (auto p = o.problem.published_value())
+    std::printf("   (published %.8g, relative error %.2e)", *p, std::abs(o.objective - *p) / std::abs(*p));
+  std::printf("\niterations     %d\n", o.result.iterations);
+  const double share = o.result.wall_seconds > 0 ? o.result.eval_seconds / o.result.wall_seconds : 0;
+  std::printf("time           %.3f s (%.0f%% in NLP evaluations, %.0f%% in derivatives)\n", o.result.wall_seconds,
+              100 * share, o.result.wall_seconds > 0 ? 100 * o.result.derivative_seconds / o.result.wall_seconds : 0);
+  std::printf("NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n", o.variables,
+              o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
+  std::printf("max violation  %.2e\n", o.result.max_violation);
+  for (const auto& v : o.verification) {
+    auto it = std::max_element(v.max_error.begin(), v.max_error.end());
+    const size_t k = it - v.max_error.begin();
+    std::printf("verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it, v.states[k].c_str());
+  }
+  if (!o.summary.empty()) std::printf("summary        %s\n", o.summary.dump().c_str());
+  if (!o.converged() && !o.worst.empty()) {
+    std::printf("largest violations:\n");
+    for (const auto& w : o.worst) std::printf("  %.3e  %s\n", w.value, w.name.c_str());
+  }
+}
+
+bool existing_is_converged(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return false;
+  try {
+    nlohmann::json j;
+    f >> j;
+    return j.value("status", "") == "optimal";
+  } catch (...) {
+    return false;
+  }
+}
+
+int cmd_solve(const std::vector<std::string>& args) {
+  SolveRequest req;
+  std::string out = ".";
+  bool force = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw InputError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--case") req.case_name = value();
+    else if (a == "--set") req.settings.push_back(key_value(a, value()));
+    else if (a == "--transcription") req.transcription = value();
+    else if (a == "--solver") req.solver = value();
+    else if (a == "--segments") req.segments = parse_segments(value());
+    else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
+    else if (a == "--scaling") {
+      const std::string v = value();
+      if (v != "auto" && v != "none") throw InputError("--scaling takes auto or none, got '" + v + "'");
+      req.scaling = v == "auto";
+    } else if (a == "--verify") req.verify = true;
+    else if (a == "--no-verify") req.verify = false;
+    else if (a == "--guess") req.guess = read_trajectory(value());
+    else if (a == "--out") out = value();
+    else if (a == "--force") force = true;
+    else if (a == "--quiet") req.solver_options.quiet = true;
+    else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
+    else if (req.problem.empty()) req.problem = a;
+    else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
+  }
+  if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
+  validate(req);
+  const SolveOutcome o = solve(req);
+  print_summary(o);
+  std::filesystem::create_directories(out);
+  const std::string target = out + "/solution.json";
+  if (!o.converged() && !force && existing_is_converged(target)) {
+    const std::string alt = out + "/failed";
+    write_solution(o, alt);
+    std::printf("written        %s/solution.json (kept the converged %s; --force overwrites it)\n", alt.c_str(),
+                target.c_str());
+  } else {
+    write_solution(o, out);
+    std::printf("written        %s\n", target.c_str());
+  }
+  return o.converged() ? 0 : 1;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+      std::fputs(kUsage, args.empty() ? stderr : stdout);
+      return args.empty() ? 2 : 0;
+    }
+    const std::string cmd = args[0];
+    args.erase(args.begin());
+    if (cmd == "list") return cmd_list();
+    if (cmd == "solve") return cmd_solve(args);
+    if (cmd == "bench") return run_bench(args);
+    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, help");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "lobatto: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace lobatto

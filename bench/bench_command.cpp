@@ -1,0 +1,154 @@
+// `lobatto bench`: derivative-evaluation cost per segment and whole-solve times, per problem
+// and transcription. Medians over --repeat runs (the machines are noisy), min and max beside.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "framework/errors.h"
+#include "framework/scaling.h"
+#include "framework/solution_io.h"
+#include "framework/solve.h"
+
+namespace lobatto {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> r;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) r.push_back(item);
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+const char* kBenchUsage = R"(usage: lobatto bench [options]
+  --problems a,b           problems (default: orbit-raising)
+  --transcriptions a,b     transcriptions (default: all)
+  --solvers a,b            back ends (default: ipopt)
+  --segments N             segments per phase (default: 100)
+  --repeat N               repetitions of each measurement (default: 5)
+  --out DIR                write bench.csv and bench.md there
+)";
+
+}  // namespace
+
+int run_bench(const std::vector<std::string>& args) {
+  std::vector<std::string> problems = {"orbit-raising"}, transcriptions, solvers = {"ipopt"};
+  int segments = 100, repeat = 5;
+  std::string out;
+  for (const auto* e : transcription_registry().list()) transcriptions.push_back(e->name);
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw InputError(args[i] + " needs a value");
+      return args[++i];
+    };
+    const std::string& a = args[i];
+    auto positive = [&](const std::string& v) {
+      try {
+        size_t used;
+        const int n = std::stoi(v, &used);
+        if (used == v.size() && n >= 1) return n;
+      } catch (const std::logic_error&) {
+      }
+      throw InputError(a + " takes a positive integer, got '" + v + "'");
+    };
+    if (a == "--problems") problems = split(value());
+    else if (a == "--transcriptions") transcriptions = split(value());
+    else if (a == "--solvers") solvers = split(value());
+    else if (a == "--segments") segments = positive(value());
+    else if (a == "--repeat") repeat = positive(value());
+    else if (a == "--out") out = value();
+    else if (a == "--help") {
+      std::fputs(kBenchUsage, stdout);
+      return 0;
+    } else throw InputError("unknown option '" + a + "' for bench; see 'lobatto bench --help'");
+  }
+  for (const auto& p : problems) find_problem(p);
+  for (const auto& t : transcriptions) make_transcription(t);
+  for (const auto& s : solvers) make_solver(s);
+
+  std::ostringstream csv, md;
+  csv << "problem,transcription,solver,segments,variables,constraints,jacobian_nonzeros,"
+         "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
+         "median_s,min_s,max_s,eval_share,derivative_share\n";
+  md << "| problem | transcription | solver | segments | NLP vars / cons / jac nnz | Jacobian µs/segment | "
+        "Hessian µs/segment | status | objective | rel. error | iterations | median s (min–max) | eval share | "
+        "derivative share |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& problem : problems)
+    for (const auto& tname : transcriptions) {
+      SolveRequest req;
+      req.problem = problem;
+      req.transcription = tname;
+      req.segments = {segments};
+      req.verify = false;
+      req.solver_options.quiet = true;
+      Problem pr = build_problem(req);
+      auto nlp = make_transcription(tname)->transcribe(pr);
+      int total_segments = 0;
+      for (int s : nlp->segments()) total_segments += s;
+      const auto x0 = nlp->initial_point();
+      std::vector<double> jac(nlp->jacobian_nonzeros()), hess(nlp->hessian_nonzeros()),
+          lambda(nlp->num_constraints(), 1.0);
+      std::vector<double> tj, th;
+      for (int r = 0; r < std::max(repeat, 3); ++r) {
+        auto t = Clock::now();
+        nlp->jacobian(x0.data(), jac.data());
+        tj.push_back(std::chrono::duration<double>(Clock::now() - t).count());
+        t = Clock::now();
+        nlp->hessian(x0.data(), 1.0, lambda.data(), hess.data());
+        th.push_back(std::chrono::duration<double>(Clock::now() - t).count());
+      }
+      const double jus = 1e6 * median(tj) / total_segments, hus = 1e6 * median(th) / total_segments;
+      for (const auto& sname : solvers) {
+        req.solver = sname;
+        std::vector<double> wall;
+        SolveOutcome last;
+        for (int r = 0; r < repeat; ++r) {
+          last = solve(req);
+          wall.push_back(last.result.wall_seconds);
+        }
+        const double med = median(wall);
+        const auto pub = last.problem.published_value();
+        const double rel = pub ? std::abs(last.objective - *pub) / std::abs(*pub) : NAN;
+        const double es = last.result.wall_seconds > 0 ? last.result.eval_seconds / last.result.wall_seconds : 0;
+        const double ds = last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
+        const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
+        char line[1024];
+        std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%.4f,%.4f,%.4f,%.3f,%.3f\n",
+                      problem.c_str(), tname.c_str(), sname.c_str(), segments, last.variables, last.constraints,
+                      last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
+                      last.result.iterations, med, *mn, *mx, es, ds);
+        csv << line;
+        std::snprintf(line, sizeof line,
+                      "| %s | %s | %s | %d | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %.3f (%.3f–%.3f) | "
+                      "%.0f%% | %.0f%% |\n",
+                      problem.c_str(), tname.c_str(), sname.c_str(), segments, last.variables, last.constraints,
+                      last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
+                      last.result.iterations, med, *mn, *mx, 100 * es, 100 * ds);
+        md << line;
+        std::fprintf(stderr, "bench: %s %s %s done (median %.3f s)\n", problem.c_str(), tname.c_str(),
+                     sname.c_str(), med);
+      }
+    }
+  std::fputs(md.str().c_str(), stdout);
+  if (!out.empty()) {
+    std::filesystem::create_directories(out);
+    write_file_atomically(out + "/bench.csv", csv.str());
+    write_file_atomically(out + "/bench.md", "Medians over " + std::to_string(repeat) + " runs.\n\n" + md.str());
+  }
+  return 0;
+}
+
+}  // namespace lobatto

@@ -1,0 +1,31 @@
+# Every dependency is a Debian package; a missing one stops configuration with its name.
+# scripts/install-deps.sh installs them all.
+macro(lobatto_require package debian)
+  find_package(${package} ${ARGN} QUIET)
+  if(NOT ${package}_FOUND)
+    message(FATAL_ERROR "${package} not found: install the Debian package ${debian} "
+                        "(or run scripts/install-deps.sh)")
+  endif()
+endmacro()
+
+lobatto_require(Eigen3 libeigen3-dev 3.3 CONFIG)
+lobatto_require(Ceres libceres-dev CONFIG)
+lobatto_require(nlohmann_json nlohmann-json3-dev CONFIG)
+lobatto_require(Boost libboost-dev 1.74 CONFIG)
+lobatto_require(NLopt libnlopt-cxx-dev CONFIG)
+
+find_package(PkgConfig QUIET)
+if(NOT PkgConfig_FOUND)
+  message(FATAL_ERROR "pkg-config not found: install the Debian package pkg-config")
+endif()
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+if(NOT IPOPT_FOUND)
+  message(FATAL_ERROR "Ipopt not found by pkg-config: install the Debian package coinor-libipopt-dev")
+endif()
+
+if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+  find_package(GTest CONFIG QUIET)
+  if(NOT GTest_FOUND)
+    message(FATAL_ERROR "GoogleTest not found: install the Debian package libgtest-dev")
+  endif()
+endif()

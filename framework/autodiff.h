@@ -1,0 +1,78 @@
+// Forward-mode automatic differentiation on ceres::Jet: first derivatives with Jet<double, N>,
+// second derivatives with the nested Jet<Jet<double, N>, N>.
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <type_traits>
+
+namespace ceres {
+namespace lobatto_detail {
+template <class T>
+struct is_jet : std::false_type {};
+template <class T, int N>
+struct is_jet<Jet<T, N>> : std::true_type {};
+template <class T, class S>
+inline constexpr bool nested_and_arithmetic = is_jet<T>::value && std::is_arithmetic_v<S>;
+}  // namespace lobatto_detail
+
+// Ceres defines Jet<T, N> (op) T only for the Jet's own scalar T. For a nested Jet that T is
+// itself a Jet, so `2.0 * x` or `1.0 / r` would not compile in a problem's dynamics. These
+// overloads lift the plain number into the inner Jet first; ADL finds them.
+#define LOBATTO_NESTED_JET_BINARY(op)                                                        \
+  template <class T, int N, class S,                                                         \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
+  inline Jet<T, N> operator op(const Jet<T, N>& f, S s) {                                    \
+    return f op T(static_cast<double>(s));                                                   \
+  }                                                                                          \
+  template <class T, int N, class S,                                                         \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
+  inline Jet<T, N> operator op(S s, const Jet<T, N>& f) {                                    \
+    return T(static_cast<double>(s)) op f;                                                   \
+  }
+LOBATTO_NESTED_JET_BINARY(+)
+LOBATTO_NESTED_JET_BINARY(-)
+LOBATTO_NESTED_JET_BINARY(*)
+LOBATTO_NESTED_JET_BINARY(/)
+#undef LOBATTO_NESTED_JET_BINARY
+
+#define LOBATTO_NESTED_JET_COMPOUND(op)                                                      \
+  template <class T, int N, class S,                                                         \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
+  inline Jet<T, N>& operator op(Jet<T, N>& f, S s) {                                         \
+    return f op T(static_cast<double>(s));                                                   \
+  }
+LOBATTO_NESTED_JET_COMPOUND(+=)
+LOBATTO_NESTED_JET_COMPOUND(-=)
+LOBATTO_NESTED_JET_COMPOUND(*=)
+LOBATTO_NESTED_JET_COMPOUND(/=)
+#undef LOBATTO_NESTED_JET_COMPOUND
+}  // namespace ceres
+
+namespace lobatto {
+
+template <int N>
+using Jet1 = ceres::Jet<double, N>;
+template <int N>
+using Jet2 = ceres::Jet<ceres::Jet<double, N>, N>;
+
+// A constant of scalar type T (double, Jet1 or Jet2). Needed because Jet's constructor from a
+// number is explicit, and a nested Jet has no constructor from double at all.
+template <class T>
+T constant(double c) {
+  if constexpr (std::is_same_v<T, double>) {
+    return c;
+  } else {
+    using Inner = decltype(T{}.a);
+    return T(constant<Inner>(c));
+  }
+}
+
+// The plain double inside any of the scalar types.
+inline double value_of(double x) { return x; }
+template <class T, int N>
+double value_of(const ceres::Jet<T, N>& x) {
+  return value_of(x.a);
+}
+
+}  // namespace lobatto

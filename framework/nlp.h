@@ -1,0 +1,44 @@
+// A sparse nonlinear program: min f(x) s.t. g_l <= g(x) <= g_u, x_l <= x <= x_u, with exact
+// sparse first derivatives and the Hessian of the Lagrangian sigma f + lambda^T g. The sparsity
+// structure is fixed when the NLP is built, before any evaluation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lobatto {
+
+class Nlp {
+ public:
+  virtual ~Nlp() = default;
+
+  int num_variables() const { return static_cast<int>(x_lower.size()); }
+  int num_constraints() const { return static_cast<int>(g_lower.size()); }
+  int jacobian_nonzeros() const { return static_cast<int>(jac_rows.size()); }
+  int hessian_nonzeros() const { return static_cast<int>(hess_rows.size()); }
+
+  virtual double objective(const double* x) = 0;
+  virtual void objective_gradient(const double* x, double* grad) = 0;
+  virtual void constraints(const double* x, double* g) = 0;
+  virtual void jacobian(const double* x, double* values) = 0;           // at jac_rows/cols
+  virtual void hessian(const double* x, double sigma, const double* lambda,
+                       double* values) = 0;                               // lower triangle
+  virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
+  virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
+
+  std::vector<double> x_lower, x_upper, g_lower, g_upper;
+  std::vector<int> jac_rows, jac_cols;    // row j, column i
+  std::vector<int> hess_rows, hess_cols;  // row >= column
+};
+
+// Largest violation of the constraint and variable bounds at x (unscaled).
+double max_violation(Nlp& nlp, const std::vector<double>& x);
+
+// The k constraints with the largest violations, by name.
+struct Violation {
+  std::string name;
+  double value;
+};
+std::vector<Violation> largest_violations(Nlp& nlp, const std::vector<double>& x, int k);
+
+}  // namespace lobatto

@@ -1,0 +1,182 @@
+#include "framework/phase.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "framework/errors.h"
+
+namespace lobatto {
+
+Phase& Phase::states(std::vector<VariableSpec> s) {
+  for (const auto& v : s)
+    if (!(v.lower <= v.upper))
+      throw InputError("phase '" + name_ + "': state '" + v.name + "' has lower bound above upper");
+  states_ = std::move(s);
+  resize_bounds();
+  return *this;
+}
+
+Phase& Phase::controls(std::vector<VariableSpec> c) {
+  for (const auto& v : c)
+    if (!(v.lower <= v.upper))
+      throw InputError("phase '" + name_ + "': control '" + v.name + "' has lower bound above upper");
+  controls_ = std::move(c);
+  return *this;
+}
+
+void Phase::resize_bounds() {
+  const size_t n = states_.size();
+  x0_lower_.assign(n, -kInf);
+  x0_upper_.assign(n, kInf);
+  xf_lower_.assign(n, -kInf);
+  xf_upper_.assign(n, kInf);
+  for (size_t i = 0; i < n; ++i) {
+    x0_lower_[i] = xf_lower_[i] = states_[i].lower;
+    x0_upper_[i] = xf_upper_[i] = states_[i].upper;
+  }
+}
+
+Phase& Phase::time(double t0, double tf) {
+  initial_time(t0, t0);
+  return final_time(tf, tf);
+}
+
+Phase& Phase::initial_time(double lower, double upper, double guess) {
+  if (!(lower <= upper)) throw InputError("phase '" + name_ + "': initial time bounds are crossed");
+  t0_ = {"t0", lower, upper};
+  t0_guess_ = guess;
+  return *this;
+}
+
+Phase& Phase::final_time(double lower, double upper, double guess) {
+  if (!(lower <= upper)) throw InputError("phase '" + name_ + "': final time bounds are crossed");
+  tf_ = {"tf", lower, upper};
+  tf_guess_ = guess;
+  return *this;
+}
+
+namespace {
+double pick_guess(double g, const VariableSpec& v) {
+  if (std::isfinite(g)) return g;
+  if (std::isfinite(v.lower) && std::isfinite(v.upper)) return 0.5 * (v.lower + v.upper);
+  if (std::isfinite(v.lower)) return v.lower;
+  if (std::isfinite(v.upper)) return v.upper;
+  return 0.0;
+}
+}  // namespace
+
+double Phase::t0_guess() const {
+  if (guess_ && !std::isfinite(t0_guess_)) return guess_->initial_time();
+  return pick_guess(t0_guess_, t0_);
+}
+
+double Phase::tf_guess() const {
+  if (guess_ && !std::isfinite(tf_guess_)) return guess_->final_time();
+  if (!std::isfinite(tf_guess_) && !std::isfinite(tf_.upper)) return t0_guess() + 1.0;
+  return pick_guess(tf_guess_, tf_);
+}
+
+Phase& Phase::initial(const std::vector<double>& x0) {
+  if (x0.size() != states_.size())
+    throw InputError("phase '" + name_ + "': initial() takes " + std::to_string(states_.size()) +
+                     " values, got " + std::to_string(x0.size()));
+  for (size_t i = 0; i < x0.size(); ++i)
+    if (!std::isnan(x0[i])) x0_lower_[i] = x0_upper_[i] = x0[i];
+  return *this;
+}
+
+Phase& Phase::final(const std::vector<double>& xf) {
+  if (xf.size() != states_.size())
+    throw InputError("phase '" + name_ + "': final() takes " + std::to_string(states_.size()) +
+                     " values, got " + std::to_string(xf.size()));
+  for (size_t i = 0; i < xf.size(); ++i)
+    if (!std::isnan(xf[i])) xf_lower_[i] = xf_upper_[i] = xf[i];
+  return *this;
+}
+
+Phase& Phase::initial_state(const std::string& state, double lower, double upper) {
+  const int i = state_index(state);
+  x0_lower_[i] = lower;
+  x0_upper_[i] = upper;
+  return *this;
+}
+
+Phase& Phase::final_state(const std::string& state, double lower, double upper) {
+  const int i = state_index(state);
+  xf_lower_[i] = lower;
+  xf_upper_[i] = upper;
+  return *this;
+}
+
+Phase& Phase::segments(int n) {
+  if (n < 1)
+    throw InputError("phase '" + name_ + "': segments must be at least 1, got " + std::to_string(n));
+  mesh_.assign(n, 1.0 / n);
+  return *this;
+}
+
+Phase& Phase::mesh(std::vector<double> fractions) {
+  if (fractions.empty()) throw InputError("phase '" + name_ + "': a mesh needs at least one segment");
+  double sum = 0;
+  for (double f : fractions) {
+    if (!(f > 0)) throw InputError("phase '" + name_ + "': mesh fractions must be positive");
+    sum += f;
+  }
+  for (double& f : fractions) f /= sum;
+  mesh_ = std::move(fractions);
+  return *this;
+}
+
+Phase& Phase::guess(PhaseTrajectory g) {
+  if (g.time.empty()) throw InputError("phase '" + name_ + "': the guess has no points");
+  if (g.states.size() != g.time.size() || g.controls.size() != g.time.size())
+    throw InputError("phase '" + name_ + "': the guess has time, states and controls of unequal length");
+  for (size_t k = 0; k < g.time.size(); ++k) {
+    if (g.states[k].size() != states_.size() || g.controls[k].size() != controls_.size())
+      throw InputError("phase '" + name_ + "': guess point " + std::to_string(k) +
+                       " does not have one value per state and control");
+  }
+  guess_ = std::move(g);
+  return *this;
+}
+
+std::vector<std::string> Phase::state_names() const {
+  std::vector<std::string> r;
+  for (const auto& s : states_) r.push_back(s.name);
+  return r;
+}
+
+std::vector<std::string> Phase::control_names() const {
+  std::vector<std::string> r;
+  for (const auto& s : controls_) r.push_back(s.name);
+  return r;
+}
+
+int Phase::state_index(const std::string& n) const {
+  std::string valid;
+  for (size_t i = 0; i < states_.size(); ++i) {
+    if (states_[i].name == n) return static_cast<int>(i);
+    valid += (i ? ", " : "") + states_[i].name;
+  }
+  throw InputError("phase '" + name_ + "' has no state '" + n + "'; states are: " + valid);
+}
+
+std::vector<Phase::PointPiece> Phase::path_constraints(int np) const {
+  std::vector<PointPiece> r;
+  for (const auto& d : path_)
+    r.push_back({d.name, d.make(num_states(), num_controls(), np), {d.lower}, {d.upper}});
+  return r;
+}
+
+SmoothFunctionPtr Phase::integrand(int np) const {
+  return integrand_ ? integrand_(num_states(), num_controls(), np) : nullptr;
+}
+
+std::vector<Phase::PointPiece> Phase::boundary_constraints(int np) const {
+  std::vector<PointPiece> r;
+  for (const auto& d : boundary_)
+    r.push_back({d.name, d.make(num_states(), num_controls(), np), {d.lower}, {d.upper}});
+  return r;
+}
+
+}  // namespace lobatto

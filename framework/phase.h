@@ -1,0 +1,241 @@
+// A phase: named states and controls with bounds, dynamics, time bounds, boundary and path
+// constraints, an integral cost, a mesh and an initial guess. Every function is a functor
+// templated on the scalar type; derivatives come from automatic differentiation.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "framework/smooth_function.h"
+#include "framework/trajectory.h"
+
+namespace lobatto {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr double kFree = std::numeric_limits<double>::quiet_NaN();
+
+struct VariableSpec {
+  std::string name;
+  double lower = -kInf;
+  double upper = kInf;
+  double scale = 0.0;  // 0: chosen automatically from the guess and bounds
+};
+
+// A constraint lower <= g(...) <= upper with a name that appears in diagnostics.
+struct ConstraintSpec {
+  std::string name;
+  std::vector<double> lower, upper;
+};
+
+// Builds the differentiable function once the sizes (states, controls, parameters) are known.
+using FunctionFactory = std::function<SmoothFunctionPtr(int nx, int nu, int np)>;
+
+class Phase {
+ public:
+  // Dynamics: f(x, u, t, dx) or f(x, u, p, t, dx), x/u/p pointers to T, t a T.
+  template <class Dynamics>
+  Phase(std::string name, Dynamics dynamics);
+
+  Phase& states(std::vector<VariableSpec> s);
+  Phase& controls(std::vector<VariableSpec> c);
+
+  Phase& time(double t0, double tf);  // both fixed
+  Phase& initial_time(double lower, double upper, double guess = kFree);
+  Phase& final_time(double lower, double upper, double guess = kFree);
+
+  // Bounds on the endpoint states themselves (kFree leaves a state free).
+  Phase& initial(const std::vector<double>& x0);
+  Phase& final(const std::vector<double>& xf);
+  Phase& initial_state(const std::string& state, double value) { return initial_state(state, value, value); }
+  Phase& initial_state(const std::string& state, double lower, double upper);
+  Phase& final_state(const std::string& state, double value) { return final_state(state, value, value); }
+  Phase& final_state(const std::string& state, double lower, double upper);
+
+  // lower <= g(x, t) <= upper at the initial / final point; g may also take (x, t, p).
+  template <class G>
+  Phase& initial(const std::string& name, G g, double lower, double upper);
+  template <class G>
+  Phase& final(const std::string& name, G g, double lower, double upper);
+  // lower <= g(x0, t0, xf, tf, p) <= upper, a scalar function of both ends.
+  template <class G>
+  Phase& boundary(const std::string& name, G g, double lower, double upper);
+
+  // lower <= g(x, u, t) <= upper (or g(x, u, p, t)) at every point where a control is a variable.
+  template <class G>
+  Phase& path(const std::string& name, G g, double lower, double upper);
+  // Adds the integral of L(x, u, t) (or L(x, u, p, t)) over the phase to the objective.
+  template <class L>
+  Phase& integral_cost(L l);
+
+  Phase& segments(int n);
+  Phase& mesh(std::vector<double> fractions);  // segment lengths, normalised to sum 1
+
+  // Initial guess: sampled states and controls over time (interpolated onto the mesh).
+  Phase& guess(PhaseTrajectory g);
+
+  // --- read access for transcriptions ---
+  const std::string& name() const { return name_; }
+  int num_states() const { return static_cast<int>(states_.size()); }
+  int num_controls() const { return static_cast<int>(controls_.size()); }
+  const std::vector<VariableSpec>& state_specs() const { return states_; }
+  const std::vector<VariableSpec>& control_specs() const { return controls_; }
+  std::vector<std::string> state_names() const;
+  std::vector<std::string> control_names() const;
+  int state_index(const std::string& n) const;  // throws InputError listing valid names
+  const VariableSpec& t0() const { return t0_; }
+  const VariableSpec& tf() const { return tf_; }
+  double t0_guess() const;
+  double tf_guess() const;
+  const std::vector<double>& initial_lower() const { return x0_lower_; }
+  const std::vector<double>& initial_upper() const { return x0_upper_; }
+  const std::vector<double>& final_lower() const { return xf_lower_; }
+  const std::vector<double>& final_upper() const { return xf_upper_; }
+  const std::vector<double>& mesh_fractions() const { return mesh_; }
+  int num_segments() const { return static_cast<int>(mesh_.size()); }
+  const std::optional<PhaseTrajectory>& guess() const { return guess_; }
+
+  // The per-point pieces, materialised for np parameters. z = [x, u, p, t].
+  struct PointPiece {
+    std::string name;
+    SmoothFunctionPtr fn;
+    std::vector<double> lower, upper;  // empty for dynamics and the integrand
+  };
+  SmoothFunctionPtr dynamics(int np) const { return dynamics_(num_states(), num_controls(), np); }
+  std::vector<PointPiece> path_constraints(int np) const;
+  SmoothFunctionPtr integrand(int np) const;  // null when there is no integral cost
+  // Boundary functions of z = [x0, t0, xf, tf, p].
+  std::vector<PointPiece> boundary_constraints(int np) const;
+
+ private:
+  void resize_bounds();
+  struct Deferred {
+    std::string name;
+    FunctionFactory make;
+    double lower, upper;
+  };
+
+  std::string name_;
+  FunctionFactory dynamics_;
+  std::vector<VariableSpec> states_, controls_;
+  VariableSpec t0_{"t0", 0.0, 0.0}, tf_{"tf", 1.0, 1.0};
+  double t0_guess_ = kFree, tf_guess_ = kFree;
+  std::vector<double> x0_lower_, x0_upper_, xf_lower_, xf_upper_;
+  std::vector<Deferred> path_, boundary_;
+  FunctionFactory integrand_;
+  std::vector<double> mesh_ = std::vector<double>(10, 0.1);
+  std::optional<PhaseTrajectory> guess_;
+};
+
+// ----- implementation of the templates -----
+
+namespace detail {
+template <class T>
+using cptr = const T*;
+
+// Call g with or without the parameter pointer, whichever it accepts.
+template <class T, class G>
+T call_point(const G& g, const T* x, const T* u, const T* p, const T& t) {
+  if constexpr (std::is_invocable_v<const G&, cptr<T>, cptr<T>, cptr<T>, const T&>) {
+    return g(x, u, p, t);
+  } else {
+    return g(x, u, t);
+  }
+}
+template <class T, class G>
+T call_end(const G& g, const T* x, const T& t, const T* p) {
+  if constexpr (std::is_invocable_v<const G&, cptr<T>, const T&, cptr<T>>) {
+    return g(x, t, p);
+  } else {
+    return g(x, t);
+  }
+}
+}  // namespace detail
+
+template <class Dynamics>
+Phase::Phase(std::string name, Dynamics dynamics) : name_(std::move(name)) {
+  dynamics_ = [dyn = std::move(dynamics)](int nx, int nu, int np) {
+    auto f = [dyn, nx, nu, np](const auto* z, auto* out) {
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(z)>>;
+      const T* x = z;
+      const T* u = z + nx;
+      const T* p = z + nx + nu;
+      const T& t = z[nx + nu + np];
+      if constexpr (std::is_invocable_v<const Dynamics&, const T*, const T*, const T*, const T&, T*>) {
+        dyn(x, u, p, t, out);
+      } else {
+        dyn(x, u, t, out);
+      }
+    };
+    return make_autodiff(f, nx + nu + np + 1, nx);
+  };
+}
+
+template <class G>
+Phase& Phase::path(const std::string& name, G g, double lower, double upper) {
+  path_.push_back({name,
+                   [g](int nx, int nu, int np) {
+                     auto f = [g, nx, nu, np](const auto* z, auto* out) {
+                       out[0] = detail::call_point(g, z, z + nx, z + nx + nu, z[nx + nu + np]);
+                     };
+                     return make_autodiff(f, nx + nu + np + 1, 1);
+                   },
+                   lower, upper});
+  return *this;
+}
+
+template <class L>
+Phase& Phase::integral_cost(L l) {
+  integrand_ = [l](int nx, int nu, int np) {
+    auto f = [l, nx, nu, np](const auto* z, auto* out) {
+      out[0] = detail::call_point(l, z, z + nx, z + nx + nu, z[nx + nu + np]);
+    };
+    return make_autodiff(f, nx + nu + np + 1, 1);
+  };
+  return *this;
+}
+
+template <class G>
+Phase& Phase::initial(const std::string& name, G g, double lower, double upper) {
+  boundary_.push_back({name,
+                       [g](int nx, int, int np) {
+                         auto f = [g, nx](const auto* z, auto* out) {
+                           out[0] = detail::call_end(g, z, z[nx], z + 2 * nx + 2);
+                         };
+                         return make_autodiff(f, 2 * nx + 2 + np, 1);
+                       },
+                       lower, upper});
+  return *this;
+}
+
+template <class G>
+Phase& Phase::final(const std::string& name, G g, double lower, double upper) {
+  boundary_.push_back({name,
+                       [g](int nx, int, int np) {
+                         auto f = [g, nx](const auto* z, auto* out) {
+                           out[0] = detail::call_end(g, z + nx + 1, z[2 * nx + 1], z + 2 * nx + 2);
+                         };
+                         return make_autodiff(f, 2 * nx + 2 + np, 1);
+                       },
+                       lower, upper});
+  return *this;
+}
+
+template <class G>
+Phase& Phase::boundary(const std::string& name, G g, double lower, double upper) {
+  boundary_.push_back({name,
+                       [g](int nx, int, int np) {
+                         auto f = [g, nx](const auto* z, auto* out) {
+                           out[0] = g(z, z[nx], z + nx + 1, z[2 * nx + 1], z + 2 * nx + 2);
+                         };
+                         return make_autodiff(f, 2 * nx + 2 + np, 1);
+                       },
+                       lower, upper});
+  return *this;
+}
+
+}  // namespace lobatto

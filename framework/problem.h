@@ -1,0 +1,144 @@
+// A problem: ordered phases, static parameters, linkage constraints between phase endpoints,
+// and an objective over the endpoints, parameters and the phases' integral costs.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/phase.h"
+
+namespace lobatto {
+
+class Problem;
+
+// The endpoint variables of every phase, as the objective sees them.
+template <class T>
+struct Endpoints {
+  const T* z;
+  const std::vector<int>* offsets;  // start of phase i in z
+  const std::vector<int>* sizes;    // states of phase i
+  int parameter_offset;
+  const T* initial_state(int i) const { return z + (*offsets)[i]; }
+  const T& initial_time(int i) const { return z[(*offsets)[i] + (*sizes)[i]]; }
+  const T* final_state(int i) const { return z + (*offsets)[i] + (*sizes)[i] + 1; }
+  const T& final_time(int i) const { return z[(*offsets)[i] + 2 * (*sizes)[i] + 1]; }
+  const T* parameters() const { return z + parameter_offset; }
+};
+
+// Layout of the objective's input: per phase [x0, t0, xf, tf], then the parameters.
+struct EndpointLayout {
+  std::vector<int> offsets, sizes;
+  int parameter_offset = 0, parameters = 0, width = 0;
+};
+
+// The Mayer part of an objective, resolved against the problem when it is transcribed.
+struct Objective {
+  std::function<SmoothFunctionPtr(const Problem&, const EndpointLayout&)> make;
+  std::string description;
+};
+
+// f(const Endpoints<T>&) -> T
+template <class F>
+Objective endpoint_objective(std::string description, F f) {
+  return {[f](const Problem&, const EndpointLayout& layout) {
+            auto g = [f, layout](const auto* z, auto* out) {
+              using T = std::remove_cv_t<std::remove_pointer_t<decltype(z)>>;
+              Endpoints<T> e{z, &layout.offsets, &layout.sizes, layout.parameter_offset};
+              out[0] = f(e);
+            };
+            return make_autodiff(g, layout.width, 1);
+          },
+          std::move(description)};
+}
+Objective final_value(const std::string& phase, const std::string& state);
+Objective final_time(const std::string& phase);
+Objective total_time();           // final time of the last phase minus initial time of the first
+Objective integral_costs_only();  // no Mayer term: the objective is the integral costs
+
+struct Linkage {
+  std::string name, from, to;  // from's final point, to's initial point
+  int outputs = 0;
+  std::vector<double> lower, upper;
+  // f(xa, ta, xb, tb, p, out) over z = [xa, ta, xb, tb, p]
+  std::function<SmoothFunctionPtr(int nxa, int nxb, int np)> make;
+};
+
+struct Parameter {
+  std::string name;
+  double lower, upper, guess, scale = 0.0;
+};
+
+class Problem {
+ public:
+  Problem& add(Phase phase);
+  Problem& parameter(const std::string& name, double lower, double upper, double guess);
+
+  // lower <= f(x_from(tf), tf, x_to(t0), t0, p) <= upper, f writing `outputs` values.
+  template <class F>
+  Problem& link(const std::string& from, const std::string& to, const std::string& name,
+                int outputs, F f, std::vector<double> lower, std::vector<double> upper);
+  // Equal states (by name) and times across the junction.
+  Problem& link_continuity(const std::string& from, const std::string& to);
+
+  Problem& minimize(Objective o);
+  Problem& maximize(Objective o);
+
+  // A problem-specific summary written into solution.json.
+  using Summary = std::function<nlohmann::json(const Trajectory&)>;
+  Problem& summary(Summary s);
+  // Published optimum (for relative errors in benchmarks and tests).
+  Problem& published_optimum(double value, std::string source);
+
+  int num_phases() const { return static_cast<int>(phases_.size()); }
+  const Phase& phase(int i) const { return phases_.at(i); }
+  Phase& phase(int i) { return phases_.at(i); }
+  int phase_index(const std::string& name) const;  // throws InputError listing the phases
+  const std::vector<Parameter>& parameters() const { return parameters_; }
+  const std::vector<Linkage>& linkages() const { return linkages_; }
+  const Objective& objective() const { return objective_; }
+  double objective_sign() const { return sign_; }  // +1 minimise, -1 maximise
+  EndpointLayout endpoint_layout() const;
+  const Summary& summary() const { return summary_; }
+  std::optional<double> published_value() const { return published_; }
+  const std::string& published_source() const { return published_source_; }
+
+ private:
+  std::vector<Phase> phases_;
+  std::vector<Parameter> parameters_;
+  std::vector<Linkage> linkages_;
+  Objective objective_ = integral_costs_only();
+  double sign_ = 1.0;
+  Summary summary_;
+  std::optional<double> published_;
+  std::string published_source_;
+};
+
+template <class F>
+Problem& Problem::link(const std::string& from, const std::string& to, const std::string& name,
+                       int outputs, F f, std::vector<double> lower, std::vector<double> upper) {
+  Linkage l;
+  l.name = name;
+  l.from = from;
+  l.to = to;
+  l.outputs = outputs;
+  l.lower = std::move(lower);
+  l.upper = std::move(upper);
+  l.make = [f, outputs](int nxa, int nxb, int np) {
+    auto g = [f, nxa, nxb](const auto* z, auto* out) {
+      f(z, z[nxa], z + nxa + 1, z[nxa + nxb + 1], z + nxa + nxb + 2, out);
+    };
+    return make_autodiff(g, nxa + nxb + 2 + np, outputs);
+  };
+  phase_index(from);
+  phase_index(to);
+  linkages_.push_back(std::move(l));
+  return *this;
+}
+
+}  // namespace lobatto

@@ -1,0 +1,41 @@
+// Re-integration of a phase's dynamics with an adaptive, error-controlled integrator
+// (Boost.Odeint, Runge-Kutta-Fehlberg 7(8)): initial guesses by propagation, and verification
+// of a solution under its own control interpolant.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "framework/problem.h"
+#include "framework/trajectory.h"
+
+namespace lobatto {
+
+struct PropagateOptions {
+  double relative_tolerance = 1e-11;
+  double absolute_tolerance = 1e-12;
+  int samples = 200;  // points written into the trajectory
+};
+
+using ControlLaw = std::function<std::vector<double>(double t, const std::vector<double>& x)>;
+// Integration stops where the event changes sign (located to 1e-10 in time).
+using StopEvent = std::function<double(double t, const std::vector<double>& x)>;
+
+// Integrates phase `ip` of `problem` from (t0, x0) towards t_max under `control`.
+PhaseTrajectory propagate(const Problem& problem, int ip, const std::vector<double>& parameters,
+                          const std::vector<double>& x0, double t0, double t_max, const ControlLaw& control,
+                          const StopEvent& stop = nullptr, const PropagateOptions& options = {});
+
+struct PhaseVerification {
+  std::string phase;
+  std::vector<std::string> states;
+  std::vector<double> max_error;    // over the solution's points
+  std::vector<double> final_error;  // at the phase end
+};
+
+// Re-integrates each phase from its initial state under the solution's control interpolant.
+std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& solution,
+                                      const PropagateOptions& options = {});
+
+}  // namespace lobatto

@@ -1,0 +1,46 @@
+// Automatic scaling: x = D_x y, scaled constraints D_g g, scaled objective d_f f.
+// Variables by their typical magnitude (the guess, else the bounds), defects by their state's
+// scale, every other constraint by the infinity norm of its Jacobian row at the guess.
+#pragma once
+
+#include <vector>
+
+#include "framework/nlp.h"
+
+namespace lobatto {
+
+struct Scaling {
+  std::vector<double> x;  // variable scale: x = scale * y
+  std::vector<double> g;  // constraint multiplier: g_scaled = scale * g
+  double f = 1.0;
+};
+
+Scaling identity_scaling(const Nlp& nlp);
+Scaling automatic_scaling(Nlp& nlp, const std::vector<double>& x0, const std::vector<double>& variable_hint,
+                          const std::vector<double>& constraint_hint);
+
+// The NLP in scaled variables; multipliers and points convert back with the helpers.
+class ScaledNlp : public Nlp {
+ public:
+  ScaledNlp(Nlp& inner, Scaling s);
+  double objective(const double* y) override;
+  void objective_gradient(const double* y, double* grad) override;
+  void constraints(const double* y, double* g) override;
+  void jacobian(const double* y, double* values) override;
+  void hessian(const double* y, double sigma, const double* lambda, double* values) override;
+  std::string variable_name(int i) const override { return inner_.variable_name(i); }
+  std::string constraint_name(int j) const override { return inner_.constraint_name(j); }
+
+  std::vector<double> to_scaled(const std::vector<double>& x) const;
+  std::vector<double> from_scaled(const std::vector<double>& y) const;
+  std::vector<double> multipliers_from_scaled(const std::vector<double>& lambda) const;
+  const Scaling& scaling() const { return s_; }
+
+ private:
+  const double* unscale(const double* y);
+  Nlp& inner_;
+  Scaling s_;
+  std::vector<double> x_, lam_;
+};
+
+}  // namespace lobatto

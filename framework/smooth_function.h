@@ -1,0 +1,116 @@
+// A vector function R^n -> R^m with exact first and second derivatives, built from a functor
+// templated on its scalar type (the way ceres::AutoDiffCostFunction wraps a cost functor).
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "framework/autodiff.h"
+
+namespace lobatto {
+
+class SmoothFunction {
+ public:
+  SmoothFunction(int inputs, int outputs) : inputs_(inputs), outputs_(outputs) {}
+  virtual ~SmoothFunction() = default;
+  int inputs() const { return inputs_; }
+  int outputs() const { return outputs_; }
+
+  virtual void value(const double* z, double* out) const = 0;
+  // J is row-major, outputs x inputs.
+  virtual void jacobian(const double* z, double* out, double* J) const = 0;
+  // Every output's Hessian: H[k * n * n + a * n + b] = d2 out_k / dz_a dz_b; plus out and J.
+  virtual void hessians(const double* z, double* out, double* J, double* H) const = 0;
+
+ private:
+  int inputs_;
+  int outputs_;
+};
+
+using SmoothFunctionPtr = std::shared_ptr<const SmoothFunction>;
+
+namespace detail {
+// Jet widths compiled for every functor; the smallest that holds the inputs is used.
+template <class Visitor>
+void with_width(int n, Visitor&& visit) {
+  if (n <= 6) {
+    visit.template operator()<6>();
+  } else if (n <= 12) {
+    visit.template operator()<12>();
+  } else if (n <= 24) {
+    visit.template operator()<24>();
+  } else if (n <= 48) {
+    visit.template operator()<48>();
+  } else {
+    throw std::invalid_argument("a function of " + std::to_string(n) +
+                                " inputs is wider than the 48 that automatic differentiation "
+                                "is compiled for");
+  }
+}
+}  // namespace detail
+
+// F: callable as f(const T* z, T* out) for T = double, Jet1<N>, Jet2<N>.
+template <class F>
+class AutoDiffFunction final : public SmoothFunction {
+ public:
+  AutoDiffFunction(F f, int inputs, int outputs)
+      : SmoothFunction(inputs, outputs), f_(std::move(f)) {
+    if (inputs > 48) detail::with_width(inputs, [] <int N>() {});
+  }
+
+  void value(const double* z, double* out) const override { f_(z, out); }
+
+  void jacobian(const double* z, double* out, double* J) const override {
+    const int n = inputs(), m = outputs();
+    detail::with_width(n, [&]<int N>() {
+      std::vector<Jet1<N>> zj(n), oj(m);
+      for (int a = 0; a < n; ++a) {
+        zj[a].a = z[a];
+        zj[a].v.setZero();
+        zj[a].v[a] = 1.0;
+      }
+      for (auto& o : oj) o = Jet1<N>(0.0);
+      f_(zj.data(), oj.data());
+      for (int k = 0; k < m; ++k) {
+        out[k] = oj[k].a;
+        for (int a = 0; a < n; ++a) J[k * n + a] = oj[k].v[a];
+      }
+    });
+  }
+
+  void hessians(const double* z, double* out, double* J, double* H) const override {
+    const int n = inputs(), m = outputs();
+    detail::with_width(n, [&]<int N>() {
+      using Inner = Jet1<N>;
+      std::vector<Jet2<N>> zj(n), oj(m);
+      for (int a = 0; a < n; ++a) {
+        Inner value(z[a]);
+        value.v[a] = 1.0;
+        zj[a].a = value;
+        for (int b = 0; b < N; ++b) zj[a].v[b] = Inner(0.0);
+        zj[a].v[a] = Inner(1.0);
+      }
+      for (auto& o : oj) o = constant<Jet2<N>>(0.0);
+      f_(zj.data(), oj.data());
+      for (int k = 0; k < m; ++k) {
+        out[k] = oj[k].a.a;
+        for (int a = 0; a < n; ++a) {
+          J[k * n + a] = oj[k].v[a].a;
+          for (int b = 0; b < n; ++b) H[(k * n + a) * n + b] = oj[k].v[a].v[b];
+        }
+      }
+    });
+  }
+
+ private:
+  F f_;
+};
+
+template <class F>
+SmoothFunctionPtr make_autodiff(F f, int inputs, int outputs) {
+  return std::make_shared<AutoDiffFunction<F>>(std::move(f), inputs, outputs);
+}
+
+}  // namespace lobatto

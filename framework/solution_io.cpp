@@ -1,0 +1,121 @@
+#include "framework/solution_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "framework/errors.h"
+
+namespace lobatto {
+
+nlohmann::json solution_json(const SolveOutcome& o) {
+  using nlohmann::json;
+  json j;
+  j["format"] = "lobatto-solution/1";
+  j["problem"] = o.request.problem;
+  j["case"] = o.request.case_name;
+  j["settings"] = o.settings;
+  j["transcription"] = o.transcription;
+  j["solver"] = o.request.solver;
+  j["status"] = to_string(o.result.status);
+  j["message"] = o.result.message;
+  j["objective"] = o.objective;
+  j["iterations"] = o.result.iterations;
+  j["solve_seconds"] = o.result.wall_seconds;
+  j["max_violation"] = o.result.max_violation;
+  j["nlp"] = {{"variables", o.variables},
+              {"constraints", o.constraints},
+              {"jacobian_nonzeros", o.jacobian_nonzeros},
+              {"hessian_nonzeros", o.hessian_nonzeros}};
+  json worst = json::array();
+  for (const auto& w : o.worst) worst.push_back({{"name", w.name}, {"value", w.value}});
+  j["largest_violations"] = worst;
+  json phases = json::array();
+  for (size_t i = 0; i < o.trajectory.phases.size(); ++i) {
+    const auto& p = o.trajectory.phases[i];
+    json ph;
+    ph["name"] = p.name;
+    ph["segments"] = i < o.segments.size() ? o.segments[i] : 0;
+    ph["time"] = p.time;
+    ph["state_names"] = p.state_names;
+    ph["control_names"] = p.control_names;
+    ph["states"] = p.states;
+    ph["controls"] = p.controls;
+    phases.push_back(ph);
+  }
+  j["phases"] = phases;
+  j["parameters"] = o.trajectory.parameters;
+  json ver = json::object();
+  for (const auto& v : o.verification) {
+    json e = json::object(), f = json::object();
+    for (size_t k = 0; k < v.states.size(); ++k) {
+      e[v.states[k]] = v.max_error[k];
+      f[v.states[k]] = v.final_error[k];
+    }
+    ver[v.phase] = {{"max_abs_error", e}, {"final_abs_error", f}};
+  }
+  j["verification"] = ver;
+  j["summary"] = o.summary;
+  return j;
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError("cannot write '" + tmp + "'");
+    f << content;
+    f.flush();
+    if (!f) throw InputError("failed writing '" + tmp + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void write_solution(const SolveOutcome& o, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  write_file_atomically(dir + "/solution.json", solution_json(o).dump(1) + "\n");
+  for (const auto& p : o.trajectory.phases) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "time";
+    for (const auto& n : p.state_names) csv << "," << n;
+    for (const auto& n : p.control_names) csv << "," << n;
+    csv << "\n";
+    for (int k = 0; k < p.size(); ++k) {
+      csv << p.time[k];
+      for (double v : p.states[k]) csv << "," << v;
+      for (double v : p.controls[k]) csv << "," << v;
+      csv << "\n";
+    }
+    write_file_atomically(dir + "/" + p.name + ".csv", csv.str());
+  }
+}
+
+Trajectory read_trajectory(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError("cannot read '" + path + "'");
+  nlohmann::json j;
+  try {
+    f >> j;
+  } catch (const std::exception& e) {
+    throw InputError("'" + path + "' is not valid JSON: " + e.what());
+  }
+  if (j.value("format", "") != "lobatto-solution/1")
+    throw InputError("'" + path + "' is not a lobatto-solution/1 file");
+  Trajectory t;
+  for (const auto& ph : j.at("phases")) {
+    PhaseTrajectory p;
+    p.name = ph.at("name");
+    p.time = ph.at("time").get<std::vector<double>>();
+    p.state_names = ph.at("state_names").get<std::vector<std::string>>();
+    p.control_names = ph.at("control_names").get<std::vector<std::string>>();
+    p.states = ph.at("states").get<std::vector<std::vector<double>>>();
+    p.controls = ph.at("controls").get<std::vector<std::vector<double>>>();
+    t.phases.push_back(std::move(p));
+  }
+  if (j.contains("parameters")) t.parameters = j["parameters"].get<std::vector<double>>();
+  return t;
+}
+
+}  // namespace lobatto

@@ -1,0 +1,83 @@
+#include "framework/solve.h"
+
+#include "framework/errors.h"
+#include "framework/scaling.h"
+
+namespace lobatto {
+
+Problem build_problem(const SolveRequest& request, std::map<std::string, std::string>* effective) {
+  const ProblemInfo info = find_problem(request.problem);
+  Settings settings(info.settings);
+  if (!request.case_name.empty()) {
+    const ProblemCase* found = nullptr;
+    std::vector<std::string> names;
+    for (const auto& c : info.cases) {
+      names.push_back(c.name);
+      if (c.name == request.case_name) found = &c;
+    }
+    if (!found)
+      throw InputError("problem '" + request.problem + "' has no case '" + request.case_name +
+                       "'; cases: " + (names.empty() ? "(none)" : join_names(names)));
+    for (const auto& [k, v] : found->settings) settings.set(k, v);
+  }
+  for (const auto& [k, v] : request.settings) settings.set(k, v);
+  Problem problem = info.make(settings);
+  if (!request.segments.empty()) {
+    const int n = problem.num_phases();
+    if (request.segments.size() != 1 && static_cast<int>(request.segments.size()) != n)
+      throw InputError("--segments takes one value or one per phase (" + std::to_string(n) + "), got " +
+                       std::to_string(request.segments.size()));
+    for (int i = 0; i < n; ++i) {
+      const int s = request.segments.size() == 1 ? request.segments[0] : request.segments[i];
+      if (s < 1) throw InputError("segments must be at least 1, got " + std::to_string(s));
+      problem.phase(i).segments(s);
+    }
+  }
+  if (effective) *effective = settings.all();
+  return problem;
+}
+
+void validate(const SolveRequest& request) {
+  const ProblemInfo info = find_problem(request.problem);
+  build_problem(request);
+  make_transcription(request.transcription.empty() ? info.default_transcription : request.transcription);
+  make_solver(request.solver)->check_options(request.solver_options);
+}
+
+SolveOutcome solve(const SolveRequest& request) {
+  SolveOutcome out;
+  out.request = request;
+  const ProblemInfo info = find_problem(request.problem);
+  out.problem = build_problem(request, &out.settings);
+  out.transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  auto transcription = make_transcription(out.transcription);
+  auto solver = make_solver(request.solver);
+  solver->check_options(request.solver_options);
+
+  auto nlp = transcription->transcribe(out.problem);
+  if (request.guess) nlp->set_initial_point(*request.guess);
+  out.variables = nlp->num_variables();
+  out.constraints = nlp->num_constraints();
+  out.jacobian_nonzeros = nlp->jacobian_nonzeros();
+  out.hessian_nonzeros = nlp->hessian_nonzeros();
+  out.segments = nlp->segments();
+
+  const std::vector<double> x0 = nlp->initial_point();
+  const Scaling scaling = request.scaling
+                              ? automatic_scaling(*nlp, x0, nlp->variable_scale_hint, nlp->constraint_scale_hint)
+                              : identity_scaling(*nlp);
+  ScaledNlp scaled(*nlp, scaling);
+  out.result = solver->solve(scaled, scaled.to_scaled(x0), request.solver_options);
+  out.result.x = scaled.from_scaled(out.result.x);
+  out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
+  out.result.max_violation = max_violation(*nlp, out.result.x);
+  out.objective = out.problem.objective_sign() * nlp->objective(out.result.x.data());
+  out.result.objective = out.objective;
+  out.worst = largest_violations(*nlp, out.result.x, 5);
+  out.trajectory = nlp->trajectory(out.result.x.data());
+  if (request.verify) out.verification = verify(out.problem, out.trajectory);
+  if (out.problem.summary()) out.summary = out.problem.summary()(out.trajectory);
+  return out;
+}
+
+}  // namespace lobatto

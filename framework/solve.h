@@ -1,0 +1,51 @@
+// One solve by names: problem (+ case and settings) -> transcription -> scaled NLP -> back end
+// -> trajectory -> verification. The CLI, the benchmarks and the tests all go through here.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/propagate.h"
+#include "framework/registry.h"
+
+namespace lobatto {
+
+struct SolveRequest {
+  std::string problem;
+  std::string case_name;                                      // empty: none
+  std::vector<std::pair<std::string, std::string>> settings;  // on top of the case
+  std::string transcription;                                  // empty: the problem's default
+  std::string solver = "ipopt";
+  std::vector<int> segments;  // one value for every phase, or one per phase; empty: the problem's
+  SolverOptions solver_options;
+  bool scaling = true;
+  bool verify = true;
+  std::optional<Trajectory> guess;
+};
+
+struct SolveOutcome {
+  SolveRequest request;
+  std::string transcription;
+  std::map<std::string, std::string> settings;  // effective values
+  Problem problem;
+  NlpResult result;
+  Trajectory trajectory;
+  double objective = 0;  // in the problem's own sense (maximised values are positive)
+  int variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
+  std::vector<int> segments;
+  std::vector<Violation> worst;  // the five largest violations, by name
+  std::vector<PhaseVerification> verification;
+  nlohmann::json summary = nlohmann::json::object();
+  bool converged() const { return result.status == SolveStatus::optimal; }
+};
+
+// Builds the problem of a request (case, settings, segments), validating everything first.
+Problem build_problem(const SolveRequest& request, std::map<std::string, std::string>* effective = nullptr);
+// Checks every name and value of a request without solving; throws InputError.
+void validate(const SolveRequest& request);
+SolveOutcome solve(const SolveRequest& request);
+
+}  // namespace lobatto

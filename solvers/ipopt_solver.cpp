@@ -1,0 +1,236 @@
+#include "solvers/ipopt_solver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "framework/errors.h"
+#include "framework/registry.h"
+
+namespace lobatto {
+
+std::vector<std::string> closest_names(const std::string& name, const std::vector<std::string>& candidates,
+                                       int how_many) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+    for (size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = static_cast<int>(i);
+      for (size_t j = 1; j <= b.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::vector<std::pair<int, std::string>> d;
+  for (const auto& c : candidates) {
+    int dist = distance(name, c);
+    if (c.find(name) != std::string::npos) dist = std::min(dist, 2);
+    d.push_back({dist, c});
+  }
+  std::sort(d.begin(), d.end());
+  std::vector<std::string> r;
+  for (int i = 0; i < how_many && i < static_cast<int>(d.size()); ++i) r.push_back(d[i].second);
+  return r;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class Adapter : public Ipopt::TNLP {
+ public:
+  Adapter(Nlp& nlp, const std::vector<double>& x0, bool quiet, NlpResult& result)
+      : nlp_(nlp), x0_(x0), quiet_(quiet), r_(result) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.num_variables();
+    m = nlp_.num_constraints();
+    nnz_jac = nlp_.jacobian_nonzeros();
+    nnz_h = nlp_.hessian_nonzeros();
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl, double* gu) override {
+    auto big = [](double v) { return std::isinf(v) ? (v > 0 ? 2e19 : -2e19) : v; };
+    for (int i = 0; i < n; ++i) xl[i] = big(nlp_.x_lower[i]), xu[i] = big(nlp_.x_upper[i]);
+    for (int j = 0; j < m; ++j) gl[j] = big(nlp_.g_lower[j]), gu[j] = big(nlp_.g_upper[j]);
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool, double*, double*, Ipopt::Index,
+                          bool, double*) override {
+    if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
+    return true;
+  }
+  template <class F>
+  bool timed(bool derivative, F&& f) {
+    const auto t = Clock::now();
+    bool ok = true;
+    try {
+      f();
+    } catch (const std::exception& e) {
+      ok = false;  // reported to Ipopt as an evaluation error: it backtracks
+    }
+    const double dt = std::chrono::duration<double>(Clock::now() - t).count();
+    r_.eval_seconds += dt;
+    if (derivative) r_.derivative_seconds += dt;
+    return ok;
+  }
+  bool eval_f(Ipopt::Index, const double* x, bool, double& f) override {
+    return timed(false, [&] { f = nlp_.objective(x); }) && std::isfinite(f);
+  }
+  bool eval_grad_f(Ipopt::Index n, const double* x, bool, double* g) override {
+    return timed(true, [&] { nlp_.objective_gradient(x, g); }) && all_finite(g, n);
+  }
+  bool eval_g(Ipopt::Index, const double* x, bool, Ipopt::Index m, double* g) override {
+    ++r_.function_evaluations;
+    return timed(false, [&] { nlp_.constraints(x, g); }) && all_finite(g, m);
+  }
+  bool eval_jac_g(Ipopt::Index, const double* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* rows,
+                  Ipopt::Index* cols, double* values) override {
+    if (!values) {
+      for (int k = 0; k < nele; ++k) rows[k] = nlp_.jac_rows[k], cols[k] = nlp_.jac_cols[k];
+      return true;
+    }
+    return timed(true, [&] { nlp_.jacobian(x, values); }) && all_finite(values, nele);
+  }
+  bool eval_h(Ipopt::Index, const double* x, bool, double sigma, Ipopt::Index, const double* lambda, bool,
+              Ipopt::Index nele, Ipopt::Index* rows, Ipopt::Index* cols, double* values) override {
+    if (!values) {
+      for (int k = 0; k < nele; ++k) rows[k] = nlp_.hess_rows[k], cols[k] = nlp_.hess_cols[k];
+      return true;
+    }
+    return timed(true, [&] { nlp_.hessian(x, sigma, lambda, values); }) && all_finite(values, nele);
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, double obj, double inf_pr, double inf_du,
+                             double mu, double, double, double, double alpha_pr, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    r_.iterations = iter;
+    if (!quiet_)
+      std::fprintf(stderr, "  iter %4d  objective % .8e  infeasibility %.2e  dual %.2e  mu %.1e  step %.2e\n",
+                   static_cast<int>(iter), obj, inf_pr, inf_du, mu, alpha_pr);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double*,
+                         const double*, Ipopt::Index m, const double*, const double* lambda, double obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    r_.x.assign(x, x + n);
+    r_.lambda.assign(lambda, lambda + m);
+    r_.objective = obj;
+    switch (status) {
+      case Ipopt::SUCCESS: r_.status = SolveStatus::optimal; break;
+      case Ipopt::STOP_AT_ACCEPTABLE_POINT: r_.status = SolveStatus::acceptable; break;
+      case Ipopt::LOCAL_INFEASIBILITY: r_.status = SolveStatus::infeasible; break;
+      case Ipopt::MAXITER_EXCEEDED: r_.status = SolveStatus::iteration_limit; break;
+      case Ipopt::CPUTIME_EXCEEDED: r_.status = SolveStatus::time_limit; break;
+      case Ipopt::USER_REQUESTED_STOP: r_.status = SolveStatus::interrupted; break;
+      default: r_.status = SolveStatus::failed;
+    }
+    static const char* names[] = {"SUCCESS", "MAXITER_EXCEEDED", "CPUTIME_EXCEEDED", "STOP_AT_TINY_STEP",
+                                  "STOP_AT_ACCEPTABLE_POINT", "LOCAL_INFEASIBILITY", "USER_REQUESTED_STOP",
+                                  "FEASIBLE_POINT_FOUND", "DIVERGING_ITERATES", "RESTORATION_FAILURE",
+                                  "ERROR_IN_STEP_COMPUTATION", "INVALID_NUMBER_DETECTED",
+                                  "TOO_FEW_DEGREES_OF_FREEDOM", "INVALID_OPTION", "OUT_OF_MEMORY",
+                                  "INTERNAL_ERROR", "UNASSIGNED"};
+    r_.message = std::string("Ipopt: ") + names[static_cast<int>(status)];
+  }
+
+ private:
+  static bool all_finite(const double* v, int n) {
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(v[i])) return false;
+    return true;
+  }
+  Nlp& nlp_;
+  const std::vector<double>& x0_;
+  bool quiet_;
+  NlpResult& r_;
+};
+
+// lobatto's own option names; everything else goes to Ipopt.
+bool apply_option(Ipopt::IpoptApplication& app, const std::string& key, const std::string& value) {
+  auto reg = app.RegOptions()->GetOption(key);
+  if (!IsValid(reg)) {
+    std::vector<std::string> names;
+    for (const auto& [n, _] : app.RegOptions()->RegisteredOptionsList()) names.push_back(n);
+    std::string hint;
+    for (const auto& c : closest_names(key, names)) hint += (hint.empty() ? "" : ", ") + c;
+    throw InputError("unknown Ipopt option '" + key + "'; closest valid names: " + hint);
+  }
+  std::istringstream in(value);
+  switch (reg->Type()) {
+    case Ipopt::OT_Number: {
+      double v;
+      if (!(in >> v) || !in.eof() || !reg->IsValidNumberSetting(v))
+        throw InputError("Ipopt option '" + key + "' takes a number in its valid range, got '" + value + "'");
+      return app.Options()->SetNumericValue(key, v);
+    }
+    case Ipopt::OT_Integer: {
+      long v;
+      if (!(in >> v) || !in.eof() || !reg->IsValidIntegerSetting(static_cast<Ipopt::Index>(v)))
+        throw InputError("Ipopt option '" + key + "' takes an integer in its valid range, got '" + value + "'");
+      return app.Options()->SetIntegerValue(key, static_cast<Ipopt::Index>(v));
+    }
+    default: {
+      if (!reg->IsValidStringSetting(value)) {
+        std::string valid;
+        for (const auto& e : reg->GetValidStrings()) valid += (valid.empty() ? "" : ", ") + e.value_;
+        throw InputError("Ipopt option '" + key + "' does not take '" + value + "'; valid: " + valid);
+      }
+      return app.Options()->SetStringValue(key, value);
+    }
+  }
+}
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_app(const SolverOptions& options) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->RethrowNonIpoptException(false);
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", 1e-8);
+  app->Options()->SetIntegerValue("max_iter", 3000);
+  for (const auto& [k, v] : options.values) {
+    if (k == "hessian") {
+      if (v != "exact" && v != "limited-memory")
+        throw InputError("solver option 'hessian' takes exact or limited-memory, got '" + v + "'");
+      app->Options()->SetStringValue("hessian_approximation", v == "exact" ? "exact" : "limited-memory");
+      continue;
+    }
+    apply_option(*app, k, v);
+  }
+  return app;
+}
+
+}  // namespace
+
+void IpoptSolver::check_options(const SolverOptions& options) const { make_app(options); }
+
+NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
+  NlpResult result;
+  auto app = make_app(options);
+  const auto start = Clock::now();
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    result.message = "Ipopt failed to initialise";
+    return result;
+  }
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, x0, options.quiet, result);
+  const auto status = app->OptimizeTNLP(tnlp);
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (result.x.empty()) {
+    result.x = x0;
+    result.lambda.assign(nlp.num_constraints(), 0.0);
+    result.message = "Ipopt stopped before an iterate (status " + std::to_string(static_cast<int>(status)) + ")";
+  }
+  return result;
+}
+
+LOBATTO_REGISTER_SOLVER("ipopt", "Ipopt interior point (MUMPS), exact sparse Hessian by default",
+                        [] { return std::make_unique<IpoptSolver>(); });
+
+}  // namespace lobatto

@@ -1,0 +1,41 @@
+// The back-end interface: solve an Nlp from a starting point with options.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framework/nlp.h"
+
+namespace lobatto {
+
+enum class SolveStatus { optimal, acceptable, infeasible, iteration_limit, time_limit, interrupted, failed };
+std::string to_string(SolveStatus s);
+
+struct SolverOptions {
+  std::vector<std::pair<std::string, std::string>> values;  // key=value, in the order given
+  bool quiet = false;
+};
+
+struct NlpResult {
+  SolveStatus status = SolveStatus::failed;
+  std::string message;               // the back end's own words
+  std::vector<double> x, lambda;     // last iterate and constraint multipliers
+  double objective = 0.0;
+  double max_violation = 0.0;
+  int iterations = 0;
+  int function_evaluations = 0;      // constraint evaluations
+  double wall_seconds = 0.0;
+  double eval_seconds = 0.0;         // inside NLP function and derivative evaluations
+  double derivative_seconds = 0.0;   // of which Jacobian and Hessian evaluations
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  // Throws InputError for an unknown option or a bad value, naming the valid ones.
+  virtual void check_options(const SolverOptions& options) const = 0;
+  virtual NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) = 0;
+};
+
+}  // namespace lobatto

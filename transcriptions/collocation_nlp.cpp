@@ -1,0 +1,832 @@
+#include "transcriptions/collocation_nlp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "framework/errors.h"
+
+namespace lobatto {
+
+struct CollocationNlp::Block {
+  std::string name;
+  SmoothFunctionPtr fn;
+  std::vector<int> zmap;  // global variable of each input
+  int row0 = -1;          // first constraint row; -1 for the objective
+  std::vector<int> jidx;  // [output * inputs + input] -> Jacobian entry
+  std::vector<int> hidx;  // [a * inputs + b], a >= b -> Hessian entry
+};
+
+struct CollocationNlp::PhaseData {
+  int nx = 0, nu = 0, np = 0, m = 0;  // m = width of z = [x, u, p, t]
+  int S = 0, P = 0, npts = 0, nn = 0, nc = 0, ndef = 0;
+  std::vector<double> tau;      // per point: fraction of the phase
+  std::vector<double> seg_len;  // per segment: fraction of the phase
+  std::vector<int> xvar, uvar;  // per point: first state / control variable (-1: none)
+  int t0v = -1, tfv = -1;
+  SmoothFunctionPtr dyn, integrand;
+  std::vector<Phase::PointPiece> path;
+  int npath = 0, nq = 0;
+  int defect_row0 = 0, path_row0 = 0;
+  int nv = 0;                             // segment-local variables
+  std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
+  std::vector<std::vector<int>> defect_jidx, cpath_jidx, seg_hidx;
+  std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
+  std::vector<Block> boundary;
+  // segment-local offsets
+  int lx(int node, int r) const { return node * nx + r; }
+  int lu(int point, int r) const { return nn * nx + point * nu + r; }
+  int lt0() const { return nn * nx + P * nu; }
+  int ltf() const { return lt0() + 1; }
+  int lp(int q) const { return lt0() + 2 + q; }
+};
+
+namespace {
+
+struct PointEval {
+  Eigen::VectorXd q;
+  Eigen::MatrixXd G;               // nq x m
+  std::vector<Eigen::MatrixXd> H;  // nq of m x m
+};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+double clip(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+double magnitude_floor(double m, double lo, double hi) {
+  if (m > 1e-12) return m;
+  const double b = std::max(std::isfinite(lo) ? std::abs(lo) : 0.0, std::isfinite(hi) ? std::abs(hi) : 0.0);
+  return b > 1e-12 ? b : 1.0;
+}
+
+}  // namespace
+
+// Evaluates the stacked per-point function q = [f, path..., L] at z.
+static void eval_point(const std::vector<SmoothFunctionPtr>& pieces,
+                       int m, int nq, const double* z, int level, PointEval& e) {
+  e.q.resize(nq);
+  if (level >= 1) e.G.resize(nq, m);
+  if (level >= 2) e.H.assign(nq, Eigen::MatrixXd(m, m));
+  int row = 0;
+  std::vector<double> J, H;
+  for (const auto& fn : pieces) {
+    const int k = fn->outputs();
+    if (level == 0) {
+      fn->value(z, e.q.data() + row);
+    } else if (level == 1) {
+      J.resize(k * m);
+      fn->jacobian(z, e.q.data() + row, J.data());
+      for (int a = 0; a < k; ++a)
+        for (int b = 0; b < m; ++b) e.G(row + a, b) = J[a * m + b];
+    } else {
+      J.resize(k * m);
+      H.resize(k * m * m);
+      fn->hessians(z, e.q.data() + row, J.data(), H.data());
+      for (int a = 0; a < k; ++a) {
+        for (int b = 0; b < m; ++b) e.G(row + a, b) = J[a * m + b];
+        e.H[row + a] = Eigen::Map<const Eigen::MatrixXd>(H.data() + a * m * m, m, m);
+      }
+    }
+    row += k;
+  }
+}
+
+CollocationNlp::CollocationNlp(const Problem& problem, CollocationScheme scheme)
+    : problem_(problem), scheme_(std::move(scheme)) {
+  if (problem_.num_phases() == 0) throw InputError("the problem has no phases");
+  phases_.resize(problem_.num_phases());
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) build_phase(ip);
+  for (const auto& par : problem_.parameters()) {
+    param_var_.push_back(num_variables());
+    x_lower.push_back(par.lower);
+    x_upper.push_back(par.upper);
+    x0_.push_back(clip(par.guess, par.lower, par.upper));
+    variable_scale_hint.push_back(par.scale > 0 ? par.scale : magnitude_floor(std::abs(par.guess), par.lower, par.upper));
+    var_names_.push_back("parameter " + par.name);
+  }
+  // Per-phase constraint rows, then endpoint blocks.
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+    PhaseData& pd = phases_[ip];
+    const Phase& ph = problem_.phase(ip);
+    pd.defect_row0 = num_constraints();
+    for (int s = 0; s < pd.S; ++s)
+      for (int j = 0; j < pd.ndef; ++j)
+        for (int r = 0; r < pd.nx; ++r) {
+          g_lower.push_back(0.0);
+          g_upper.push_back(0.0);
+          constraint_scale_hint.push_back(variable_scale_hint[pd.xvar[0] + r]);
+          con_names_.push_back(ph.name() + ": defect of " + ph.state_specs()[r].name + " in segment " +
+                               std::to_string(s) + (pd.ndef > 1 ? "." + std::to_string(j) : ""));
+        }
+    pd.path_row0 = num_constraints();
+    for (int k = 0; k < pd.npts; ++k)
+      for (int i = 0; i < pd.npath; ++i) {
+        g_lower.push_back(pd.path[i].lower[0]);
+        g_upper.push_back(pd.path[i].upper[0]);
+        constraint_scale_hint.push_back(0.0);
+        con_names_.push_back(ph.name() + ": path '" + pd.path[i].name + "' at point " + std::to_string(k) +
+                             " (tau " + fmt(pd.tau[k]) + ")");
+      }
+  }
+  build_endpoint_blocks();
+  finish_structure();
+}
+
+CollocationNlp::~CollocationNlp() = default;
+
+void CollocationNlp::build_phase(int ip) {
+  const Phase& ph = problem_.phase(ip);
+  PhaseData& pd = phases_[ip];
+  const int np = static_cast<int>(problem_.parameters().size());
+  pd.nx = ph.num_states();
+  pd.nu = ph.num_controls();
+  pd.np = np;
+  pd.m = pd.nx + pd.nu + np + 1;
+  if (pd.nx == 0) throw InputError("phase '" + ph.name() + "' has no states");
+  if (pd.m > 24)
+    throw InputError("phase '" + ph.name() + "': states + controls + parameters + 1 = " +
+                     std::to_string(pd.m) + " exceeds 24, the widest per-point derivative compiled");
+  pd.S = ph.num_segments();
+  pd.P = scheme_.points();
+  pd.nn = static_cast<int>(scheme_.nodes.size());
+  pd.nc = static_cast<int>(scheme_.colloc.size());
+  pd.ndef = scheme_.defects();
+  pd.npts = pd.S * (pd.P - 1) + 1;
+  pd.dyn = ph.dynamics(np);
+  pd.path = ph.path_constraints(np);
+  pd.integrand = ph.integrand(np);
+  pd.npath = static_cast<int>(pd.path.size());
+  pd.nq = pd.nx + pd.npath + (pd.integrand ? 1 : 0);
+  const auto& mesh = ph.mesh_fractions();
+  pd.seg_len = mesh;
+  pd.tau.resize(pd.npts);
+  double start = 0;
+  for (int s = 0; s < pd.S; ++s) {
+    for (int j = 0; j < pd.P; ++j) pd.tau[s * (pd.P - 1) + j] = start + mesh[s] * scheme_.s[j];
+    start += mesh[s];
+  }
+  pd.tau.back() = 1.0;
+
+  // Variables: per point [X if node][U], then t0, tf.
+  pd.xvar.assign(pd.npts, -1);
+  pd.uvar.assign(pd.npts, -1);
+  const auto& xs = ph.state_specs();
+  const auto& us = ph.control_specs();
+  for (int k = 0; k < pd.npts; ++k) {
+    const int j = k == 0 ? 0 : (k - 1) % (pd.P - 1) + 1;
+    if (scheme_.is_node[j]) {
+      pd.xvar[k] = num_variables();
+      for (int r = 0; r < pd.nx; ++r) {
+        double lo = xs[r].lower, hi = xs[r].upper;
+        if (k == 0) lo = ph.initial_lower()[r], hi = ph.initial_upper()[r];
+        if (k == pd.npts - 1) lo = ph.final_lower()[r], hi = ph.final_upper()[r];
+        x_lower.push_back(lo);
+        x_upper.push_back(hi);
+        var_names_.push_back(ph.name() + ": " + xs[r].name + " at point " + std::to_string(k));
+      }
+    }
+    pd.uvar[k] = num_variables();
+    for (int r = 0; r < pd.nu; ++r) {
+      x_lower.push_back(us[r].lower);
+      x_upper.push_back(us[r].upper);
+      var_names_.push_back(ph.name() + ": " + us[r].name + " at point " + std::to_string(k));
+    }
+  }
+  pd.t0v = num_variables();
+  x_lower.push_back(ph.t0().lower);
+  x_upper.push_back(ph.t0().upper);
+  var_names_.push_back(ph.name() + ": initial time");
+  pd.tfv = num_variables();
+  x_lower.push_back(ph.tf().lower);
+  x_upper.push_back(ph.tf().upper);
+  var_names_.push_back(ph.name() + ": final time");
+
+  // Initial point and scale hints.
+  x0_.resize(num_variables());
+  variable_scale_hint.resize(num_variables());
+  const double t0 = ph.t0_guess(), tf = ph.tf_guess();
+  x0_[pd.t0v] = clip(t0, ph.t0().lower, ph.t0().upper);
+  x0_[pd.tfv] = clip(tf, ph.tf().lower, ph.tf().upper);
+  std::vector<double> xa(pd.nx), xb(pd.nx), ug(pd.nu);
+  auto pick = [](double lo, double hi, double fallback) {
+    if (lo == hi) return lo;
+    if (std::isfinite(fallback) && fallback >= lo && fallback <= hi) return fallback;
+    if (std::isfinite(lo) && std::isfinite(hi)) return 0.5 * (lo + hi);
+    if (std::isfinite(lo)) return std::max(lo, 0.0);
+    if (std::isfinite(hi)) return std::min(hi, 0.0);
+    return 0.0;
+  };
+  for (int r = 0; r < pd.nx; ++r) {
+    xa[r] = pick(ph.initial_lower()[r], ph.initial_upper()[r], kFree);
+    xb[r] = pick(ph.final_lower()[r], ph.final_upper()[r], xa[r]);
+  }
+  for (int r = 0; r < pd.nu; ++r) ug[r] = pick(us[r].lower, us[r].upper, 0.0);
+  const auto& guess = ph.guess();
+  for (int k = 0; k < pd.npts; ++k) {
+    std::vector<double> xk(pd.nx), uk(pd.nu);
+    if (guess) {
+      const double tg = guess->initial_time() + pd.tau[k] * (guess->final_time() - guess->initial_time());
+      xk = guess->state_at(tg);
+      uk = guess->control_at(tg);
+    } else {
+      for (int r = 0; r < pd.nx; ++r) xk[r] = xa[r] + pd.tau[k] * (xb[r] - xa[r]);
+      uk = ug;
+    }
+    if (pd.xvar[k] >= 0)
+      for (int r = 0; r < pd.nx; ++r) {
+        const int v = pd.xvar[k] + r;
+        x0_[v] = clip(xk[r], x_lower[v], x_upper[v]);
+      }
+    for (int r = 0; r < pd.nu; ++r) {
+      const int v = pd.uvar[k] + r;
+      x0_[v] = clip(uk[r], x_lower[v], x_upper[v]);
+    }
+  }
+  // One scale per state and control across the phase, so defects stay consistent.
+  for (int r = 0; r < pd.nx; ++r) {
+    double mx = 0;
+    for (int k = 0; k < pd.npts; ++k)
+      if (pd.xvar[k] >= 0) mx = std::max(mx, std::abs(x0_[pd.xvar[k] + r]));
+    const double sc = xs[r].scale > 0 ? xs[r].scale : magnitude_floor(mx, xs[r].lower, xs[r].upper);
+    for (int k = 0; k < pd.npts; ++k)
+      if (pd.xvar[k] >= 0) variable_scale_hint[pd.xvar[k] + r] = sc;
+  }
+  for (int r = 0; r < pd.nu; ++r) {
+    double mx = 0;
+    for (int k = 0; k < pd.npts; ++k) mx = std::max(mx, std::abs(x0_[pd.uvar[k] + r]));
+    const double sc = us[r].scale > 0 ? us[r].scale : magnitude_floor(mx, us[r].lower, us[r].upper);
+    for (int k = 0; k < pd.npts; ++k) variable_scale_hint[pd.uvar[k] + r] = sc;
+  }
+  const double ts = magnitude_floor(std::max({std::abs(x0_[pd.t0v]), std::abs(x0_[pd.tfv]),
+                                              std::abs(x0_[pd.tfv] - x0_[pd.t0v])}),
+                                    0.0, 0.0);
+  variable_scale_hint[pd.t0v] = variable_scale_hint[pd.tfv] = ts;
+
+  // Segment-local variable maps.
+  pd.nv = pd.nn * pd.nx + pd.P * pd.nu + 2 + np;
+  pd.seg_vars.assign(pd.S, std::vector<int>(pd.nv));
+  for (int s = 0; s < pd.S; ++s) {
+    auto& sv = pd.seg_vars[s];
+    for (int i = 0; i < pd.nn; ++i) {
+      const int k = s * (pd.P - 1) + scheme_.nodes[i];
+      for (int r = 0; r < pd.nx; ++r) sv[pd.lx(i, r)] = pd.xvar[k] + r;
+    }
+    for (int j = 0; j < pd.P; ++j)
+      for (int r = 0; r < pd.nu; ++r) sv[pd.lu(j, r)] = pd.uvar[s * (pd.P - 1) + j] + r;
+    sv[pd.lt0()] = pd.t0v;
+    sv[pd.ltf()] = pd.tfv;
+  }
+  pd.point_vars.assign(pd.npts, {});
+}
+
+void CollocationNlp::build_endpoint_blocks() {
+  const int np = static_cast<int>(problem_.parameters().size());
+  auto first = [&](int ip) { return phases_[ip].xvar.front(); };
+  auto last = [&](int ip) { return phases_[ip].xvar.back(); };
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+    const Phase& ph = problem_.phase(ip);
+    PhaseData& pd = phases_[ip];
+    for (auto& piece : ph.boundary_constraints(np)) {
+      Block b;
+      b.name = ph.name() + ": boundary '" + piece.name + "'";
+      b.fn = piece.fn;
+      for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(first(ip) + r);
+      b.zmap.push_back(pd.t0v);
+      for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(last(ip) + r);
+      b.zmap.push_back(pd.tfv);
+      for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
+      b.row0 = num_constraints();
+      g_lower.push_back(piece.lower[0]);
+      g_upper.push_back(piece.upper[0]);
+      constraint_scale_hint.push_back(0.0);
+      con_names_.push_back(b.name);
+      endpoint_blocks_.push_back(std::move(b));
+    }
+  }
+  for (const auto& l : problem_.linkages()) {
+    const int a = problem_.phase_index(l.from), c = problem_.phase_index(l.to);
+    Block b;
+    b.name = "link " + l.from + " -> " + l.to + " '" + l.name + "'";
+    b.fn = l.make(phases_[a].nx, phases_[c].nx, np);
+    for (int r = 0; r < phases_[a].nx; ++r) b.zmap.push_back(last(a) + r);
+    b.zmap.push_back(phases_[a].tfv);
+    for (int r = 0; r < phases_[c].nx; ++r) b.zmap.push_back(first(c) + r);
+    b.zmap.push_back(phases_[c].t0v);
+    for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
+    b.row0 = num_constraints();
+    if (static_cast<int>(l.lower.size()) != l.outputs || static_cast<int>(l.upper.size()) != l.outputs)
+      throw InputError(b.name + ": bounds do not have one value per output");
+    for (int k = 0; k < l.outputs; ++k) {
+      g_lower.push_back(l.lower[k]);
+      g_upper.push_back(l.upper[k]);
+      constraint_scale_hint.push_back(0.0);
+      con_names_.push_back(b.name + "[" + std::to_string(k) + "]");
+    }
+    endpoint_blocks_.push_back(std::move(b));
+  }
+  const EndpointLayout layout = problem_.endpoint_layout();
+  SmoothFunctionPtr obj = problem_.objective().make(problem_, layout);
+  if (obj) {
+    Block b;
+    b.name = "objective";
+    b.fn = obj;
+    for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+      for (int r = 0; r < phases_[ip].nx; ++r) b.zmap.push_back(first(ip) + r);
+      b.zmap.push_back(phases_[ip].t0v);
+      for (int r = 0; r < phases_[ip].nx; ++r) b.zmap.push_back(last(ip) + r);
+      b.zmap.push_back(phases_[ip].tfv);
+    }
+    for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
+    objective_block_ = static_cast<int>(endpoint_blocks_.size());
+    endpoint_blocks_.push_back(std::move(b));
+  }
+}
+
+int CollocationNlp::jac_index(int row, int col) {
+  auto [it, inserted] = jac_map_.try_emplace({row, col}, static_cast<int>(jac_rows.size()));
+  if (inserted) {
+    jac_rows.push_back(row);
+    jac_cols.push_back(col);
+  }
+  return it->second;
+}
+
+int CollocationNlp::hess_index(int a, int b) {
+  const int r = std::max(a, b), c = std::min(a, b);
+  auto [it, inserted] = hess_map_.try_emplace({r, c}, static_cast<int>(hess_rows.size()));
+  if (inserted) {
+    hess_rows.push_back(r);
+    hess_cols.push_back(c);
+  }
+  return it->second;
+}
+
+void CollocationNlp::finish_structure() {
+  for (auto& pd : phases_) {
+    const int np = pd.np;
+    // Defect rows: all nodes, node controls, this defect's collocation controls, times, p.
+    std::vector<std::vector<bool>> uses(pd.ndef, std::vector<bool>(pd.nv, true));
+    for (int j = 0; j < pd.ndef; ++j)
+      for (int c : scheme_.colloc)
+        if (scheme_.E(j, c) == 0.0)
+          for (int r = 0; r < pd.nu; ++r) uses[j][pd.lu(c, r)] = false;
+    pd.defect_jidx.assign(pd.S, std::vector<int>(pd.ndef * pd.nx * pd.nv, -1));
+    pd.cpath_jidx.assign(pd.S, std::vector<int>(pd.nc * pd.npath * pd.nv, -1));
+    pd.seg_hidx.assign(pd.S, std::vector<int>(pd.nv * pd.nv, -1));
+    for (int s = 0; s < pd.S; ++s) {
+      const auto& sv = pd.seg_vars[s];
+      for (int j = 0; j < pd.ndef; ++j)
+        for (int r = 0; r < pd.nx; ++r) {
+          const int row = pd.defect_row0 + (s * pd.ndef + j) * pd.nx + r;
+          for (int a = 0; a < pd.nv; ++a)
+            if (uses[j][a]) pd.defect_jidx[s][(j * pd.nx + r) * pd.nv + a] = jac_index(row, sv[a]);
+        }
+      for (int ci = 0; ci < pd.nc; ++ci) {
+        const int c = scheme_.colloc[ci];
+        const int k = s * (pd.P - 1) + c;
+        for (int i = 0; i < pd.npath; ++i) {
+          const int row = pd.path_row0 + k * pd.npath + i;
+          for (int a = 0; a < pd.nv; ++a) {
+            const bool other_colloc_u = a >= pd.lu(0, 0) && a < pd.lt0() &&
+                                        !scheme_.is_node[(a - pd.lu(0, 0)) / std::max(pd.nu, 1)] &&
+                                        (a - pd.lu(0, 0)) / std::max(pd.nu, 1) != c;
+            if (!other_colloc_u) pd.cpath_jidx[s][(ci * pd.npath + i) * pd.nv + a] = jac_index(row, sv[a]);
+          }
+        }
+      }
+      for (int a = 0; a < pd.nv; ++a)
+        for (int b = 0; b <= a; ++b) pd.seg_hidx[s][a * pd.nv + b] = hess_index(sv[a], sv[b]);
+    }
+    // Node points: path constraints on [X, U, t0, tf, p].
+    pd.npath_jidx.assign(pd.npts, {});
+    pd.point_hidx.assign(pd.npts, {});
+    for (int k = 0; k < pd.npts; ++k) {
+      if (pd.xvar[k] < 0 || pd.npath == 0) continue;
+      auto& pv = pd.point_vars[k];
+      for (int r = 0; r < pd.nx; ++r) pv.push_back(pd.xvar[k] + r);
+      for (int r = 0; r < pd.nu; ++r) pv.push_back(pd.uvar[k] + r);
+      pv.push_back(pd.t0v);
+      pv.push_back(pd.tfv);
+      for (int q = 0; q < np; ++q) pv.push_back(param_var_[q]);
+      const int w = static_cast<int>(pv.size());
+      pd.npath_jidx[k].resize(pd.npath * w);
+      for (int i = 0; i < pd.npath; ++i)
+        for (int a = 0; a < w; ++a) pd.npath_jidx[k][i * w + a] = jac_index(pd.path_row0 + k * pd.npath + i, pv[a]);
+      pd.point_hidx[k].assign(w * w, -1);
+      for (int a = 0; a < w; ++a)
+        for (int b = 0; b <= a; ++b) pd.point_hidx[k][a * w + b] = hess_index(pv[a], pv[b]);
+    }
+    // Segment-local variables include the parameters.
+    for (int s = 0; s < pd.S; ++s)
+      for (int q = 0; q < np; ++q) pd.seg_vars[s][pd.lp(q)] = param_var_[q];
+  }
+  for (auto& b : endpoint_blocks_) {
+    const int n = b.fn->inputs(), m = b.fn->outputs();
+    if (static_cast<int>(b.zmap.size()) != n) throw std::logic_error(b.name + ": input map size mismatch");
+    if (b.row0 >= 0) {
+      b.jidx.resize(m * n);
+      for (int k = 0; k < m; ++k)
+        for (int a = 0; a < n; ++a) b.jidx[k * n + a] = jac_index(b.row0 + k, b.zmap[a]);
+    }
+    b.hidx.assign(n * n, -1);
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c <= a; ++c) b.hidx[a * n + c] = hess_index(b.zmap[a], b.zmap[c]);
+  }
+  jac_map_.clear();
+  hess_map_.clear();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation
+
+void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, double* jac,
+                                double* obj_grad, double* obj, double sigma, const double* lambda,
+                                double* hess) {
+  const PhaseData& pd = phases_[ip];
+  const CollocationScheme& sc = scheme_;
+  const int nx = pd.nx, nu = pd.nu, np = pd.np, m = pd.m, nv = pd.nv;
+  const double sign = problem_.objective_sign();
+  const double t0 = x[pd.t0v], tf = x[pd.tfv];
+  std::vector<SmoothFunctionPtr> pieces{pd.dyn};
+  for (const auto& p : pd.path) pieces.push_back(p.fn);
+  if (pd.integrand) pieces.push_back(pd.integrand);
+  const int Lrow = pd.integrand ? nx + pd.npath : -1;
+
+  std::vector<double> z(m);
+  auto fill_z = [&](const double* xs, int k) {
+    for (int r = 0; r < nx; ++r) z[r] = xs[r];
+    for (int r = 0; r < nu; ++r) z[nx + r] = x[pd.uvar[k] + r];
+    for (int q = 0; q < np; ++q) z[nx + nu + q] = x[param_var_[q]];
+    z[m - 1] = t0 + pd.tau[k] * (tf - t0);
+  };
+
+  // Node points, once each (adjacent segments share their end nodes).
+  std::vector<PointEval> node(pd.npts);
+  for (int k = 0; k < pd.npts; ++k) {
+    if (pd.xvar[k] < 0) continue;
+    fill_z(x + pd.xvar[k], k);
+    eval_point(pieces, m, pd.nq, z.data(), level, node[k]);
+    for (int i = 0; i < pd.npath; ++i) {
+      const int row = pd.path_row0 + k * pd.npath + i;
+      if (g) g[row] = node[k].q[nx + i];
+      if (level >= 1 && jac) {
+        const int w = static_cast<int>(pd.point_vars[k].size());
+        for (int a = 0; a < nx + nu; ++a) jac[pd.npath_jidx[k][i * w + a]] += node[k].G(nx + i, a);
+        jac[pd.npath_jidx[k][i * w + nx + nu]] += node[k].G(nx + i, m - 1) * (1 - pd.tau[k]);
+        jac[pd.npath_jidx[k][i * w + nx + nu + 1]] += node[k].G(nx + i, m - 1) * pd.tau[k];
+        for (int q = 0; q < np; ++q) jac[pd.npath_jidx[k][i * w + nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q);
+      }
+    }
+    if (level >= 2 && pd.npath > 0) {
+      // Path constraints at a node: Pm^T (sum lambda_i H_i) Pm, Pm mapping [X U t0 tf p] -> z.
+      const int w = static_cast<int>(pd.point_vars[k].size());
+      Eigen::MatrixXd Pm = Eigen::MatrixXd::Zero(m, w);
+      for (int a = 0; a < nx + nu; ++a) Pm(a, a) = 1;
+      for (int q = 0; q < np; ++q) Pm(nx + nu + q, nx + nu + 2 + q) = 1;
+      Pm(m - 1, nx + nu) = 1 - pd.tau[k];
+      Pm(m - 1, nx + nu + 1) = pd.tau[k];
+      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
+      for (int i = 0; i < pd.npath; ++i) Hz += lambda[pd.path_row0 + k * pd.npath + i] * node[k].H[nx + i];
+      const Eigen::MatrixXd Hl = Pm.transpose() * Hz * Pm;
+      for (int a = 0; a < w; ++a)
+        for (int b = 0; b <= a; ++b) hess[pd.point_hidx[k][a * w + b]] += Hl(a, b);
+    }
+  }
+
+  std::vector<PointEval> col(pd.nc);
+  std::vector<Eigen::MatrixXd> Zp(pd.P);  // d z_j / d v for every point of the segment
+  Eigen::RowVectorXd dh = Eigen::RowVectorXd::Zero(nv);
+  for (int s = 0; s < pd.S; ++s) {
+    const int base = s * (pd.P - 1);
+    const double sigma_s = pd.seg_len[s];
+    const double h = sigma_s * (tf - t0);
+    // Collocation points: state from the Hermite interpolant.
+    std::vector<Eigen::VectorXd> xc(pd.nc, Eigen::VectorXd::Zero(nx));
+    for (int ci = 0; ci < pd.nc; ++ci) {
+      const int j = sc.colloc[ci];
+      for (int i = 0; i < pd.nn; ++i) {
+        const int k = base + sc.nodes[i];
+        xc[ci] += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) +
+                  h * sc.B(ci, i) * node[k].q.head(nx);
+      }
+      fill_z(xc[ci].data(), base + j);
+      eval_point(pieces, m, pd.nq, z.data(), level, col[ci]);
+    }
+    auto point_eval = [&](int j) -> const PointEval& {
+      if (sc.is_node[j]) return node[base + j];
+      const int ci = static_cast<int>(std::find(sc.colloc.begin(), sc.colloc.end(), j) - sc.colloc.begin());
+      return col[ci];
+    };
+    std::vector<const PointEval*> pe(pd.P);
+    for (int j = 0; j < pd.P; ++j) pe[j] = &point_eval(j);
+
+    // Values.
+    std::vector<Eigen::VectorXd> defect(pd.ndef, Eigen::VectorXd::Zero(nx));
+    for (int jd = 0; jd < pd.ndef; ++jd) {
+      for (int i = 0; i < pd.nn; ++i)
+        defect[jd] += sc.D(jd, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[base + sc.nodes[i]], nx);
+      for (int j = 0; j < pd.P; ++j)
+        if (sc.E(jd, j) != 0.0) defect[jd] += h * sc.E(jd, j) * pe[j]->q.head(nx);
+      if (g)
+        for (int r = 0; r < nx; ++r) g[pd.defect_row0 + (s * pd.ndef + jd) * nx + r] = defect[jd][r];
+    }
+    if (g)
+      for (int ci = 0; ci < pd.nc; ++ci)
+        for (int i = 0; i < pd.npath; ++i)
+          g[pd.path_row0 + (base + sc.colloc[ci]) * pd.npath + i] = col[ci].q[nx + i];
+    double Lsum = 0;
+    if (pd.integrand)
+      for (int j = 0; j < pd.P; ++j) Lsum += sc.quadrature[j] * pe[j]->q[Lrow];
+    if (obj && pd.integrand) *obj += sign * h * Lsum;
+    if (level == 0) continue;
+
+    // d z_j / d v: selection for nodes; for collocation points the interpolated state's
+    // dependence on the node states, node values f_i and the segment length h.
+    dh.setZero();
+    dh[pd.lt0()] = -sigma_s;
+    dh[pd.ltf()] = sigma_s;
+    for (int j = 0; j < pd.P; ++j) {
+      Eigen::MatrixXd& Z = Zp[j];
+      Z.setZero(m, nv);
+      const double tk = pd.tau[base + j];
+      for (int r = 0; r < nu; ++r) Z(nx + r, pd.lu(j, r)) = 1;
+      for (int q = 0; q < np; ++q) Z(nx + nu + q, pd.lp(q)) = 1;
+      Z(m - 1, pd.lt0()) = 1 - tk;
+      Z(m - 1, pd.ltf()) = tk;
+      if (sc.is_node[j]) {
+        const int i = static_cast<int>(std::find(sc.nodes.begin(), sc.nodes.end(), j) - sc.nodes.begin());
+        for (int r = 0; r < nx; ++r) Z(r, pd.lx(i, r)) = 1;
+      }
+    }
+    for (int ci = 0; ci < pd.nc; ++ci) {
+      Eigen::MatrixXd& Z = Zp[sc.colloc[ci]];
+      Eigen::VectorXd BF = Eigen::VectorXd::Zero(nx);
+      for (int i = 0; i < pd.nn; ++i) {
+        const int j = sc.nodes[i];
+        for (int r = 0; r < nx; ++r) Z(r, pd.lx(i, r)) += sc.A(ci, i);
+        Z.topRows(nx) += (h * sc.B(ci, i)) * (pe[j]->G.topRows(nx) * Zp[j]);
+        BF += sc.B(ci, i) * pe[j]->q.head(nx);
+      }
+      Z.topRows(nx) += BF * dh;
+    }
+
+    if (level == 1) {
+      const auto& sv = pd.seg_vars[s];
+      if (jac) {
+        for (int jd = 0; jd < pd.ndef; ++jd) {
+          Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(nx, nv);
+          Eigen::VectorXd EF = Eigen::VectorXd::Zero(nx);
+          for (int i = 0; i < pd.nn; ++i)
+            for (int r = 0; r < nx; ++r) Jd(r, pd.lx(i, r)) += sc.D(jd, i);
+          for (int j = 0; j < pd.P; ++j) {
+            if (sc.E(jd, j) == 0.0) continue;
+            Jd += (h * sc.E(jd, j)) * (pe[j]->G.topRows(nx) * Zp[j]);
+            EF += sc.E(jd, j) * pe[j]->q.head(nx);
+          }
+          Jd += EF * dh;
+          for (int r = 0; r < nx; ++r)
+            for (int a = 0; a < nv; ++a) {
+              const int idx = pd.defect_jidx[s][(jd * nx + r) * nv + a];
+              if (idx >= 0) jac[idx] += Jd(r, a);
+            }
+        }
+        for (int ci = 0; ci < pd.nc; ++ci) {
+          if (pd.npath == 0) break;
+          const Eigen::MatrixXd Jp = col[ci].G.middleRows(nx, pd.npath) * Zp[sc.colloc[ci]];
+          for (int i = 0; i < pd.npath; ++i)
+            for (int a = 0; a < nv; ++a) {
+              const int idx = pd.cpath_jidx[s][(ci * pd.npath + i) * nv + a];
+              if (idx >= 0) jac[idx] += Jp(i, a);
+            }
+        }
+      }
+      if (obj_grad && pd.integrand) {
+        Eigen::RowVectorXd gL = Lsum * dh;
+        for (int j = 0; j < pd.P; ++j) gL += (h * sc.quadrature[j]) * (pe[j]->G.row(Lrow) * Zp[j]);
+        for (int a = 0; a < nv; ++a) obj_grad[sv[a]] += sign * gL[a];
+      }
+      continue;
+    }
+
+    // level 2: Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) + sigma * integral.
+    std::vector<Eigen::VectorXd> alpha(pd.P, Eigen::VectorXd::Zero(pd.nq));  // multiplied by h
+    for (int j = 0; j < pd.P; ++j) {
+      for (int jd = 0; jd < pd.ndef; ++jd)
+        if (sc.E(jd, j) != 0.0)
+          alpha[j].head(nx) += sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(
+                                                  lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
+      if (pd.integrand) alpha[j][Lrow] = sigma * sign * sc.quadrature[j];
+    }
+    Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(nv, nv);
+    std::vector<Eigen::VectorXd> wc(pd.nc);
+    for (int ci = 0; ci < pd.nc; ++ci) {
+      const int j = sc.colloc[ci];
+      Eigen::VectorXd omega = h * alpha[j];
+      for (int i = 0; i < pd.npath; ++i)
+        omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
+      wc[ci] = (omega.transpose() * col[ci].G).head(nx).transpose();
+      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
+      for (int q = 0; q < pd.nq; ++q)
+        if (omega[q] != 0.0) Hz += omega[q] * col[ci].H[q];
+      Hs += Zp[j].transpose() * Hz * Zp[j];
+      const Eigen::RowVectorXd rr = alpha[j].transpose() * col[ci].G * Zp[j];
+      Hs += dh.transpose() * rr + rr.transpose() * dh;
+    }
+    for (int i = 0; i < pd.nn; ++i) {
+      const int j = sc.nodes[i];
+      Eigen::VectorXd eta = alpha[j];
+      for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
+      const Eigen::VectorXd omega = h * eta;
+      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
+      for (int q = 0; q < pd.nq; ++q)
+        if (omega[q] != 0.0) Hz += omega[q] * pe[j]->H[q];
+      Hs += Zp[j].transpose() * Hz * Zp[j];
+      const Eigen::RowVectorXd rr = eta.transpose() * pe[j]->G * Zp[j];
+      Hs += dh.transpose() * rr + rr.transpose() * dh;
+    }
+    for (int a = 0; a < nv; ++a)
+      for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += Hs(a, b);
+  }
+}
+
+void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac,
+                                    double* obj_grad, double* obj, double sigma,
+                                    const double* lambda, double* hess) {
+  std::vector<double> z, out, J, H;
+  for (int bi = 0; bi < static_cast<int>(endpoint_blocks_.size()); ++bi) {
+    const Block& b = endpoint_blocks_[bi];
+    const bool is_obj = bi == objective_block_;
+    if (is_obj && !obj && !obj_grad && level < 2) continue;
+    if (!is_obj && !g && !jac && level < 2) continue;
+    const int n = b.fn->inputs(), m = b.fn->outputs();
+    z.resize(n);
+    out.resize(m);
+    for (int a = 0; a < n; ++a) z[a] = x[b.zmap[a]];
+    if (level == 0) {
+      b.fn->value(z.data(), out.data());
+    } else if (level == 1) {
+      J.resize(m * n);
+      b.fn->jacobian(z.data(), out.data(), J.data());
+    } else {
+      J.resize(m * n);
+      H.resize(m * n * n);
+      b.fn->hessians(z.data(), out.data(), J.data(), H.data());
+    }
+    const double sign = problem_.objective_sign();
+    if (is_obj) {
+      if (obj) *obj += sign * out[0];
+      if (level == 1 && obj_grad)
+        for (int a = 0; a < n; ++a) obj_grad[b.zmap[a]] += sign * J[a];
+      if (level == 2)
+        for (int a = 0; a < n; ++a)
+          for (int c = 0; c <= a; ++c) hess[b.hidx[a * n + c]] += sigma * sign * H[a * n + c];
+      continue;
+    }
+    if (g)
+      for (int k = 0; k < m; ++k) g[b.row0 + k] = out[k];
+    if (level == 1 && jac)
+      for (int k = 0; k < m; ++k)
+        for (int a = 0; a < n; ++a) jac[b.jidx[k * n + a]] += J[k * n + a];
+    if (level == 2)
+      for (int k = 0; k < m; ++k) {
+        const double lk = lambda[b.row0 + k];
+        if (lk == 0.0) continue;
+        for (int a = 0; a < n; ++a)
+          for (int c = 0; c <= a; ++c) hess[b.hidx[a * n + c]] += lk * H[(k * n + a) * n + c];
+      }
+  }
+}
+
+double CollocationNlp::objective(const double* x) {
+  double f = 0;
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    if (phases_[ip].integrand) eval_phase(ip, x, 0, nullptr, nullptr, nullptr, &f, 0, nullptr, nullptr);
+  eval_endpoints(x, 0, nullptr, nullptr, nullptr, &f, 0, nullptr, nullptr);
+  return f;
+}
+
+void CollocationNlp::objective_gradient(const double* x, double* grad) {
+  std::fill(grad, grad + num_variables(), 0.0);
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    if (phases_[ip].integrand) eval_phase(ip, x, 1, nullptr, nullptr, grad, nullptr, 0, nullptr, nullptr);
+  eval_endpoints(x, 1, nullptr, nullptr, grad, nullptr, 0, nullptr, nullptr);
+}
+
+void CollocationNlp::constraints(const double* x, double* g) {
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    eval_phase(ip, x, 0, g, nullptr, nullptr, nullptr, 0, nullptr, nullptr);
+  eval_endpoints(x, 0, g, nullptr, nullptr, nullptr, 0, nullptr, nullptr);
+}
+
+void CollocationNlp::jacobian(const double* x, double* values) {
+  std::fill(values, values + jacobian_nonzeros(), 0.0);
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    eval_phase(ip, x, 1, nullptr, values, nullptr, nullptr, 0, nullptr, nullptr);
+  eval_endpoints(x, 1, nullptr, values, nullptr, nullptr, 0, nullptr, nullptr);
+}
+
+void CollocationNlp::hessian(const double* x, double sigma, const double* lambda, double* values) {
+  std::fill(values, values + hessian_nonzeros(), 0.0);
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    eval_phase(ip, x, 2, nullptr, nullptr, nullptr, nullptr, sigma, lambda, values);
+  eval_endpoints(x, 2, nullptr, nullptr, nullptr, nullptr, sigma, lambda, values);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+Trajectory CollocationNlp::trajectory(const double* x) const {
+  Trajectory tr;
+  for (int q = 0; q < static_cast<int>(param_var_.size()); ++q) tr.parameters.push_back(x[param_var_[q]]);
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+    const PhaseData& pd = phases_[ip];
+    const Phase& ph = problem_.phase(ip);
+    PhaseTrajectory pt;
+    pt.name = ph.name();
+    pt.state_names = ph.state_names();
+    pt.control_names = ph.control_names();
+    const double t0 = x[pd.t0v], tf = x[pd.tfv];
+    std::vector<double> z(pd.m), f(pd.nx);
+    auto eval_f = [&](const double* xs, int k) {
+      for (int r = 0; r < pd.nx; ++r) z[r] = xs[r];
+      for (int r = 0; r < pd.nu; ++r) z[pd.nx + r] = x[pd.uvar[k] + r];
+      for (int q = 0; q < pd.np; ++q) z[pd.nx + pd.nu + q] = x[param_var_[q]];
+      z[pd.m - 1] = t0 + pd.tau[k] * (tf - t0);
+      pd.dyn->value(z.data(), f.data());
+      return f;
+    };
+    pt.time.resize(pd.npts);
+    pt.states.resize(pd.npts);
+    pt.controls.resize(pd.npts);
+    pt.derivatives.resize(pd.npts);
+    for (int k = 0; k < pd.npts; ++k) {
+      pt.time[k] = t0 + pd.tau[k] * (tf - t0);
+      pt.controls[k].assign(x + pd.uvar[k], x + pd.uvar[k] + pd.nu);
+      if (pd.xvar[k] >= 0) {
+        pt.states[k].assign(x + pd.xvar[k], x + pd.xvar[k] + pd.nx);
+        pt.derivatives[k] = eval_f(x + pd.xvar[k], k);
+      }
+    }
+    for (int s = 0; s < pd.S; ++s) {
+      const int base = s * (pd.P - 1);
+      const double h = pd.seg_len[s] * (tf - t0);
+      PhaseTrajectory::Segment seg;
+      seg.first = base;
+      seg.last = base + pd.P - 1;
+      for (int i = 0; i < pd.nn; ++i) seg.nodes.push_back(base + scheme_.nodes[i]);
+      for (int ci = 0; ci < pd.nc; ++ci) {
+        const int k = base + scheme_.colloc[ci];
+        std::vector<double> xc(pd.nx, 0.0);
+        for (int i = 0; i < pd.nn; ++i) {
+          const int kn = base + scheme_.nodes[i];
+          for (int r = 0; r < pd.nx; ++r)
+            xc[r] += scheme_.A(ci, i) * x[pd.xvar[kn] + r] + h * scheme_.B(ci, i) * pt.derivatives[kn][r];
+        }
+        pt.states[k] = xc;
+        pt.derivatives[k] = eval_f(xc.data(), k);
+      }
+      pt.segments.push_back(seg);
+    }
+    tr.phases.push_back(std::move(pt));
+  }
+  return tr;
+}
+
+std::vector<int> CollocationNlp::segments() const {
+  std::vector<int> r;
+  for (const auto& pd : phases_) r.push_back(pd.S);
+  return r;
+}
+
+void CollocationNlp::set_initial_point(const Trajectory& guess) {
+  if (static_cast<int>(guess.phases.size()) != problem_.num_phases())
+    throw InputError("the guess has " + std::to_string(guess.phases.size()) + " phases, the problem " +
+                     std::to_string(problem_.num_phases()));
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+    const PhaseData& pd = phases_[ip];
+    const PhaseTrajectory& gp = guess.phases[ip];
+    const Phase& ph = problem_.phase(ip);
+    if (gp.state_names != ph.state_names() || gp.control_names != ph.control_names())
+      throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
+    const double t0 = gp.initial_time(), tf = gp.final_time();
+    x0_[pd.t0v] = clip(t0, x_lower[pd.t0v], x_upper[pd.t0v]);
+    x0_[pd.tfv] = clip(tf, x_lower[pd.tfv], x_upper[pd.tfv]);
+    for (int k = 0; k < pd.npts; ++k) {
+      const double t = t0 + pd.tau[k] * (tf - t0);
+      if (pd.xvar[k] >= 0) {
+        const auto xs = gp.state_at(t);
+        for (int r = 0; r < pd.nx; ++r) x0_[pd.xvar[k] + r] = clip(xs[r], x_lower[pd.xvar[k] + r], x_upper[pd.xvar[k] + r]);
+      }
+      const auto us = gp.control_at(t);
+      for (int r = 0; r < pd.nu; ++r) x0_[pd.uvar[k] + r] = clip(us[r], x_lower[pd.uvar[k] + r], x_upper[pd.uvar[k] + r]);
+    }
+  }
+  for (size_t q = 0; q < param_var_.size() && q < guess.parameters.size(); ++q)
+    x0_[param_var_[q]] = clip(guess.parameters[q], x_lower[param_var_[q]], x_upper[param_var_[q]]);
+}
+
+}  // namespace lobatto

@@ -1,0 +1,96 @@
+#include "transcriptions/collocation_scheme.h"
+
+#include <cmath>
+
+namespace lobatto {
+
+std::vector<double> quadrature_weights(const std::vector<double>& s) {
+  const int n = static_cast<int>(s.size());
+  Eigen::MatrixXd V(n, n);
+  Eigen::VectorXd moments(n);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < n; ++i) V(k, i) = std::pow(s[i], k);
+    moments(k) = 1.0 / (k + 1);
+  }
+  const Eigen::VectorXd w = V.fullPivLu().solve(moments);
+  return {w.data(), w.data() + n};
+}
+
+CollocationScheme hermite_collocation(std::string name, const std::vector<double>& s,
+                                      const std::vector<bool>& is_node, int order) {
+  CollocationScheme sc;
+  sc.name = std::move(name);
+  sc.s = s;
+  sc.is_node = is_node;
+  sc.order = order;
+  for (int k = 0; k < static_cast<int>(s.size()); ++k) (is_node[k] ? sc.nodes : sc.colloc).push_back(k);
+  const int n = static_cast<int>(sc.nodes.size()), nc = static_cast<int>(sc.colloc.size());
+  const int deg = 2 * n;  // coefficients of the degree 2n-1 Hermite polynomial
+
+  // Rows: value and slope conditions at each node, in the order (X_0, hF_0, X_1, hF_1, ...).
+  Eigen::MatrixXd M(deg, deg);
+  for (int i = 0; i < n; ++i) {
+    const double si = s[sc.nodes[i]];
+    for (int p = 0; p < deg; ++p) {
+      M(2 * i, p) = std::pow(si, p);
+      M(2 * i + 1, p) = p == 0 ? 0.0 : p * std::pow(si, p - 1);
+    }
+  }
+  const Eigen::MatrixXd Minv = M.fullPivLu().inverse();  // coefficients = Minv * data
+
+  sc.quadrature = quadrature_weights(s);
+  sc.A.resize(nc, n);
+  sc.B.resize(nc, n);
+  sc.D.resize(nc, n);
+  sc.E.setZero(nc, static_cast<int>(s.size()));
+  for (int c = 0; c < nc; ++c) {
+    const double sx = s[sc.colloc[c]];
+    Eigen::RowVectorXd val(deg), der(deg);
+    for (int p = 0; p < deg; ++p) {
+      val(p) = std::pow(sx, p);
+      der(p) = p == 0 ? 0.0 : p * std::pow(sx, p - 1);
+    }
+    const Eigen::RowVectorXd a = val * Minv, d = der * Minv;
+    const double w = sc.quadrature[sc.colloc[c]];
+    for (int i = 0; i < n; ++i) {
+      sc.A(c, i) = a(2 * i);
+      sc.B(c, i) = a(2 * i + 1);
+      sc.D(c, i) = w * d(2 * i);
+      sc.E(c, sc.nodes[i]) = w * d(2 * i + 1);
+    }
+    sc.E(c, sc.colloc[c]) = -w;
+  }
+  return sc;
+}
+
+CollocationScheme trapezoid_scheme() {
+  CollocationScheme sc;
+  sc.name = "trapezoid";
+  sc.s = {0.0, 1.0};
+  sc.is_node = {true, true};
+  sc.nodes = {0, 1};
+  sc.order = 2;
+  sc.A.resize(0, 2);
+  sc.B.resize(0, 2);
+  sc.D.resize(1, 2);
+  sc.D << -1.0, 1.0;
+  sc.E.resize(1, 2);
+  sc.E << -0.5, -0.5;
+  sc.quadrature = {0.5, 0.5};
+  return sc;
+}
+
+CollocationScheme hermite_simpson_scheme() {
+  return hermite_collocation("hermite-simpson", {0.0, 0.5, 1.0}, {true, false, true}, 4);
+}
+
+CollocationScheme gauss_lobatto7_scheme() {
+  // Interior roots of P6' (Legendre-Gauss-Lobatto points), closed form sqrt(495 -+ 66 sqrt 15)/33.
+  const double a = std::sqrt(495.0 - 66.0 * std::sqrt(15.0)) / 33.0;
+  const double b = std::sqrt(495.0 + 66.0 * std::sqrt(15.0)) / 33.0;
+  const std::vector<double> s = {0.0, (1 - b) / 2, (1 - a) / 2, 0.5, (1 + a) / 2, (1 + b) / 2, 1.0};
+  // 7-stage Lobatto IIIA collocation: order 2*7 - 2 = 12 at the segment ends.
+  return hermite_collocation("gauss-lobatto-7", s, {true, false, true, false, true, false, true}, 12);
+}
+
+}  // namespace lobatto

@@ -1,0 +1,45 @@
+// The coefficients of a local collocation scheme on one segment s in [0, 1] of length h.
+// Points k = 0..P-1 at s_k; nodes carry state variables, the other points (collocation points)
+// get their state from the Hermite interpolant through the nodes:
+//   x_c = sum_i A(c, i) X_i + h sum_i B(c, i) F_i          (i over nodes)
+// and each defect j (one state vector each) is
+//   d_j = sum_i D(j, i) X_i + h sum_k E(j, k) F_k          (k over all points)
+// with F_k = f(x_k, u_k, p, t_k). Trapezoid, Hermite-Simpson and Gauss-Lobatto 7 are all of
+// this form, so one NLP builder serves every scheme.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace lobatto {
+
+struct CollocationScheme {
+  std::string name;
+  std::vector<double> s;          // point locations, s[0] = 0, s[P-1] = 1
+  std::vector<bool> is_node;      // state is an NLP variable at this point
+  std::vector<int> nodes, colloc;  // point indices of each kind
+  Eigen::MatrixXd A, B;           // colloc x nodes
+  Eigen::MatrixXd D, E;           // defects x nodes, defects x points
+  std::vector<double> quadrature;  // weights on [0, 1] per point (integral costs)
+  int order = 0;                   // order of accuracy at segment ends
+
+  int points() const { return static_cast<int>(s.size()); }
+  int defects() const { return static_cast<int>(D.rows()); }
+};
+
+// Hermite collocation: a polynomial of degree 2n-1 matching state and slope (h f) at the n
+// nodes; at each collocation point c the defect is w_c (P'(s_c) - h f_c), w_c the quadrature
+// weight of the point (the Herman-Conway scaling), so that the defects sum to the quadrature.
+CollocationScheme hermite_collocation(std::string name, const std::vector<double>& s,
+                                      const std::vector<bool>& is_node, int order);
+
+CollocationScheme trapezoid_scheme();
+CollocationScheme hermite_simpson_scheme();
+CollocationScheme gauss_lobatto7_scheme();
+
+// Interpolatory quadrature weights on [0, 1] for the given points.
+std::vector<double> quadrature_weights(const std::vector<double>& s);
+
+}  // namespace lobatto

@@ -1,0 +1,34 @@
+// The transcription interface: Problem -> sparse NLP, and an NLP point -> Trajectory.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/nlp.h"
+#include "framework/problem.h"
+#include "framework/trajectory.h"
+
+namespace lobatto {
+
+// An NLP that knows the problem it came from.
+class TranscribedNlp : public Nlp {
+ public:
+  virtual std::vector<double> initial_point() const = 0;
+  virtual void set_initial_point(const Trajectory& guess) = 0;
+  virtual Trajectory trajectory(const double* x) const = 0;
+  virtual std::vector<int> segments() const = 0;  // per phase
+
+  // Typical magnitude of each variable; for each constraint the magnitude of the state it
+  // measures (defects) or 0. The automatic scaling starts from these.
+  std::vector<double> variable_scale_hint;
+  std::vector<double> constraint_scale_hint;
+};
+
+class Transcription {
+ public:
+  virtual ~Transcription() = default;
+  virtual std::unique_ptr<TranscribedNlp> transcribe(const Problem& problem) const = 0;
+};
+
+}  // namespace lobatto
