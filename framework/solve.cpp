@@ -45,11 +45,21 @@ void validate(const SolveRequest& request) {
 }
 
 SolveOutcome solve(const SolveRequest& request) {
+  const ProblemInfo info = find_problem(request.problem);
+  std::map<std::string, std::string> settings;
+  Problem problem = build_problem(request, &settings);
+  SolveRequest r = request;
+  if (r.transcription.empty()) r.transcription = info.default_transcription;
+  SolveOutcome out = solve(std::move(problem), r);
+  out.settings = settings;
+  return out;
+}
+
+SolveOutcome solve(Problem problem, const SolveRequest& request) {
   SolveOutcome out;
   out.request = request;
-  const ProblemInfo info = find_problem(request.problem);
-  out.problem = build_problem(request, &out.settings);
-  out.transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  out.problem = std::move(problem);
+  out.transcription = request.transcription.empty() ? "hermite-simpson" : request.transcription;
   auto transcription = make_transcription(out.transcription);
   auto solver = make_solver(request.solver);
   solver->check_options(request.solver_options);

@@ -47,5 +47,7 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
 // Checks every name and value of a request without solving; throws InputError.
 void validate(const SolveRequest& request);
 SolveOutcome solve(const SolveRequest& request);
+// The same for a problem built in code (the request's problem/case/settings only label it).
+SolveOutcome solve(Problem problem, const SolveRequest& request);
 
 }  // namespace lobatto

@@ -1,3 +1,152 @@
+// The scheme coefficients against ../shared/reference/collocation.md, and exactness on
+// polynomials through the real NLP defects.
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "framework/problem.h"
+#include "transcriptions/collocation_nlp.h"
 #include "transcriptions/collocation_scheme.h"
-TEST(Scheme, Builds) { auto s = lobatto::gauss_lobatto7_scheme(); EXPECT_EQ(s.points(), 7); }
+
+using namespace lobatto;
+
+namespace {
+
+TEST(GaussLobatto7, PointsAndWeights) {
+  const auto s = gauss_lobatto7_scheme();
+  ASSERT_EQ(s.points(), 7);
+  EXPECT_NEAR(s.s[1], 0.084888051860716535, 1e-15);
+  EXPECT_NEAR(s.s[2], 0.265575603264642893, 1e-15);
+  EXPECT_NEAR(s.s[3], 0.5, 1e-15);
+  const double w[] = {1.0 / 42, 0.138413023680782974, 0.215872690604931312, 128.0 / 525,
+                      0.215872690604931312, 0.138413023680782974, 1.0 / 42};
+  for (int k = 0; k < 7; ++k) EXPECT_NEAR(s.quadrature[k], w[k], 1e-14) << k;
+  EXPECT_EQ(s.nodes, (std::vector<int>{0, 2, 4, 6}));
+  EXPECT_EQ(s.colloc, (std::vector<int>{1, 3, 5}));
+}
+
+TEST(GaussLobatto7, InterpolationMatchesReference) {
+  const auto s = gauss_lobatto7_scheme();
+  const double A[3][4] = {{0.6186122327117854, 0.3342530959336418, 0.0152679626438848, 0.0318667087106880},
+                          {0.1414452823263667, 0.3585547176736333, 0.3585547176736333, 0.1414452823263667},
+                          {0.0318667087106880, 0.0152679626438848, 0.3342530959336418, 0.6186122327117854}};
+  const double B[3][4] = {{0.0257387738427162, -0.0550098654524528, -0.0153026046503702, -0.0023875924396292},
+                          {0.0099231760775456, 0.0962835932121974, -0.0962835932121974, -0.0099231760775456},
+                          {0.0023875924396292, 0.0153026046503702, 0.0550098654524528, -0.0257387738427162}};
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(s.A(c, i), A[c][i], 1e-13) << c << "," << i;
+      EXPECT_NEAR(s.B(c, i), B[c][i], 1e-13) << c << "," << i;
+    }
+}
+
+TEST(GaussLobatto7, DefectsAreTheHermanConwayScaledForm) {
+  // Our defect d = w (P' - h f_c) is minus the reference's Delta = w (h f_c - P').
+  const auto s = gauss_lobatto7_scheme();
+  const double X[3][4] = {{0.8842601093483099, -0.8236225590943267, -0.0235465327970611, -0.0370910174569221},
+                          {0.0786488731947680, 0.8000760262972656, -0.8000760262972656, -0.0786488731947680},
+                          {0.0370910174569221, 0.0235465327970611, 0.8236225590943267, -0.8842601093483099}};
+  const double HF[3][4] = {{0.0162213410652341, 0.0971662045547157, 0.0185682012187242, 0.0027494530760009},
+                           {0.0048387296682889, 0.1001382848314914, 0.1001382848314914, 0.0048387296682889},
+                           {0.0027494530760009, 0.0185682012187242, 0.0971662045547157, 0.0162213410652341}};
+  const double HFC[3] = {0.1384130236807830, 0.2438095238095238, 0.1384130236807830};
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(s.D(j, i), -X[j][i], 1e-13);
+      EXPECT_NEAR(s.E(j, s.nodes[i]), -HF[j][i], 1e-13);
+    }
+    EXPECT_NEAR(s.E(j, s.colloc[j]), -HFC[j], 1e-14);
+    for (int c = 0; c < 3; ++c)
+      if (c != j) EXPECT_EQ(s.E(j, s.colloc[c]), 0.0);
+  }
+  // Slope table: D' = D / w.
+  EXPECT_NEAR(s.D(0, 0) / s.quadrature[1], -6.3885614650514932, 1e-12);
+  EXPECT_NEAR(s.E(1, 2) / s.quadrature[3], -0.4107234338791640, 1e-12);
+}
+
+TEST(GaussLobatto7, DefectsSumToTheLobattoQuadrature) {
+  const auto s = gauss_lobatto7_scheme();
+  // sum_j d_j = x4 - x1 - h sum_k w_k f_k
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.D.col(i).sum(), i == 0 ? -1.0 : i == 3 ? 1.0 : 0.0, 1e-13);
+  for (int k = 0; k < 7; ++k) EXPECT_NEAR(s.E.col(k).sum(), -s.quadrature[k], 1e-13);
+}
+
+TEST(HermiteSimpson, IsSimpsonWithTheCubicMidpoint) {
+  const auto s = hermite_simpson_scheme();
+  EXPECT_NEAR(s.A(0, 0), 0.5, 1e-15);
+  EXPECT_NEAR(s.A(0, 1), 0.5, 1e-15);
+  EXPECT_NEAR(s.B(0, 0), 0.125, 1e-15);
+  EXPECT_NEAR(s.B(0, 1), -0.125, 1e-15);
+  EXPECT_NEAR(s.D(0, 0), -1.0, 1e-14);
+  EXPECT_NEAR(s.D(0, 1), 1.0, 1e-14);
+  EXPECT_NEAR(s.E(0, 0), -1.0 / 6, 1e-14);
+  EXPECT_NEAR(s.E(0, 1), -4.0 / 6, 1e-14);
+  EXPECT_NEAR(s.E(0, 2), -1.0 / 6, 1e-14);
+}
+
+// x' = p'(t) + (x - p(t)): along x = p the defects vanish exactly when the scheme's interpolant
+// reproduces p, and not otherwise.
+double max_defect(const std::string& name, const CollocationScheme& scheme, int degree) {
+  auto p = [degree](auto t) {
+    auto v = t * 0.0 + 0.3;
+    auto tk = t * 0.0 + 1.0;
+    for (int k = 1; k <= degree; ++k) {
+      tk = tk * t;
+      v = v + tk * (0.7 / k + 0.1 * k);
+    }
+    return v;
+  };
+  auto dp = [degree](auto t) {
+    auto v = t * 0.0;
+    auto tk = t * 0.0 + 1.0;
+    for (int k = 1; k <= degree; ++k) {
+      v = v + k * (0.7 / k + 0.1 * k) * tk;
+      tk = tk * t;
+    }
+    return v;
+  };
+  Phase ph("poly", [p, dp](const auto* x, const auto*, const auto& t, auto* dx) { dx[0] = dp(t) + (x[0] - p(t)); });
+  ph.states({{"x"}}).time(0.2, 1.9).segments(3);
+  Problem pr;
+  pr.add(ph);
+  CollocationNlp nlp(pr, scheme);
+  Trajectory exact;
+  PhaseTrajectory e;
+  e.name = "poly";
+  e.state_names = {"x"};
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.2 + 1.7 * k / 400.0;
+    e.time.push_back(t);
+    e.states.push_back({p(t)});
+    e.controls.push_back({});
+  }
+  exact.phases.push_back(e);
+  nlp.set_initial_point(exact);
+  auto x = nlp.initial_point();
+  // set_initial_point interpolates linearly; put the exact values on the nodes.
+  Trajectory tr = nlp.trajectory(x.data());
+  std::vector<double> g(nlp.num_constraints());
+  for (int i = 0; i < nlp.num_variables(); ++i) {
+    const std::string n = nlp.variable_name(i);
+    const auto at = n.find("at point ");
+    if (at == std::string::npos) continue;
+    const int k = std::stoi(n.substr(at + 9));
+    x[i] = p(tr.phases[0].time[k]);
+  }
+  nlp.constraints(x.data(), g.data());
+  double m = 0;
+  for (double v : g) m = std::max(m, std::abs(v));
+  (void)name;
+  return m;
+}
+
+TEST(Exactness, EachSchemeIsExactUpToItsDegree) {
+  EXPECT_LT(max_defect("trapezoid", trapezoid_scheme(), 2), 1e-13);
+  EXPECT_GT(max_defect("trapezoid", trapezoid_scheme(), 3), 1e-5);
+  EXPECT_LT(max_defect("hs", hermite_simpson_scheme(), 3), 1e-13);
+  EXPECT_GT(max_defect("hs", hermite_simpson_scheme(), 4), 1e-5);
+  EXPECT_LT(max_defect("gl7", gauss_lobatto7_scheme(), 7), 1e-12);
+  EXPECT_GT(max_defect("gl7", gauss_lobatto7_scheme(), 8), 1e-8);
+}
+
+}  // namespace

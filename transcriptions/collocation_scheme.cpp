@@ -4,16 +4,27 @@
 
 namespace lobatto {
 
+namespace {
+using LMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+using LVector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+using LRow = Eigen::Matrix<long double, 1, Eigen::Dynamic>;
+
+// Computed in long double on tau = 2 s - 1 in [-1, 1], where monomials are well conditioned.
+long double power(long double x, int p) { return p <= 0 ? 1.0L : std::pow(x, p); }
+}  // namespace
+
 std::vector<double> quadrature_weights(const std::vector<double>& s) {
   const int n = static_cast<int>(s.size());
-  Eigen::MatrixXd V(n, n);
-  Eigen::VectorXd moments(n);
+  LMatrix V(n, n);
+  LVector moments(n);
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < n; ++i) V(k, i) = std::pow(s[i], k);
-    moments(k) = 1.0 / (k + 1);
+    for (int i = 0; i < n; ++i) V(k, i) = power(2.0L * s[i] - 1.0L, k);
+    moments(k) = (k % 2 == 0) ? 1.0L / (k + 1) : 0.0L;  // (1/2) integral of tau^k over [-1, 1]
   }
-  const Eigen::VectorXd w = V.fullPivLu().solve(moments);
-  return {w.data(), w.data() + n};
+  const LVector w = V.fullPivLu().solve(moments);
+  std::vector<double> r(n);
+  for (int i = 0; i < n; ++i) r[i] = static_cast<double>(w(i));
+  return r;
 }
 
 CollocationScheme hermite_collocation(std::string name, const std::vector<double>& s,
@@ -25,18 +36,19 @@ CollocationScheme hermite_collocation(std::string name, const std::vector<double
   sc.order = order;
   for (int k = 0; k < static_cast<int>(s.size()); ++k) (is_node[k] ? sc.nodes : sc.colloc).push_back(k);
   const int n = static_cast<int>(sc.nodes.size()), nc = static_cast<int>(sc.colloc.size());
-  const int deg = 2 * n;  // coefficients of the degree 2n-1 Hermite polynomial
+  const int deg = 2 * n;  // coefficients of the degree 2n-1 Hermite polynomial in tau
 
-  // Rows: value and slope conditions at each node, in the order (X_0, hF_0, X_1, hF_1, ...).
-  Eigen::MatrixXd M(deg, deg);
+  // Rows: value and slope conditions at each node, data ordered (X_0, hF_0, X_1, hF_1, ...);
+  // dP/ds = 2 dP/dtau = h f.
+  LMatrix M(deg, deg);
   for (int i = 0; i < n; ++i) {
-    const double si = s[sc.nodes[i]];
+    const long double ti = 2.0L * s[sc.nodes[i]] - 1.0L;
     for (int p = 0; p < deg; ++p) {
-      M(2 * i, p) = std::pow(si, p);
-      M(2 * i + 1, p) = p == 0 ? 0.0 : p * std::pow(si, p - 1);
+      M(2 * i, p) = power(ti, p);
+      M(2 * i + 1, p) = p == 0 ? 0.0L : 2.0L * p * power(ti, p - 1);
     }
   }
-  const Eigen::MatrixXd Minv = M.fullPivLu().inverse();  // coefficients = Minv * data
+  const LMatrix Minv = M.fullPivLu().inverse();  // coefficients = Minv * data
 
   sc.quadrature = quadrature_weights(s);
   sc.A.resize(nc, n);
@@ -44,19 +56,19 @@ CollocationScheme hermite_collocation(std::string name, const std::vector<double
   sc.D.resize(nc, n);
   sc.E.setZero(nc, static_cast<int>(s.size()));
   for (int c = 0; c < nc; ++c) {
-    const double sx = s[sc.colloc[c]];
-    Eigen::RowVectorXd val(deg), der(deg);
+    const long double tc = 2.0L * s[sc.colloc[c]] - 1.0L;
+    LRow val(deg), der(deg);
     for (int p = 0; p < deg; ++p) {
-      val(p) = std::pow(sx, p);
-      der(p) = p == 0 ? 0.0 : p * std::pow(sx, p - 1);
+      val(p) = power(tc, p);
+      der(p) = p == 0 ? 0.0L : 2.0L * p * power(tc, p - 1);  // d/ds
     }
-    const Eigen::RowVectorXd a = val * Minv, d = der * Minv;
+    const LRow a = val * Minv, d = der * Minv;
     const double w = sc.quadrature[sc.colloc[c]];
     for (int i = 0; i < n; ++i) {
-      sc.A(c, i) = a(2 * i);
-      sc.B(c, i) = a(2 * i + 1);
-      sc.D(c, i) = w * d(2 * i);
-      sc.E(c, sc.nodes[i]) = w * d(2 * i + 1);
+      sc.A(c, i) = static_cast<double>(a(2 * i));
+      sc.B(c, i) = static_cast<double>(a(2 * i + 1));
+      sc.D(c, i) = static_cast<double>(w * d(2 * i));
+      sc.E(c, sc.nodes[i]) = static_cast<double>(w * d(2 * i + 1));
     }
     sc.E(c, sc.colloc[c]) = -w;
   }

@@ -1,0 +1,449 @@
+// Physics of the Herman & Conway (1998) Earth-moon low-thrust transfer ("Optimal, Low-Thrust,
+// Earth-Moon Orbit Transfer", JGCD 21(1)): equinoctial elements, the augmented Kepler equation,
+// the Gauss variational equations, the frames, the moon ephemeris and the third-body terms.
+//
+// Everything that enters the dynamics is templated on the scalar T = double, ceres::Jet<double,N>
+// or the nested ceres::Jet<ceres::Jet<double,N>,N> (see framework/autodiff.h).
+//
+// State order everywhere: x = (a, l, P1, P2, Q1, Q2) with l the MEAN longitude,
+//   P1 = e sin(varpi), P2 = e cos(varpi), varpi = Omega + omega,
+//   Q1 = tan(i/2) sin(Omega), Q2 = tan(i/2) cos(Omega)
+// (the "direct" equinoctial set of Broucke & Cefola / Battin, retrograde factor +1).
+//
+// Corrections of the OCR'd paper (checked against Battin, "An Introduction to the Mathematics and
+// Methods of Astrodynamics", sec. 10.x, and from first principles; each is also exercised by the
+// unit tests):
+//   * Eq. (25): the (3,3) entry of R is 1 - Q1^2 - Q2^2 (OCR: 1 - Q2^2 - Q2^2).
+//   * Eq. (27): the (1,1) entry of S is cO cw - sO sw ci (OCR: ... si).
+//   * Eq. (30): the (3,3) entry of T is 1 (OCR: 0).
+// Eqs. (5)-(7), (12)-(17), (22)-(24), (26), (28), (29), (33), (34) are used as printed.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "framework/autodiff.h"
+
+namespace lobatto::lunar {
+
+// ---------------------------------------------------------------------------------------------
+// Augmented Kepler equation, Eq. (5):  l = K + P1 cos K - P2 sin K.
+// ---------------------------------------------------------------------------------------------
+
+// Solves Eq. (5) for the eccentric longitude K in double. l may have any magnitude: it is reduced
+// to lr in [-pi, pi] (l = lr + 2 pi k), the equation is solved for lr, and K = Kr + 2 pi k is
+// returned, so that K is on the same branch as l: |K - l| <= e. F(K) = K + P1 cos K - P2 sin K - l
+// has F' = 1 - P1 sin K - P2 cos K >= 1 - e > 0 (monotone), and |F(K) - (K - l)| <= e, so the root
+// lies in [lr - e, lr + e]. Safeguarded Newton inside that bracket (bisection whenever a Newton
+// step leaves it). Requires e = sqrt(P1^2 + P2^2) < 1; for e >= 1 the result is still finite but
+// may not be the (then non-unique) root. NaN in, NaN out.
+inline double solve_eccentric_longitude(double l, double P1, double P2) {
+  if (!std::isfinite(l) || !std::isfinite(P1) || !std::isfinite(P2))
+    return std::numeric_limits<double>::quiet_NaN();
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  const double lr = std::remainder(l, two_pi);  // exact, in [-pi, pi]
+  const double offset = l - lr;
+  const double e = std::hypot(P1, P2);
+  const auto F = [&](double K) { return K + P1 * std::cos(K) - P2 * std::sin(K) - lr; };
+  double lo = lr - e - 1e-12;
+  double hi = lr + e + 1e-12;
+  // Starter: one fixed-point step K = lr - (P1 cos lr - P2 sin lr), clamped to the bracket.
+  double K = lr - (P1 * std::cos(lr) - P2 * std::sin(lr));
+  if (!(K > lo && K < hi)) K = 0.5 * (lo + hi);
+  for (int it = 0; it < 200; ++it) {
+    const double f = F(K);
+    if (f == 0.0) break;
+    if (f < 0.0)
+      lo = K;
+    else
+      hi = K;
+    const double fp = 1.0 - P1 * std::sin(K) - P2 * std::cos(K);
+    double Kn = (fp > 0.0) ? K - f / fp : 0.5 * (lo + hi);
+    if (!(Kn > lo && Kn < hi)) Kn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    const double step = Kn - K;
+    K = Kn;
+    if (std::abs(step) <= 1e-15 || hi - lo <= 4.0 * std::numeric_limits<double>::epsilon()) break;
+  }
+  return offset + K;
+}
+
+// Eccentric longitude with exact derivatives (any T). The root K0 is found in double; then two
+// Newton steps K <- K - F(K)/F'(K) are taken in T arithmetic, starting from the constant K0.
+// This is the implicit-function theorem, not differentiation through the solver's iterations:
+// at the root F(K0) = 0, so the value is unchanged, and one step gives
+//   dK/dp = -F_p / F_K                       (exact first derivatives);
+// the error of the T-valued iterate as a function of the inputs is O(dp) before the first step,
+// O(dp^2) after it and O(dp^4) after the second, so the second step makes the second (and
+// third) derivatives exact as well, which nested Jets need.
+template <class T>
+T eccentric_longitude(const T& l, const T& P1, const T& P2) {
+  using std::cos;
+  using std::sin;
+  T K = lobatto::constant<T>(
+      solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2)));
+  for (int step = 0; step < 2; ++step) {
+    const T sK = sin(K), cK = cos(K);
+    const T F = K + P1 * cK - P2 * sK - l;
+    const T Fp = 1.0 - P1 * sK - P2 * cK;
+    K = K - F / Fp;
+  }
+  return K;
+}
+
+// Kepler's equation (28), M = E - e sin E, robust for any M and 0 <= e < 1. It is Eq. (5) with
+// P1 = 0, P2 = e; E is on the same branch as M (|E - M| <= e).
+inline double solve_kepler(double M, double e) { return solve_eccentric_longitude(M, 0.0, e); }
+
+// Eccentric anomaly with exact derivatives wrt M (same two-Newton-step construction).
+template <class T>
+T eccentric_anomaly(const T& M, double e) {
+  using std::cos;
+  using std::sin;
+  T E = lobatto::constant<T>(solve_kepler(lobatto::value_of(M), e));
+  for (int step = 0; step < 2; ++step) {
+    const T F = E - e * sin(E) - M;
+    const T Fp = 1.0 - e * cos(E);
+    E = E - F / Fp;
+  }
+  return E;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Orbit geometry from equinoctial elements.
+// ---------------------------------------------------------------------------------------------
+template <class T>
+struct Geometry {
+  T K;         // eccentric longitude, Eq. (5)
+  T sinL;      // true longitude L = varpi + f, Eq. (6)
+  T cosL;      //                                Eq. (7)
+  T r;         // a (1 - P1 sin K - P2 cos K)
+  T a_over_r;  // 1 / (1 - P1 sin K - P2 cos K)
+  T p_over_r;  // 1 + P1 sin L + P2 cos L
+  T r_over_h;  // h / (mu p/r)
+  T h;         // n a b, specific angular momentum
+  T n;         // sqrt(mu / a^3)
+  T b;         // a sqrt(1 - P1^2 - P2^2), semiminor axis
+  T a_ab;      // a / (a + b) = 1 / (1 + sqrt(1 - P1^2 - P2^2))
+};
+
+template <class T>
+Geometry<T> geometry(const T* x, double mu) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T& a = x[0];
+  const T& l = x[1];
+  const T& P1 = x[2];
+  const T& P2 = x[3];
+  Geometry<T> g;
+  g.K = eccentric_longitude(l, P1, P2);
+  const T sK = sin(g.K), cK = cos(g.K);
+  const T one_minus = 1.0 - P1 * sK - P2 * cK;
+  g.r = a * one_minus;
+  g.a_over_r = 1.0 / one_minus;
+  const T s = sqrt(1.0 - P1 * P1 - P2 * P2);
+  g.b = a * s;
+  g.a_ab = 1.0 / (1.0 + s);
+  g.sinL = g.a_over_r * ((1.0 - g.a_ab * P2 * P2) * sK + g.a_ab * P1 * P2 * cK - P1);
+  g.cosL = g.a_over_r * ((1.0 - g.a_ab * P1 * P1) * cK + g.a_ab * P1 * P2 * sK - P2);
+  g.n = sqrt(mu / (a * a * a));
+  g.h = g.n * a * g.b;
+  g.p_over_r = 1.0 + P1 * g.sinL + P2 * g.cosL;
+  g.r_over_h = g.h / (mu * g.p_over_r);
+  return g;
+}
+
+// Eq. (25), row-major, (3,3) entry corrected to 1 - Q1^2 - Q2^2. Its columns are the equinoctial
+// frame (f, g, w): f, g span the orbit plane (L measured from f), w is along the angular momentum.
+template <class T>
+void rotation_R(const T& Q1, const T& Q2, T R[9]) {
+  const T q11 = Q1 * Q1, q22 = Q2 * Q2, q12 = Q1 * Q2;
+  const T s = 1.0 / (1.0 + q11 + q22);
+  R[0] = (1.0 - q11 + q22) * s;
+  R[1] = 2.0 * q12 * s;
+  R[2] = 2.0 * Q1 * s;
+  R[3] = 2.0 * q12 * s;
+  R[4] = (1.0 + q11 - q22) * s;
+  R[5] = -2.0 * Q2 * s;
+  R[6] = -2.0 * Q1 * s;
+  R[7] = 2.0 * Q2 * s;
+  R[8] = (1.0 - q11 - q22) * s;
+}
+
+// Eqs. (24) and (33), with the Geometry already computed for x.
+template <class T>
+void position_velocity(const Geometry<T>& g, const T* x, double mu, T r[3], T v[3]) {
+  T R[9];
+  rotation_R(x[4], x[5], R);
+  const T X = g.r * g.cosL, Y = g.r * g.sinL;
+  const T muh = mu / g.h;
+  const T VX = -muh * (x[2] + g.sinL), VY = muh * (x[3] + g.cosL);
+  for (int i = 0; i < 3; ++i) {
+    r[i] = R[3 * i] * X + R[3 * i + 1] * Y;
+    v[i] = R[3 * i] * VX + R[3 * i + 1] * VY;
+  }
+}
+
+template <class T>
+void position_velocity(const T* x, double mu, T r[3], T v[3]) {
+  position_velocity(geometry(x, mu), x, mu, r, v);
+}
+
+// Gauss variational equations (12)-(17) for the direct equinoctial set; AR, AT, AN are the
+// perturbing accelerations along the radial, transverse (in-plane, direction of motion side) and
+// orbit-normal (angular momentum) directions. As printed in the paper, which agrees with Battin.
+template <class T>
+void gauss_rates(const Geometry<T>& g, const T* x, double /*mu*/, const T& AR, const T& AT,
+                 const T& AN, T dx[6]) {
+  const T& a = x[0];
+  const T& P1 = x[2];
+  const T& P2 = x[3];
+  const T& Q1 = x[4];
+  const T& Q2 = x[5];
+  const T& sL = g.sinL;
+  const T& cL = g.cosL;
+  const T& pr = g.p_over_r;
+  const T& rh = g.r_over_h;
+  const T one_pr = 1.0 + pr;
+  const T qn = Q1 * cL - Q2 * sL;
+  const T q2 = 0.5 * (1.0 + Q1 * Q1 + Q2 * Q2) * rh * AN;
+  // (12)
+  dx[0] = 2.0 * a * a / g.h * ((P2 * sL - P1 * cL) * AR + pr * AT);
+  // (13)
+  dx[1] = g.n - rh * ((g.a_ab * pr * (P1 * sL + P2 * cL) + 2.0 * g.b / a) * AR +
+                      g.a_ab * one_pr * (P1 * cL - P2 * sL) * AT + qn * AN);
+  // (14)
+  dx[2] = rh * (-pr * cL * AR + (P1 + one_pr * sL) * AT - P2 * qn * AN);
+  // (15)
+  dx[3] = rh * (pr * sL * AR + (P2 + one_pr * cL) * AT + P1 * qn * AN);
+  // (16), (17)
+  dx[4] = q2 * sL;
+  dx[5] = q2 * cL;
+}
+
+template <class T>
+void gauss_rates(const T* x, double mu, const T& AR, const T& AT, const T& AN, T dx[6]) {
+  gauss_rates(geometry(x, mu), x, mu, AR, AT, AN, dx);
+}
+
+// Eqs. (29), (30): f_local = T^T R^T f, (3,3) entry of T corrected to 1. Result is
+// (radial, transverse, normal). f is on the basis of the elements x (ECI for geocentric elements,
+// MCNR for selenocentric ones).
+template <class T>
+void to_local(const Geometry<T>& g, const T* x, const T f_inertial[3], T f_local[3]) {
+  T R[9];
+  rotation_R(x[4], x[5], R);
+  T e[3];  // R^T f: components along the equinoctial frame (f, g, w)
+  for (int j = 0; j < 3; ++j)
+    e[j] = R[j] * f_inertial[0] + R[3 + j] * f_inertial[1] + R[6 + j] * f_inertial[2];
+  f_local[0] = g.cosL * e[0] + g.sinL * e[1];
+  f_local[1] = -g.sinL * e[0] + g.cosL * e[1];
+  f_local[2] = e[2];
+}
+
+template <class T>
+void to_local(const T* x, double mu, const T f_inertial[3], T f_local[3]) {
+  to_local(geometry(x, mu), x, f_inertial, f_local);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Moon ephemeris, Eqs. (26)-(28), (34), in Earth canonical units (LU = 6378 km, TU = 806.8 s).
+// ---------------------------------------------------------------------------------------------
+enum class MoonMeanMotion {
+  paper,       // n = sqrt(mu_E / a^3) as in the paper (below Eq. 28)
+  consistent,  // n = sqrt((mu_E + mu_M) / a^3): the two-body relative motion of Earth and moon
+};
+
+struct MoonOrbit {
+  double a = 60.27;  // Earth radii
+  double e = 0.0549;
+  double inclination = 25.0 * std::numbers::pi / 180.0;  // to the Earth equator, rad
+  double raan = 0.0;
+  double argp = 0.0;
+  double mu_earth = 1.0;
+  // mu_M / mu_E = 1 / 81.30056907 (DE430/DE440 Earth-moon mass ratio). The older, rounded
+  // 0.01230002 (IAU 1976) differs by 1.4e-6 relative.
+  double mu_moon = 0.0123000371;
+  MoonMeanMotion mode = MoonMeanMotion::paper;
+  double mu_orbit = 1.0;  // the mu used by n and h_M: mu_E (paper) or mu_E + mu_M (consistent)
+  double n = 0.0;         // lunar mean motion, Earth TU^-1
+
+  explicit MoonOrbit(MoonMeanMotion m = MoonMeanMotion::paper) { set_mean_motion(m); }
+  // Recompute mu_orbit and n (call again after changing a, mu_earth or mu_moon).
+  void set_mean_motion(MoonMeanMotion m) {
+    mode = m;
+    mu_orbit = (m == MoonMeanMotion::paper) ? mu_earth : mu_earth + mu_moon;
+    n = std::sqrt(mu_orbit / (a * a * a));
+  }
+};
+
+// S of Eq. (27), row-major, (1,1) entry corrected to cO cw - sO sw ci. It maps the moon's
+// perifocal (= MCNR, Eq. 26a) basis to ECI: v_ECI = S v_MCNR, v_MCNR = S^T v_ECI.
+inline void moon_plane_matrix(const MoonOrbit& m, double S[9]) {
+  const double cO = std::cos(m.raan), sO = std::sin(m.raan);
+  const double cw = std::cos(m.argp), sw = std::sin(m.argp);
+  const double ci = std::cos(m.inclination), si = std::sin(m.inclination);
+  S[0] = cO * cw - sO * sw * ci;
+  S[1] = -cO * sw - sO * cw * ci;
+  S[2] = sO * si;
+  S[3] = sO * cw + cO * sw * ci;
+  S[4] = -sO * sw + cO * cw * ci;
+  S[5] = -cO * si;
+  S[6] = sw * si;
+  S[7] = cw * si;
+  S[8] = ci;
+}
+
+// Moon position and velocity relative to Earth on the MCNR (perifocal) basis, Eqs. (26a), (34)
+// without S. t in Earth TU since lunar perigee (M_M = n t).
+template <class T>
+void moon_state_mcnr(const MoonOrbit& m, const T& t, T r[3], T v[3]) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const double e = m.e;
+  const double se = std::sqrt(1.0 - e * e);
+  const T E = eccentric_anomaly(m.n * t, e);
+  const T sE = sin(E), cE = cos(E);
+  const double hM = std::sqrt(m.mu_orbit * m.a * (1.0 - e * e));
+  const double muh = m.mu_orbit / hM;
+  const T den = 1.0 - e * cE;
+  r[0] = m.a * (cE - e);
+  r[1] = (m.a * se) * sE;
+  r[2] = lobatto::constant<T>(0.0);
+  v[0] = (-muh * se) * sE / den;
+  v[1] = (muh * (1.0 - e * e)) * cE / den;
+  v[2] = lobatto::constant<T>(0.0);
+}
+
+// Moon position and velocity relative to Earth on the ECI basis, Eqs. (26), (27), (34). With
+// h_M = sqrt(mu a (1 - e^2)) and the same mu as n, v is exactly dr/dt.
+template <class T>
+void moon_state(const MoonOrbit& m, const T& t, T r[3], T v[3]) {
+  T rp[3], vp[3];
+  moon_state_mcnr(m, t, rp, vp);
+  double S[9];
+  moon_plane_matrix(m, S);
+  for (int i = 0; i < 3; ++i) {
+    r[i] = S[3 * i] * rp[0] + S[3 * i + 1] * rp[1];
+    v[i] = S[3 * i] * vp[0] + S[3 * i + 1] * vp[1];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Third-body perturbations, Eqs. (22), (23).
+// From first principles: with positions relative to the central body C, the perturbation is
+//   (acceleration of S by the third body B) - (acceleration of C by B).
+// Earth phase (C = Earth, B = moon): -mu_M r_MS/|r_MS|^3 - mu_M r_EM/|r_EM|^3 (Earth is pulled
+// toward the moon, +mu_M r_EM/|r_EM|^3, which is subtracted).
+// Moon phase (C = moon, B = Earth): -mu_E r_ES/|r_ES|^3 + mu_E r_EM/|r_EM|^3 (the moon is pulled
+// toward Earth, -mu_E r_EM/|r_EM|^3, which is subtracted).
+// Both agree with the signs printed in the paper's Eqs. (22) and (23).
+// ---------------------------------------------------------------------------------------------
+namespace detail {
+template <class T>
+T inv_norm3(const T d[3]) {
+  using std::sqrt;
+  const T d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  return 1.0 / (d2 * sqrt(d2));
+}
+}  // namespace detail
+
+// Eq. (22). r_ES, r_EM on the same basis (ECI); acc on that basis.
+template <class T>
+void third_body_on_spacecraft_earth_phase(const T r_ES[3], const T r_EM[3], double mu_M, T acc[3]) {
+  T r_MS[3];
+  for (int i = 0; i < 3; ++i) r_MS[i] = r_ES[i] - r_EM[i];
+  const T k_MS = mu_M * detail::inv_norm3(r_MS);
+  const T k_EM = mu_M * detail::inv_norm3(r_EM);
+  for (int i = 0; i < 3; ++i) acc[i] = -(k_MS * r_MS[i] + k_EM * r_EM[i]);
+}
+
+// Eq. (23). r_MS, r_EM on the same basis (MCNR, i.e. r_EM from Eq. 26a); acc on that basis.
+template <class T>
+void third_body_on_spacecraft_moon_phase(const T r_MS[3], const T r_EM[3], double mu_E, T acc[3]) {
+  T r_ES[3];
+  for (int i = 0; i < 3; ++i) r_ES[i] = r_EM[i] + r_MS[i];
+  const T k_ES = mu_E * detail::inv_norm3(r_ES);
+  const T k_EM = mu_E * detail::inv_norm3(r_EM);
+  for (int i = 0; i < 3; ++i) acc[i] = -(k_ES * r_ES[i] - k_EM * r_EM[i]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Classical <-> equinoctial <-> Cartesian (double; for tests and problem set-up).
+// ---------------------------------------------------------------------------------------------
+struct Classical {
+  double a, e, i, raan, argp, M;  // angles in rad
+};
+
+namespace detail {
+inline double wrap_2pi(double x) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double y = std::fmod(x, two_pi);
+  if (y < 0.0) y += two_pi;
+  return y;
+}
+}  // namespace detail
+
+// Eqs. (1)-(4), l = varpi + M. Not defined for i = 180 deg.
+inline std::array<double, 6> equinoctial_from_classical(const Classical& c) {
+  const double varpi = c.raan + c.argp;
+  const double ti = std::tan(0.5 * c.i);
+  return {c.a, varpi + c.M, c.e * std::sin(varpi), c.e * std::cos(varpi), ti * std::sin(c.raan),
+          ti * std::cos(c.raan)};
+}
+
+// Eqs. (8)-(11), omega = varpi - Omega, M = l - varpi. Angles wrapped to [0, 2 pi); for e = 0 the
+// argument of perigee (and for i = 0 the node) is undefined and set from atan2(0, 0) = 0.
+inline Classical classical_from_equinoctial(const double* x) {
+  Classical c;
+  c.a = x[0];
+  c.e = std::hypot(x[2], x[3]);
+  c.i = 2.0 * std::atan(std::hypot(x[4], x[5]));
+  const double varpi = std::atan2(x[2], x[3]);
+  c.raan = detail::wrap_2pi(std::atan2(x[4], x[5]));
+  c.argp = detail::wrap_2pi(varpi - c.raan);
+  c.M = detail::wrap_2pi(x[1] - varpi);
+  return c;
+}
+
+// Position/velocity -> direct equinoctial elements (retrograde factor +1). The unit angular
+// momentum is w = (2 Q1, -2 Q2, 1 - Q1^2 - Q2^2)/(1 + Q1^2 + Q2^2), hence Q1 = w_x/(1 + w_z),
+// Q2 = -w_y/(1 + w_z); (f, g) are the first two columns of R; P2 = e.f, P1 = e.g with e the
+// eccentricity vector; K from the in-plane coordinates (Broucke & Cefola); l from Eq. (5).
+// Returns l in [-pi - e, pi + e]. Requires an ellipse not at i = 180 deg.
+inline std::array<double, 6> equinoctial_from_cartesian(const double r[3], const double v[3],
+                                                        double mu) {
+  const double hv[3] = {r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2],
+                        r[0] * v[1] - r[1] * v[0]};
+  const double hn = std::sqrt(hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]);
+  const double w[3] = {hv[0] / hn, hv[1] / hn, hv[2] / hn};
+  const double Q1 = w[0] / (1.0 + w[2]);
+  const double Q2 = -w[1] / (1.0 + w[2]);
+  double R[9];
+  rotation_R(Q1, Q2, R);
+  const double f[3] = {R[0], R[3], R[6]};
+  const double g[3] = {R[1], R[4], R[7]};
+  const double rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const double a = 1.0 / (2.0 / rn - v2 / mu);
+  // eccentricity vector e = v x h / mu - r / |r|
+  const double ev[3] = {(v[1] * hv[2] - v[2] * hv[1]) / mu - r[0] / rn,
+                        (v[2] * hv[0] - v[0] * hv[2]) / mu - r[1] / rn,
+                        (v[0] * hv[1] - v[1] * hv[0]) / mu - r[2] / rn};
+  const double P2 = ev[0] * f[0] + ev[1] * f[1] + ev[2] * f[2];
+  const double P1 = ev[0] * g[0] + ev[1] * g[1] + ev[2] * g[2];
+  const double X = r[0] * f[0] + r[1] * f[1] + r[2] * f[2];
+  const double Y = r[0] * g[0] + r[1] * g[1] + r[2] * g[2];
+  const double s = std::sqrt(1.0 - P1 * P1 - P2 * P2);
+  const double beta = 1.0 / (1.0 + s);
+  const double cK = P2 + ((1.0 - P2 * P2 * beta) * X - P1 * P2 * beta * Y) / (a * s);
+  const double sK = P1 + ((1.0 - P1 * P1 * beta) * Y - P1 * P2 * beta * X) / (a * s);
+  const double K = std::atan2(sK, cK);
+  const double l = K + P1 * std::cos(K) - P2 * std::sin(K);
+  return {a, l, P1, P2, Q1, Q2};
+}
+
+}  // namespace lobatto::lunar

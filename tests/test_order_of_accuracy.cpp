@@ -1,0 +1,71 @@
+// Observed order of accuracy on an ODE with a closed-form solution, solved through the full
+// pipeline (transcription + Ipopt on the square system of defects).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "tests/test_support.h"
+
+using namespace lobatto;
+
+namespace {
+
+// Two-body motion on the circular orbit x = cos t, y = sin t: nonlinear dynamics whose exact
+// solution is entire, so the asymptotic regime starts at moderate step sizes.
+double error_at_segment_ends(const std::string& transcription, int segments, double tf) {
+  Phase ph("kepler", [](const auto* x, const auto*, const auto&, auto* dx) {
+    const auto r2 = x[0] * x[0] + x[1] * x[1];
+    const auto r3 = r2 * sqrt(r2);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = -x[0] / r3;
+    dx[3] = -x[1] / r3;
+  });
+  ph.states({{"x", -2, 2}, {"y", -2, 2}, {"vx", -2, 2}, {"vy", -2, 2}})
+      .time(0.0, tf)
+      .initial({1.0, 0.0, 0.0, 1.0})
+      .segments(segments);
+  PhaseTrajectory guess;  // the exact solution sampled coarsely: the solver must still converge
+  guess.name = "kepler";
+  for (int k = 0; k <= 8 * segments; ++k) {
+    const double t = tf * k / (8.0 * segments);
+    guess.time.push_back(t);
+    guess.states.push_back({std::cos(t), std::sin(t), -std::sin(t), std::cos(t)});
+    guess.controls.push_back({});
+  }
+  ph.guess(guess);
+  Problem p;
+  p.add(ph);
+  auto o = test::solve_with(p, transcription, false, {{"tol", "1e-14"}, {"constr_viol_tol", "1e-14"}});
+  EXPECT_EQ(o.result.status, SolveStatus::optimal) << o.result.message << " viol " << o.result.max_violation;
+  const auto& tr = o.trajectory.phases[0];
+  double err = 0;
+  for (const auto& seg : tr.segments) {
+    const double t = tr.time[seg.last];
+    const double exact[4] = {std::cos(t), std::sin(t), -std::sin(t), std::cos(t)};
+    for (int r = 0; r < 4; ++r) err = std::max(err, std::abs(tr.states[seg.last][r] - exact[r]));
+  }
+  return err;
+}
+
+double observed_order(const std::string& transcription, int n, double tf) {
+  const double e1 = error_at_segment_ends(transcription, n, tf), e2 = error_at_segment_ends(transcription, 2 * n, tf);
+  std::printf("%s: N=%d error %.3e, 2N error %.3e, order %.2f\n", transcription.c_str(), n, e1, e2,
+              std::log2(e1 / e2));
+  return std::log2(e1 / e2);
+}
+
+TEST(OrderOfAccuracy, TrapezoidIsSecondOrder) { EXPECT_NEAR(observed_order("trapezoid", 100, 20.0), 2.0, 0.5); }
+
+// The 3-stage Lobatto IIIA collocation: order 4.
+TEST(OrderOfAccuracy, HermiteSimpsonIsFourthOrder) {
+  EXPECT_NEAR(observed_order("hermite-simpson", 20, 20.0), 4.0, 0.5);
+}
+
+// The 7-stage Lobatto IIIA collocation: order 2s - 2 = 12 at the segment ends.
+TEST(OrderOfAccuracy, GaussLobatto7IsTwelfthOrder) {
+  EXPECT_NEAR(observed_order("gauss-lobatto-7", 8, 20.0), 12.0, 0.5);
+}
+
+}  // namespace
