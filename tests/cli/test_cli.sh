@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# End-to-end checks of the lobatto command line: bad input is refused with a clear message,
+# exit code 2 and nothing written; a solve writes a solution.json of the documented shape; a
+# failed solve exits 1, keeps its last iterate and never overwrites a converged result.
+set -u
+LOBATTO=$1
+VALIDATE=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passes=0
+
+check() {  # name expected_exit expected_stderr_fragment -- command...
+  local name=$1 want=$2 fragment=$3
+  shift 4
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL $name: exit $got, expected $want"; cat "$work/err"; failures=$((failures + 1)); return
+  fi
+  if [ -n "$fragment" ] && ! grep -qF -- "$fragment" "$work/err"; then
+    echo "FAIL $name: stderr lacks '$fragment':"; cat "$work/err"; failures=$((failures + 1)); return
+  fi
+  passes=$((passes + 1))
+}
+
+nothing_written() {
+  if [ -e "$1" ]; then echo "FAIL $2: wrote $1"; failures=$((failures + 1)); else passes=$((passes + 1)); fi
+}
+
+check list 0 "" -- "$LOBATTO" list
+grep -q "gauss-lobatto-7" "$work/out" && grep -q "orbit-raising" "$work/out" && passes=$((passes + 1)) ||
+  { echo "FAIL list: output lacks names"; failures=$((failures + 1)); }
+
+d=$work/bad
+check unknown-problem 2 "unknown problem 'nope'; valid: brachistochrone" -- "$LOBATTO" solve nope --out "$d"
+check unknown-transcription 2 "unknown transcription 'simpson'; valid:" -- \
+  "$LOBATTO" solve orbit-raising --transcription simpson --out "$d"
+check unknown-solver 2 "unknown solver 'snopt'; valid:" -- "$LOBATTO" solve orbit-raising --solver snopt --out "$d"
+check unknown-case 2 "has no case 'Z'" -- "$LOBATTO" solve orbit-raising --case Z --out "$d"
+check unknown-setting 2 "unknown setting 'isp'; valid settings: tf" -- \
+  "$LOBATTO" solve orbit-raising --set isp=3 --out "$d"
+check malformed-set 2 "--set takes KEY=VALUE" -- "$LOBATTO" solve orbit-raising --set tf --out "$d"
+check bad-number 2 "setting 'tf' must be a finite number, got 'abc'" -- \
+  "$LOBATTO" solve orbit-raising --set tf=abc --out "$d"
+check out-of-range 2 "setting 'limit' must be in (0, 1/6]" -- "$LOBATTO" solve bryson-denham --set limit=2 --out "$d"
+check zero-segments 2 "--segments values must be at least 1" -- "$LOBATTO" solve orbit-raising --segments 0 --out "$d"
+check bad-segments 2 "--segments takes positive integers" -- "$LOBATTO" solve orbit-raising --segments x --out "$d"
+check unknown-ipopt-option 2 "unknown Ipopt option 'max_iters'; closest valid names: max_iter" -- \
+  "$LOBATTO" solve orbit-raising --solver-option max_iters=5 --out "$d"
+check bad-ipopt-value 2 "Ipopt option 'mu_strategy' does not take 'fast'; valid: monotone, adaptive" -- \
+  "$LOBATTO" solve orbit-raising --solver-option mu_strategy=fast --out "$d"
+check unknown-flag 2 "unknown option '--fast'" -- "$LOBATTO" solve orbit-raising --fast --out "$d"
+check no-command 2 "usage: lobatto" -- "$LOBATTO"
+nothing_written "$d" "bad input"
+
+ok=$work/ok
+check solve 0 "" -- "$LOBATTO" solve orbit-raising --transcription hermite-simpson --out "$ok" --quiet
+if python3 "$VALIDATE" "$ok/solution.json" >"$work/v" 2>&1; then passes=$((passes + 1)); else
+  echo "FAIL validate:"; cat "$work/v"; failures=$((failures + 1)); fi
+grep -q '"status": "optimal"' "$ok/solution.json" && [ -s "$ok/transfer.csv" ] && passes=$((passes + 1)) ||
+  { echo "FAIL solve: no optimal status or CSV"; failures=$((failures + 1)); }
+
+check progress 0 "iter" -- "$LOBATTO" solve brachistochrone --out "$work/progress"
+
+check failed-solve 1 "" -- "$LOBATTO" solve orbit-raising --solver-option max_iter=3 --out "$ok" --quiet
+grep -q '"status": "optimal"' "$ok/solution.json" && passes=$((passes + 1)) ||
+  { echo "FAIL failed solve overwrote the converged solution.json"; failures=$((failures + 1)); }
+grep -q '"status": "iteration_limit"' "$ok/failed/solution.json" && passes=$((passes + 1)) ||
+  { echo "FAIL failed solve did not keep its last iterate in failed/"; failures=$((failures + 1)); }
+grep -q "largest violations:" "$work/out" && passes=$((passes + 1)) ||
+  { echo "FAIL failed solve did not list the largest violations"; failures=$((failures + 1)); }
+
+echo "$passes passed, $failures failed"
+[ "$failures" -eq 0 ]
