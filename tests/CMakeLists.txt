@@ -3,6 +3,7 @@ add_executable(lobatto_tests
   test_order_of_accuracy.cpp
   test_derivatives.cpp
   test_published_optima.cpp
+  test_propagate.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)

@@ -1,0 +1,66 @@
+// Propagation with Boost.Odeint: accuracy against a closed form, stop events, and guesses
+// made by propagation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "framework/propagate.h"
+#include "tests/test_support.h"
+
+using namespace lobatto;
+
+namespace {
+
+Problem kepler() {
+  Phase ph("orbit", [](const auto* x, const auto*, const auto&, auto* dx) {
+    const auto r2 = x[0] * x[0] + x[1] * x[1];
+    const auto r3 = r2 * sqrt(r2);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = -x[0] / r3;
+    dx[3] = -x[1] / r3;
+  });
+  ph.states({{"x"}, {"y"}, {"vx"}, {"vy"}});
+  Problem p;
+  p.add(ph);
+  return p;
+}
+
+TEST(Propagate, FollowsTheClosedFormAndStopsAtTheEvent) {
+  const Problem p = kepler();
+  auto none = [](double, const std::vector<double>&) { return std::vector<double>{}; };
+  const auto tr = propagate(p, 0, {}, {1, 0, 0, 1}, 0.0, 10.0, none);
+  EXPECT_NEAR(tr.final_time(), 10.0, 1e-12);
+  EXPECT_NEAR(tr.states.back()[0], std::cos(10.0), 1e-9);
+  EXPECT_NEAR(tr.states.back()[1], std::sin(10.0), 1e-9);
+  // stop where y crosses 0.5 going up: t = asin(0.5) = pi/6
+  const auto st = propagate(p, 0, {}, {1, 0, 0, 1}, 0.0, 10.0, none,
+                            [](double, const std::vector<double>& x) { return x[1] - 0.5; });
+  EXPECT_NEAR(st.final_time(), M_PI / 6, 1e-8);
+  EXPECT_NEAR(st.states.back()[1], 0.5, 1e-8);
+}
+
+TEST(Propagate, BackwardInTime) {
+  const Problem p = kepler();
+  auto none = [](double, const std::vector<double>&) { return std::vector<double>{}; };
+  const auto tr = propagate(p, 0, {}, {1, 0, 0, 1}, 0.0, -2.0, none);
+  EXPECT_NEAR(tr.final_time(), -2.0, 1e-12);
+  EXPECT_NEAR(tr.states.back()[1], std::sin(-2.0), 1e-9);
+}
+
+TEST(Propagate, AGuessByPropagationSolves) {
+  // Orbit raising from a guess propagated under tangential thrust.
+  SolveRequest r;
+  r.problem = "orbit-raising";
+  Problem p = build_problem(r);
+  auto tangential = [](double, const std::vector<double>& x) {
+    const double v = std::hypot(x[2], x[3]);
+    return std::vector<double>{x[2] / v, x[3] / v};
+  };
+  p.phase(0).guess(propagate(p, 0, {}, {1, 0, 0, 1}, 0.0, 3.32, tangential));
+  const auto o = test::solve_with(p, "hermite-simpson");
+  EXPECT_EQ(o.result.status, SolveStatus::optimal);
+  EXPECT_NEAR(o.objective, 1.52528, 1e-4);
+}
+
+}  // namespace
