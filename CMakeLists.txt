@@ -41,6 +41,7 @@ add_library(lobatto SHARED
   problems/brachistochrone/brachistochrone.cpp
   problems/bryson_denham/bryson_denham.cpp
   problems/orbit_raising/orbit_raising.cpp
+  problems/lunar_transfer/lunar_transfer.cpp
 )
 add_library(lobatto::lobatto ALIAS lobatto)
 target_include_directories(lobatto PUBLIC

@@ -4,6 +4,7 @@ add_executable(lobatto_tests
   test_derivatives.cpp
   test_published_optima.cpp
   test_propagate.cpp
+  test_lunar_model.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)

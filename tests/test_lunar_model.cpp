@@ -94,6 +94,21 @@ TEST(AugmentedKepler, ResidualAndBranchOverGrid) {
   EXPECT_GT(count, 10000);
 }
 
+TEST(AugmentedKepler, NearParabolicPericenterNeedsTheSafeguard) {
+  // Unsafeguarded Newton from the starter diverges here (mean anomaly l - varpi near 0).
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), u(-1.0, 1.0);
+  for (double e : {0.99, 0.999, 0.9999, 0.999999})
+    for (int i = 0; i < 20000; ++i) {
+      const double w = angle(rng);
+      const double l = w + 0.1 * std::pow(u(rng), 3) + 2.0 * kPi * (i % 7 - 3);
+      const double P1 = e * std::sin(w), P2 = e * std::cos(w);
+      const double K = solve_eccentric_longitude(l, P1, P2);
+      ASSERT_LT(std::abs(kepler_residual(K, l, P1, P2)), 1e-13) << l << " " << e << " " << w;
+      ASSERT_LE(std::abs(K - l), e + 1e-12) << l << " " << e << " " << w;
+    }
+}
+
 TEST(AugmentedKepler, HugeMeanLongitudeStaysOnBranch) {
   for (double l : {1e4, -3.3e6, 7.77e9}) {
     const double P1 = 0.5, P2 = -0.4;
@@ -275,6 +290,16 @@ TEST(Frames, ToLocal) {
     EXPECT_NEAR(lv[0], dot(r, v) / rn, 1e-12);
     EXPECT_NEAR(lv[1], norm(h) / rn, 1e-12);  // transverse = along the motion
     EXPECT_NEAR(lv[2], 0.0, 1e-12);
+    // angular momentum is purely normal; a generic vector keeps its length
+    double lh[3], lw[3];
+    to_local(x.data(), 1.0, h, lh);
+    EXPECT_NEAR(lh[0], 0.0, 1e-12);
+    EXPECT_NEAR(lh[1], 0.0, 1e-12);
+    EXPECT_NEAR(lh[2], norm(h), 1e-12);
+    const double w[3] = {0.3, -1.2, 0.7};
+    to_local(x.data(), 1.0, w, lw);
+    EXPECT_NEAR(norm(lw), norm(w), 1e-13);
+    EXPECT_NEAR(lw[0], dot(w, r) / rn, 1e-13);
   }
 }
 

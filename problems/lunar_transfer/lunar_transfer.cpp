@@ -1,0 +1,279 @@
+// The optimal low-thrust Earth-moon transfer of Herman & Conway (1998): two phases in
+// equinoctial elements, the moon on its eccentric inclined Keplerian orbit, third-body gravity
+// in both phases, minimum total time.
+#include <cmath>
+#include <numbers>
+
+#include "framework/errors.h"
+#include "framework/propagate.h"
+#include "framework/registry.h"
+#include "problems/lunar_transfer/lunar_model.h"
+
+namespace lobatto {
+namespace {
+
+using std::numbers::pi;
+
+// Canonical units of the paper: mu = 1 in each phase.
+constexpr double kLuEarth = 6378.0, kTuEarth = 806.8;  // km, s
+constexpr double kLuMoon = 1738.0, kTuMoon = 1035.0;
+constexpr double kG0 = 9.81e-3;  // km/s^2
+constexpr double kDay = 86400.0;
+constexpr double kAccEarth = kLuEarth / (kTuEarth * kTuEarth);  // km/s^2 per Earth unit
+constexpr double kAccMoon = kLuMoon / (kTuMoon * kTuMoon);
+constexpr double kVelEarth = kLuEarth / kTuEarth, kVelMoon = kLuMoon / kTuMoon;
+// mu_M / mu_E implied by the two unit systems (each has mu = 1).
+constexpr double kMuMoonInEarthUnits = (kLuMoon * kLuMoon * kLuMoon / (kTuMoon * kTuMoon)) /
+                                       (kLuEarth * kLuEarth * kLuEarth / (kTuEarth * kTuEarth));
+
+enum class ControlKind { angles, unit_vector };
+
+struct Model {
+  lunar::MoonOrbit moon;
+  double S[9];                      // moon-plane (MCNR) basis -> ECI
+  bool third_body = true;
+  double exhaust_earth = 0, exhaust_moon = 0;  // c = g0 Isp in each phase's units
+  ControlKind control = ControlKind::angles;
+};
+
+// Thrust acceleration direction in (radial, transverse, normal) from the controls.
+template <class T>
+void thrust_direction(const Model& m, const T* u, T d[3]) {
+  if (m.control == ControlKind::angles) {
+    d[0] = cos(u[0]) * sin(u[1]);
+    d[1] = cos(u[0]) * cos(u[1]);
+    d[2] = sin(u[0]);
+  } else {
+    d[0] = u[0];
+    d[1] = u[1];
+    d[2] = u[2];
+  }
+}
+
+template <class T>
+void equations_of_motion(const Model& m, const lunar::Geometry<T>& g, const T* x, const T* u, const T* third,
+                         double exhaust, T* dx) {
+  T d[3];
+  thrust_direction(m, u, d);
+  const T& gamma = x[6];
+  lunar::gauss_rates(g, x, 1.0, gamma * d[0] + third[0], gamma * d[1] + third[1], gamma * d[2] + third[2], dx);
+  dx[6] = gamma * gamma / exhaust;
+}
+
+// Earth-centred inertial, Earth canonical units, t in Earth TU since lunar perigee.
+struct EarthDeparture {
+  std::shared_ptr<const Model> m;
+  template <class T>
+  void operator()(const T* x, const T* u, const T& t, T* dx) const {
+    const auto g = lunar::geometry(x, 1.0);  // one Kepler solve per evaluation
+    T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
+    if (m->third_body) {
+      T r[3], v[3], rm[3], vm[3], acc[3];
+      lunar::position_velocity(g, x, 1.0, r, v);
+      lunar::moon_state(m->moon, t, rm, vm);
+      lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
+      lunar::to_local(g, x, acc, third);
+    }
+    equations_of_motion(*m, g, x, u, third, m->exhaust_earth, dx);
+  }
+};
+
+// Moon-centred, non-rotating, on the moon's orbital-plane basis; moon units, t in moon TU.
+struct LunarArrival {
+  std::shared_ptr<const Model> m;
+  template <class T>
+  void operator()(const T* x, const T* u, const T& t, T* dx) const {
+    const auto g = lunar::geometry(x, 1.0);
+    T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
+    if (m->third_body) {
+      T r[3], v[3], rm[3], vm[3], acc[3];
+      lunar::position_velocity(g, x, 1.0, r, v);
+      lunar::moon_state_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm, vm);  // Eq. (26a)
+      for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
+      lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
+      lunar::to_local(g, x, acc, third);
+    }
+    equations_of_motion(*m, g, x, u, third, m->exhaust_moon, dx);
+  }
+};
+
+// Continuity of absolute position, velocity, thrust acceleration and time (Eqs. 31-35), in
+// Earth units on the ECI basis.
+struct PhaseLink {
+  std::shared_ptr<const Model> m;
+  template <class T>
+  void operator()(const T* xe, const T& te, const T* xm, const T& tm, const T*, T* out) const {
+    T re[3], ve[3], rs[3], vs[3], rm[3], vm[3];
+    lunar::position_velocity(xe, 1.0, re, ve);
+    lunar::position_velocity(xm, 1.0, rs, vs);
+    lunar::moon_state(m->moon, te, rm, vm);
+    const double* S = m->S;
+    for (int i = 0; i < 3; ++i) {
+      const T rs_eci = S[3 * i] * rs[0] + S[3 * i + 1] * rs[1] + S[3 * i + 2] * rs[2];
+      const T vs_eci = S[3 * i] * vs[0] + S[3 * i + 1] * vs[1] + S[3 * i + 2] * vs[2];
+      out[i] = re[i] - rm[i] - rs_eci * (kLuMoon / kLuEarth);
+      out[3 + i] = ve[i] - vm[i] - vs_eci * (kVelMoon / kVelEarth);
+    }
+    out[6] = xe[6] - xm[6] * (kAccMoon / kAccEarth);
+    out[7] = te - tm * (kTuMoon / kTuEarth);
+  }
+};
+
+std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
+  return {{"a", a_lo, a_hi}, {"l", -2000, 2000}, {"P1", -0.7, 0.7}, {"P2", -0.7, 0.7},
+          {"Q1", -3, 3},      {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
+}
+
+std::vector<VariableSpec> controls(ControlKind k) {
+  if (k == ControlKind::angles) return {{"alpha", -pi / 2, pi / 2}, {"beta", -2 * pi, 2 * pi}};
+  return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
+}
+
+std::vector<double> angles_to_controls(ControlKind k, double alpha, double beta) {
+  if (k == ControlKind::angles) return {alpha, beta};
+  return {std::cos(alpha) * std::sin(beta), std::cos(alpha) * std::cos(beta), std::sin(alpha)};
+}
+
+Problem make_lunar_transfer(const Settings& s) {
+  const double isp = s.number("isp"), rf = s.number("final_radius"), incf = s.number("final_inclination");
+  const double r0 = s.number("initial_radius"), inc0 = s.number("initial_inclination");
+  const double gamma0 = s.number("gamma0"), inc_moon = s.number("moon_inclination");
+  const double switch_radius = s.number("switch_radius"), departure_guess = s.number("departure_guess");
+  if (!(isp > 0)) throw InputError("setting 'isp' must be positive (seconds), got " + s.text("isp"));
+  if (!(rf > 1)) throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " + s.text("final_radius"));
+  if (!(r0 > 1)) throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " + s.text("initial_radius"));
+  for (auto [name, v] : {std::pair{"final_inclination", incf}, {"initial_inclination", inc0}, {"moon_inclination", inc_moon}})
+    if (!(v >= 0 && v <= 180)) throw InputError(std::string("setting '") + name + "' must be in [0, 180] degrees, got " + std::to_string(v));
+  if (incf >= 180 || inc0 >= 180) throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
+  if (!(gamma0 > 0)) throw InputError("setting 'gamma0' must be positive, got " + s.text("gamma0"));
+  if (!(switch_radius > rf)) throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
+  const std::string eph = s.text("ephemeris"), ctl = s.text("control");
+  if (eph != "paper" && eph != "consistent")
+    throw InputError("setting 'ephemeris' takes paper or consistent, got '" + eph + "'");
+  if (ctl != "angles" && ctl != "unit-vector")
+    throw InputError("setting 'control' takes angles or unit-vector, got '" + ctl + "'");
+
+  auto model = std::make_shared<Model>();
+  model->moon.inclination = inc_moon * pi / 180.0;
+  // mu_M / mu_E as implied by the paper's two canonical unit systems (each with mu = 1).
+  model->moon.mu_moon = kMuMoonInEarthUnits;
+  model->moon.set_mean_motion(eph == "consistent" ? lunar::MoonMeanMotion::consistent : lunar::MoonMeanMotion::paper);
+  lunar::moon_plane_matrix(model->moon, model->S);
+  model->third_body = s.flag("third_body");
+  model->exhaust_earth = kG0 * isp / kVelEarth;
+  model->exhaust_moon = kG0 * isp / kVelMoon;
+  model->control = ctl == "angles" ? ControlKind::angles : ControlKind::unit_vector;
+  const ControlKind ck = model->control;
+
+  const double q2_0 = std::tan(inc0 * pi / 360.0), q2_f = std::tan(incf * pi / 360.0);
+  const double days_e = kDay / kTuEarth, days_m = kDay / kTuMoon;
+
+  Phase earth("earth-departure", EarthDeparture{model});
+  earth.states(states(1.0, 120.0, 1e-2))
+      .controls(controls(ck))
+      .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
+      .initial_time(0.0, 40.0 * days_e)
+      .final_time(0.0, 120.0 * days_e)
+      .segments(20);
+  Phase moon("lunar-arrival", LunarArrival{model});
+  moon.states(states(1.0, 200.0, 1.0))
+      .controls(controls(ck))
+      .final({rf, kFree, 0.0, 0.0, 0.0, q2_f, kFree})
+      .initial("switch radius",
+               [](const auto* x, const auto&) {
+                 const auto g = lunar::geometry(x, 1.0);
+                 return g.r;
+               },
+               switch_radius, switch_radius)
+      .initial_time(0.0, 120.0 * days_m)
+      .final_time(0.0, 150.0 * days_m)
+      .segments(10);
+  if (ck == ControlKind::unit_vector) {
+    auto unit = [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1] + u[2] * u[2]; };
+    earth.path("unit thrust", unit, 1, 1);
+    moon.path("unit thrust", unit, 1, 1);
+  }
+
+  // The paper's guess: tangential thrust, planar, no third body; departure forward from the
+  // initial orbit to a = 60 R_E, arrival backward from the final orbit to a = 25 R_M.
+  {
+    auto guess_model = std::make_shared<Model>(*model);
+    guess_model->third_body = false;
+    Problem g;
+    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck)));
+    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck)));
+    PropagateOptions po;
+    po.samples = 400;
+    po.relative_tolerance = 1e-9;
+    const double t0 = departure_guess * days_e;
+    auto ge = propagate(g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, t0, t0 + 120 * days_e,
+                        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, 0.0); },
+                        [](double, const std::vector<double>& x) { return x[0] - 60.0; }, po);
+    const double gamma_f = ge.states.back()[6] * (kAccEarth / kAccMoon) * 1.03;
+    auto gm = propagate(g, 1, {}, {rf, 0.0, 0.0, 0.0, 0.0, q2_f, gamma_f}, 0.0, -60 * days_m,
+                        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, pi); },
+                        [](double, const std::vector<double>& x) { return x[0] - 25.0; }, po);
+    // Reverse into increasing time, starting where the departure guess ends.
+    std::reverse(gm.time.begin(), gm.time.end());
+    std::reverse(gm.states.begin(), gm.states.end());
+    std::reverse(gm.controls.begin(), gm.controls.end());
+    const double shift = ge.time.back() * (kTuEarth / kTuMoon) - gm.time.front();
+    for (double& t : gm.time) t += shift;
+    earth.guess(ge);
+    moon.guess(gm);
+  }
+
+  Problem p;
+  p.add(std::move(earth)).add(std::move(moon));
+  p.link("earth-departure", "lunar-arrival", "position, velocity, thrust, time", 8, PhaseLink{model},
+         std::vector<double>(8, 0.0), std::vector<double>(8, 0.0));
+  p.minimize(endpoint_objective("time of flight, days", [](const auto& e) {
+    return (e.final_time(1) * kTuMoon - e.initial_time(0) * kTuEarth) * (1.0 / kDay);
+  }));
+  p.summary([gamma0](const Trajectory& t) {
+    const auto& e = t.phases[0];
+    const auto& m = t.phases[1];
+    const auto& xf = m.states.back();
+    const double gamma_f = xf[6] * (kAccMoon / kAccEarth);
+    const double ecc = std::hypot(xf[2], xf[3]);
+    const double inc = 2 * std::atan(std::hypot(xf[4], xf[5])) * 180 / pi;
+    return nlohmann::json{{"tof_days", (m.final_time() * kTuMoon - e.initial_time() * kTuEarth) / kDay},
+                          {"mass_ratio", gamma0 / gamma_f},
+                          {"departure_days_after_perigee", e.initial_time() * kTuEarth / kDay},
+                          {"arrival_days_after_perigee", m.final_time() * kTuMoon / kDay},
+                          {"earth_revolutions", (e.states.back()[1] - e.states.front()[1]) / (2 * pi)},
+                          {"moon_revolutions", (m.states.back()[1] - m.states.front()[1]) / (2 * pi)},
+                          {"final_orbit", {{"radius_rm", xf[0]}, {"eccentricity", ecc}, {"inclination_deg", inc}}}};
+  });
+  return p;
+}
+
+ProblemInfo info() {
+  ProblemInfo i;
+  i.description = "Herman & Conway (1998) low-thrust Earth-moon transfer, minimum time (Table 1)";
+  i.settings = {{"isp", "5000", "specific impulse, s"},
+                {"final_radius", "2", "final circular lunar orbit radius, R_M"},
+                {"final_inclination", "90", "final inclination to the moon's orbital plane, deg"},
+                {"initial_radius", "6.63", "initial circular orbit radius, R_E"},
+                {"initial_inclination", "28.5", "initial inclination, deg"},
+                {"third_body", "true", "moon gravity in the departure, Earth gravity in the arrival"},
+                {"gamma0", "1e-4", "initial thrust acceleration, Earth LU/TU^2 (= g)"},
+                {"moon_inclination", "25", "inclination of the moon's orbit, deg"},
+                {"switch_radius", "25", "distance from the moon where the phases switch, R_M"},
+                {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)"},
+                {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
+                {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"}};
+  i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {}},
+             {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}}},
+             {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}}},
+             {"D", "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)", {{"final_radius", "3"}}}};
+  i.default_transcription = "gauss-lobatto-7";
+  i.make = make_lunar_transfer;
+  return i;
+}
+
+}  // namespace
+
+LOBATTO_REGISTER_PROBLEM("lunar-transfer", "Herman & Conway low-thrust Earth-moon transfer", info);
+
+}  // namespace lobatto
