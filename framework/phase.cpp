@@ -112,7 +112,17 @@ Phase& Phase::segments(int n) {
   if (n < 1)
     throw InputError("phase '" + name_ + "': segments must be at least 1, got " + std::to_string(n));
   mesh_.assign(n, 1.0 / n);
+  if (grading_) {
+    for (int k = 0; k < n; ++k) mesh_[k] = grading_((k + 1.0) / n) - grading_(static_cast<double>(k) / n);
+    for (double f : mesh_)
+      if (!(f > 0)) throw InputError("phase '" + name_ + "': the mesh grading is not increasing");
+  }
   return *this;
+}
+
+Phase& Phase::mesh_grading(std::function<double(double)> g) {
+  grading_ = std::move(g);
+  return segments(num_segments());
 }
 
 Phase& Phase::mesh(std::vector<double> fractions) {

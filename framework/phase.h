@@ -72,8 +72,12 @@ class Phase {
   template <class L>
   Phase& integral_cost(L l);
 
+  // n segments: uniform, or distributed by the grading when one is set.
   Phase& segments(int n);
   Phase& mesh(std::vector<double> fractions);  // segment lengths, normalised to sum 1
+  // A monotone map g of [0, 1] onto [0, 1]: segment k of n spans [g(k/n), g((k+1)/n)] of the
+  // phase. It stays in force when the number of segments changes (e.g. by --segments).
+  Phase& mesh_grading(std::function<double(double)> g);
 
   // Initial guess: sampled states and controls over time (interpolated onto the mesh).
   Phase& guess(PhaseTrajectory g);
@@ -128,6 +132,7 @@ class Phase {
   std::vector<Deferred> path_, boundary_;
   FunctionFactory integrand_;
   std::vector<double> mesh_ = std::vector<double>(10, 0.1);
+  std::function<double(double)> grading_;
   std::optional<PhaseTrajectory> guess_;
 };
 

@@ -104,6 +104,7 @@ Trajectory read_trajectory(const std::string& path) {
   if (j.value("format", "") != "lobatto-solution/1")
     throw InputError("'" + path + "' is not a lobatto-solution/1 file");
   Trajectory t;
+  try {
   for (const auto& ph : j.at("phases")) {
     PhaseTrajectory p;
     p.name = ph.at("name");
@@ -115,6 +116,12 @@ Trajectory read_trajectory(const std::string& path) {
     t.phases.push_back(std::move(p));
   }
   if (j.contains("parameters")) t.parameters = j["parameters"].get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("'" + path + "' is not a complete solution: " + e.what());
+  }
+  for (const auto& p : t.phases)
+    if (p.time.empty() || p.states.size() != p.time.size() || p.controls.size() != p.time.size())
+      throw InputError("'" + path + "': phase '" + p.name + "' has time, states and controls of unequal length");
   return t;
 }
 

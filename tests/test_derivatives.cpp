@@ -77,7 +77,8 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
   double jerr = 0, jscale = 0, gerr = 0, gscale = 0, herr = 0, hscale = 0;
   std::vector<double> gp(m), gm(m);
   for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+    // steps relative to each variable's own magnitude (Gamma is 1e-4, times are 1e3)
+    const double h = 1e-6 * std::max(nlp->variable_scale_hint[i], std::abs(x[i]));
     auto xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
@@ -87,7 +88,12 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
       const double fd = (gp[j] - gm[j]) / (2 * h);
       jerr = std::max(jerr, std::abs(fd - J[j * n + i]));
       jscale = std::max(jscale, std::abs(fd));
-      if (std::abs(fd - J[j * n + i]) > 1e-6 * std::max(1.0, std::abs(fd)))
+      // Compared as derivatives with respect to the scaled variable x_i / s_i (what the solver
+      // sees): a derivative with respect to Gamma ~ 1e-4 is large, and its finite difference
+      // carries the noise of the Kepler solve divided by a tiny step.
+      const double s = nlp->variable_scale_hint[i];
+      const double roundoff = 10 * 2.2e-16 * std::max(std::abs(gp[j]), std::abs(gm[j])) / h;
+      if (s * std::abs(fd - J[j * n + i]) > 1e-6 * std::max(1.0, s * std::abs(fd)) + s * roundoff)
         ADD_FAILURE() << "Jacobian d(" << nlp->constraint_name(j) << ")/d(" << nlp->variable_name(i)
                       << "): exact " << J[j * n + i] << ", finite difference " << fd;
     }
@@ -116,4 +122,67 @@ INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::V
                            return s;
                          });
 
+}  // namespace
+
+namespace {
+// Static parameters enter the dynamics, a path constraint, a boundary function and the
+// objective: their derivative entries must land on the parameter variables.
+TEST(DerivativesWithParameters, MatchFiniteDifferences) {
+  for (const std::string tname : {"trapezoid", "hermite-simpson", "gauss-lobatto-7"}) {
+    Phase ph("p", [](const auto* x, const auto* u, const auto* p, const auto& t, auto* dx) {
+      dx[0] = x[1] * p[0] + sin(t) * p[1];
+      dx[1] = u[0] * p[1] - x[0] * x[1] * p[0];
+    });
+    ph.states({{"a", -5, 5}, {"b", -5, 5}})
+        .controls({{"u", -3, 3}})
+        .time(0.0, 1.5)
+        .initial({0.1, 0.2})
+        .path("mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9, 9)
+        .final("end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
+        .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
+        .segments(2);
+    Problem pr;
+    pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
+    pr.minimize(endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
+    auto nlp = make_transcription(tname)->transcribe(pr);
+    const int n = nlp->num_variables(), m = nlp->num_constraints();
+    std::vector<double> x = nlp->initial_point();
+    for (int i = 0; i < n; ++i)
+      if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
+    std::vector<double> lambda(m);
+    for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
+    std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
+    nlp->jacobian(x.data(), jv.data());
+    nlp->hessian(x.data(), 0.9, lambda.data(), hv.data());
+    nlp->objective_gradient(x.data(), grad.data());
+    std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
+    for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
+    for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
+      H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
+      if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+    }
+    auto lgrad = [&](std::vector<double> xx) {
+      std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
+      nlp->jacobian(xx.data(), jj.data());
+      nlp->objective_gradient(xx.data(), gg.data());
+      for (double& v : gg) v *= 0.9;
+      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+      return gg;
+    };
+    double worst = 0;
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6;
+      auto xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      nlp->constraints(xp.data(), gp.data());
+      nlp->constraints(xm.data(), gm.data());
+      for (int j = 0; j < m; ++j) worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
+      worst = std::max(worst, std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
+      const auto a = lgrad(xp), b = lgrad(xm);
+      for (int k = 0; k < n; ++k) worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
+    }
+    EXPECT_LT(worst, 1e-6) << tname;
+  }
+}
 }  // namespace

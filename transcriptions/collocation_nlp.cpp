@@ -369,6 +369,9 @@ int CollocationNlp::hess_index(int a, int b) {
 void CollocationNlp::finish_structure() {
   for (auto& pd : phases_) {
     const int np = pd.np;
+    // Parameters are variables after every phase: only now are their indices known.
+    for (int s = 0; s < pd.S; ++s)
+      for (int q = 0; q < np; ++q) pd.seg_vars[s][pd.lp(q)] = param_var_[q];
     // Defect rows: all nodes, node controls, this defect's collocation controls, times, p.
     std::vector<std::vector<bool>> uses(pd.ndef, std::vector<bool>(pd.nv, true));
     for (int j = 0; j < pd.ndef; ++j)
@@ -421,9 +424,6 @@ void CollocationNlp::finish_structure() {
       for (int a = 0; a < w; ++a)
         for (int b = 0; b <= a; ++b) pd.point_hidx[k][a * w + b] = hess_index(pv[a], pv[b]);
     }
-    // Segment-local variables include the parameters.
-    for (int s = 0; s < pd.S; ++s)
-      for (int q = 0; q < np; ++q) pd.seg_vars[s][pd.lp(q)] = param_var_[q];
   }
   for (auto& b : endpoint_blocks_) {
     const int n = b.fn->inputs(), m = b.fn->outputs();

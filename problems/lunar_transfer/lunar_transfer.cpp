@@ -124,14 +124,28 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
           {"Q1", -3, 3},      {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
 }
 
-std::vector<VariableSpec> controls(ControlKind k) {
-  if (k == ControlKind::angles) return {{"alpha", -pi / 2, pi / 2}, {"beta", -2 * pi, 2 * pi}};
+// beta's range is centred on the expected direction, so that nothing optimal is cut off and no
+// point wraps around by 2 pi: prograde (beta ~ 0) on departure, braking (beta ~ pi) on arrival.
+std::vector<VariableSpec> controls(ControlKind k, double beta_centre) {
+  if (k == ControlKind::angles)
+    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - pi, beta_centre + pi}};
   return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
 }
 
 std::vector<double> angles_to_controls(ControlKind k, double alpha, double beta) {
   if (k == ControlKind::angles) return {alpha, beta};
   return {std::cos(alpha) * std::sin(beta), std::cos(alpha) * std::cos(beta), std::sin(alpha)};
+}
+
+// Segments of equal numbers of revolutions on a low-thrust spiral from radius a0 to a1 (with
+// u = a^-1/2 the time is linear in u and the revolutions in u^4), blended with a uniform mesh:
+// weight w on the spiral (0 uniform, 1 fully graded).
+std::function<double(double)> spiral_grading(double a0, double a1, double w) {
+  const double u0 = 1 / std::sqrt(a0), u1 = 1 / std::sqrt(a1);
+  return [=](double t) {
+    const double u = std::pow(std::pow(u0, 4) - t * (std::pow(u0, 4) - std::pow(u1, 4)), 0.25);
+    return w * (u0 - u) / (u0 - u1) + (1 - w) * t;
+  };
 }
 
 Problem make_lunar_transfer(const Settings& s) {
@@ -145,6 +159,10 @@ Problem make_lunar_transfer(const Settings& s) {
   for (auto [name, v] : {std::pair{"final_inclination", incf}, {"initial_inclination", inc0}, {"moon_inclination", inc_moon}})
     if (!(v >= 0 && v <= 180)) throw InputError(std::string("setting '") + name + "' must be in [0, 180] degrees, got " + std::to_string(v));
   if (incf >= 180 || inc0 >= 180) throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
+  const double grading = s.number("mesh_grading");
+  if (!(grading >= 0 && grading <= 1)) throw InputError("setting 'mesh_grading' must be in [0, 1], got " + s.text("mesh_grading"));
+  if (s.integer("earth_segments") < 1 || s.integer("moon_segments") < 1)
+    throw InputError("earth_segments and moon_segments must be at least 1");
   if (!(gamma0 > 0)) throw InputError("setting 'gamma0' must be positive, got " + s.text("gamma0"));
   if (!(switch_radius > rf)) throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
   const std::string eph = s.text("ephemeris"), ctl = s.text("control");
@@ -170,14 +188,15 @@ Problem make_lunar_transfer(const Settings& s) {
 
   Phase earth("earth-departure", EarthDeparture{model});
   earth.states(states(1.0, 120.0, 1e-2))
-      .controls(controls(ck))
+      .controls(controls(ck, 0.0))
       .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
       .initial_time(0.0, 40.0 * days_e)
       .final_time(0.0, 120.0 * days_e)
-      .segments(20);
+      .segments(s.integer("earth_segments"))
+      .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")));
   Phase moon("lunar-arrival", LunarArrival{model});
   moon.states(states(1.0, 200.0, 1.0))
-      .controls(controls(ck))
+      .controls(controls(ck, pi))
       .final({rf, kFree, 0.0, 0.0, 0.0, q2_f, kFree})
       .initial("switch radius",
                [](const auto* x, const auto&) {
@@ -187,7 +206,10 @@ Problem make_lunar_transfer(const Settings& s) {
                switch_radius, switch_radius)
       .initial_time(0.0, 120.0 * days_m)
       .final_time(0.0, 150.0 * days_m)
-      .segments(10);
+      .segments(s.integer("moon_segments"))
+      .mesh_grading([g = spiral_grading(rf, switch_radius, s.number("mesh_grading"))](double t) {
+        return 1.0 - g(1.0 - t);  // the arrival spirals inwards: fine segments at the end
+      });
   if (ck == ControlKind::unit_vector) {
     auto unit = [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1] + u[2] * u[2]; };
     earth.path("unit thrust", unit, 1, 1);
@@ -200,8 +222,8 @@ Problem make_lunar_transfer(const Settings& s) {
     auto guess_model = std::make_shared<Model>(*model);
     guess_model->third_body = false;
     Problem g;
-    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck)));
-    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck)));
+    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck, 0.0)));
+    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck, pi)));
     PropagateOptions po;
     po.samples = 400;
     po.relative_tolerance = 1e-9;
@@ -262,7 +284,10 @@ ProblemInfo info() {
                 {"switch_radius", "25", "distance from the moon where the phases switch, R_M"},
                 {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)"},
                 {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
-                {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"}};
+                {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
+                {"earth_segments", "20", "segments of the departure phase (--segments overrides)"},
+                {"moon_segments", "10", "segments of the arrival phase (--segments overrides)"},
+                {"mesh_grading", "0", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
   i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {}},
              {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}}},
              {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}}},
