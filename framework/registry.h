@@ -27,6 +27,8 @@ struct ProblemInfo {
   std::vector<ProblemCase> cases;
   std::function<Problem(const Settings&)> make;
   std::string default_transcription = "hermite-simpson";
+  // Default segments per phase for a transcription, when --segments is not given.
+  std::map<std::string, std::vector<int>> default_segments;
 };
 
 template <class Factory>

@@ -37,6 +37,8 @@ template <class Visitor>
 void with_width(int n, Visitor&& visit) {
   if (n <= 6) {
     visit.template operator()<6>();
+  } else if (n <= 10) {  // 7 states + 2 controls + time: the lunar problem
+    visit.template operator()<10>();
   } else if (n <= 12) {
     visit.template operator()<12>();
   } else if (n <= 24) {

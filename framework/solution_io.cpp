@@ -24,6 +24,10 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   j["iterations"] = o.result.iterations;
   j["solve_seconds"] = o.result.wall_seconds;
   j["max_violation"] = o.result.max_violation;
+  if (!o.request.presolve.empty())
+    j["presolve"] = {{"name", o.request.presolve},
+                     {"violation_before", o.presolve_violation_before},
+                     {"violation_after", o.presolve_violation_after}};
   j["nlp"] = {{"variables", o.variables},
               {"constraints", o.constraints},
               {"jacobian_nonzeros", o.jacobian_nonzeros},

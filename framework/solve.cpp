@@ -2,6 +2,7 @@
 
 #include "framework/errors.h"
 #include "framework/scaling.h"
+#include "solvers/ceres_feasibility.h"
 
 namespace lobatto {
 
@@ -22,13 +23,19 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
   }
   for (const auto& [k, v] : request.settings) settings.set(k, v);
   Problem problem = info.make(settings);
-  if (!request.segments.empty()) {
+  const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  std::vector<int> segments = request.segments;
+  if (segments.empty()) {
+    auto it = info.default_segments.find(transcription);
+    if (it != info.default_segments.end()) segments = it->second;
+  }
+  if (!segments.empty()) {
     const int n = problem.num_phases();
-    if (request.segments.size() != 1 && static_cast<int>(request.segments.size()) != n)
+    if (segments.size() != 1 && static_cast<int>(segments.size()) != n)
       throw InputError("--segments takes one value or one per phase (" + std::to_string(n) + "), got " +
-                       std::to_string(request.segments.size()));
+                       std::to_string(segments.size()));
     for (int i = 0; i < n; ++i) {
-      const int s = request.segments.size() == 1 ? request.segments[0] : request.segments[i];
+      const int s = segments.size() == 1 ? segments[0] : segments[i];
       if (s < 1) throw InputError("segments must be at least 1, got " + std::to_string(s));
       problem.phase(i).segments(s);
     }
@@ -37,7 +44,15 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
   return problem;
 }
 
+namespace {
+void check_presolve(const std::string& presolve) {
+  if (!presolve.empty() && presolve != "ceres-feasibility")
+    throw InputError("unknown presolve '" + presolve + "'; valid: ceres-feasibility");
+}
+}  // namespace
+
 void validate(const SolveRequest& request) {
+  check_presolve(request.presolve);
   const ProblemInfo info = find_problem(request.problem);
   build_problem(request);
   make_transcription(request.transcription.empty() ? info.default_transcription : request.transcription);
@@ -63,6 +78,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   auto transcription = make_transcription(out.transcription);
   auto solver = make_solver(request.solver);
   solver->check_options(request.solver_options);
+  check_presolve(request.presolve);
 
   auto nlp = transcription->transcribe(out.problem);
   if (request.guess) nlp->set_initial_point(*request.guess);
@@ -77,7 +93,11 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
                               ? automatic_scaling(*nlp, x0, nlp->variable_scale_hint, nlp->constraint_scale_hint)
                               : identity_scaling(*nlp);
   ScaledNlp scaled(*nlp, scaling);
-  out.result = solver->solve(scaled, scaled.to_scaled(x0), request.solver_options);
+  std::vector<double> y0 = scaled.to_scaled(x0);
+  if (request.presolve == "ceres-feasibility")
+    y0 = ceres_feasibility(scaled, y0, request.solver_options.quiet, &out.presolve_violation_before,
+                           &out.presolve_violation_after);
+  out.result = solver->solve(scaled, y0, request.solver_options);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
   out.result.max_violation = max_violation(*nlp, out.result.x);

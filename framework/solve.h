@@ -24,6 +24,7 @@ struct SolveRequest {
   bool scaling = true;
   bool verify = true;
   std::optional<Trajectory> guess;
+  std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
 };
 
 struct SolveOutcome {
@@ -38,6 +39,7 @@ struct SolveOutcome {
   std::vector<int> segments;
   std::vector<Violation> worst;  // the five largest violations, by name
   std::vector<PhaseVerification> verification;
+  double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
   nlohmann::json summary = nlohmann::json::object();
   bool converged() const { return result.status == SolveStatus::optimal; }
 };

@@ -5,6 +5,8 @@ add_executable(lobatto_tests
   test_published_optima.cpp
   test_propagate.cpp
   test_lunar_model.cpp
+  test_lunar_transfer.cpp
+  test_solvers.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)

@@ -645,7 +645,26 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * pe[j]->H[q];
-      Hs += Zp[j].transpose() * Hz * Zp[j];
+      // Zp of a node is a selection (plus the two time columns): scatter instead of multiplying.
+      const double tk = pd.tau[base + j];
+      auto targets = [&](int a, int* col, double* coef) {
+        if (a < nx) return col[0] = pd.lx(i, a), coef[0] = 1.0, 1;
+        if (a < nx + nu) return col[0] = pd.lu(j, a - nx), coef[0] = 1.0, 1;
+        if (a < nx + nu + np) return col[0] = pd.lp(a - nx - nu), coef[0] = 1.0, 1;
+        col[0] = pd.lt0(), coef[0] = 1 - tk, col[1] = pd.ltf(), coef[1] = tk;
+        return 2;
+      };
+      for (int a = 0; a < m; ++a) {
+        int ca[2], cb[2];
+        double wa[2], wb[2];
+        const int na = targets(a, ca, wa);
+        for (int b = 0; b < m; ++b) {
+          if (Hz(a, b) == 0.0) continue;
+          const int nb = targets(b, cb, wb);
+          for (int p = 0; p < na; ++p)
+            for (int q = 0; q < nb; ++q) Hs(ca[p], cb[q]) += wa[p] * wb[q] * Hz(a, b);
+        }
+      }
       const Eigen::RowVectorXd rr = eta.transpose() * pe[j]->G * Zp[j];
       Hs += dh.transpose() * rr + rr.transpose() * dh;
     }

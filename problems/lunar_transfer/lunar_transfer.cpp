@@ -161,8 +161,6 @@ Problem make_lunar_transfer(const Settings& s) {
   if (incf >= 180 || inc0 >= 180) throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
   const double grading = s.number("mesh_grading");
   if (!(grading >= 0 && grading <= 1)) throw InputError("setting 'mesh_grading' must be in [0, 1], got " + s.text("mesh_grading"));
-  if (s.integer("earth_segments") < 1 || s.integer("moon_segments") < 1)
-    throw InputError("earth_segments and moon_segments must be at least 1");
   if (!(gamma0 > 0)) throw InputError("setting 'gamma0' must be positive, got " + s.text("gamma0"));
   if (!(switch_radius > rf)) throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
   const std::string eph = s.text("ephemeris"), ctl = s.text("control");
@@ -192,7 +190,7 @@ Problem make_lunar_transfer(const Settings& s) {
       .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
       .initial_time(0.0, 40.0 * days_e)
       .final_time(0.0, 120.0 * days_e)
-      .segments(s.integer("earth_segments"))
+      .segments(40)
       .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")));
   Phase moon("lunar-arrival", LunarArrival{model});
   moon.states(states(1.0, 200.0, 1.0))
@@ -206,7 +204,7 @@ Problem make_lunar_transfer(const Settings& s) {
                switch_radius, switch_radius)
       .initial_time(0.0, 120.0 * days_m)
       .final_time(0.0, 150.0 * days_m)
-      .segments(s.integer("moon_segments"))
+      .segments(30)
       .mesh_grading([g = spiral_grading(rf, switch_radius, s.number("mesh_grading"))](double t) {
         return 1.0 - g(1.0 - t);  // the arrival spirals inwards: fine segments at the end
       });
@@ -285,14 +283,14 @@ ProblemInfo info() {
                 {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)"},
                 {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
                 {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
-                {"earth_segments", "20", "segments of the departure phase (--segments overrides)"},
-                {"moon_segments", "10", "segments of the arrival phase (--segments overrides)"},
-                {"mesh_grading", "0", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
+                {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
   i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {}},
              {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}}},
              {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}}},
              {"D", "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)", {{"final_radius", "3"}}}};
   i.default_transcription = "gauss-lobatto-7";
+  // Meshes on which each transcription resolves case A's TOF to better than 0.03% (docs/lunar-transfer.md).
+  i.default_segments = {{"gauss-lobatto-7", {40, 30}}, {"hermite-simpson", {160, 120}}, {"trapezoid", {600, 400}}};
   i.make = make_lunar_transfer;
   return i;
 }
