@@ -16,12 +16,12 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job: the flagship problem.
+# The main job: the flagship, Herman & Conway case A (gauss-lobatto-7, Ipopt, default mesh).
 run: build
 	./$(BUILD)/lobatto solve $(RUN_PROBLEM) --out $(OUT)/$(RUN_NAME)
 
-RUN_PROBLEM ?= orbit-raising --transcription gauss-lobatto-7
-RUN_NAME ?= orbit-raising
+RUN_PROBLEM ?= lunar-transfer --case A
+RUN_NAME ?= lunar-A
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

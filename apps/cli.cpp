@@ -35,6 +35,8 @@ solve options:
   --scaling auto|none          automatic variable/constraint scaling (default: auto)
   --no-verify                  skip re-integration of the solution
   --guess FILE                 start from a previous solution.json
+  --presolve NAME              before the solve: ceres-feasibility (least-squares constraint violation
+                               within the bounds, from the guess; works with any --solver)
   --out DIR                    where solution.json and the per-phase CSVs go (default: .)
   --force                      overwrite a converged solution.json with a failed one
   --quiet                      no per-iteration progress on stderr
@@ -101,12 +103,32 @@ void print_summary(const SolveOutcome& o) {
   std::printf("NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n", o.variables,
               o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
   std::printf("max violation  %.2e\n", o.result.max_violation);
+  if (o.presolve_violation_before >= 0)
+    std::printf("presolve       %s: scaled max violation %.2e -> %.2e\n", o.request.presolve.c_str(),
+                o.presolve_violation_before, o.presolve_violation_after);
   for (const auto& v : o.verification) {
     auto it = std::max_element(v.max_error.begin(), v.max_error.end());
     const size_t k = it - v.max_error.begin();
     std::printf("verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it, v.states[k].c_str());
   }
-  if (!o.summary.empty()) std::printf("summary        %s\n", o.summary.dump().c_str());
+  if (!o.summary.empty()) {
+    const ProblemInfo info = find_problem(o.request.problem);
+    const ProblemCase* c = nullptr;
+    for (const auto& pc : info.cases)
+      if (pc.name == o.request.case_name) c = &pc;
+    std::printf("summary        %-32s %16s", "", "this solution");
+    if (c && !c->reference.empty()) std::printf("   %s", c->reference_source.c_str());
+    std::printf("\n");
+    for (const auto& [k, v] : o.summary.items()) {
+      if (!v.is_number()) {
+        std::printf("               %-32s %s\n", k.c_str(), v.dump().c_str());
+        continue;
+      }
+      std::printf("               %-32s %16.6g", k.c_str(), v.get<double>());
+      if (c && c->reference.count(k)) std::printf("   %.6g", c->reference.at(k));
+      std::printf("\n");
+    }
+  }
   if (!o.converged() && !o.worst.empty()) {
     std::printf("largest violations:\n");
     for (const auto& w : o.worst) std::printf("  %.3e  %s\n", w.value, w.name.c_str());
@@ -148,6 +170,7 @@ int cmd_solve(const std::vector<std::string>& args) {
     } else if (a == "--verify") req.verify = true;
     else if (a == "--no-verify") req.verify = false;
     else if (a == "--guess") req.guess = read_trajectory(value());
+    else if (a == "--presolve") req.presolve = value();
     else if (a == "--out") out = value();
     else if (a == "--force") force = true;
     else if (a == "--quiet") req.solver_options.quiet = true;

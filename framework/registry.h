@@ -19,6 +19,9 @@ namespace lobatto {
 struct ProblemCase {
   std::string name, description;
   std::map<std::string, std::string> settings;
+  // Published values of summary fields for this case, printed beside the solution's.
+  std::map<std::string, double> reference = {};
+  std::string reference_source = "";
 };
 
 struct ProblemInfo {

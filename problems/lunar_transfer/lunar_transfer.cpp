@@ -284,10 +284,17 @@ ProblemInfo info() {
                 {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
                 {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
                 {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
-  i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {}},
-             {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}}},
-             {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}}},
-             {"D", "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)", {{"final_radius", "3"}}}};
+  const std::string table = "Herman & Conway (1998), Table 1";
+  i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {},
+              {{"tof_days", 33.54}, {"mass_ratio", 0.942}, {"departure_days_after_perigee", 5.286},
+               {"arrival_days_after_perigee", 38.83}}, table},
+             {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}},
+              {{"tof_days", 33.32}, {"mass_ratio", 0.943}, {"departure_days_after_perigee", 4.969},
+               {"arrival_days_after_perigee", 38.29}}, table},
+             {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}},
+              {{"tof_days", 32.67}, {"mass_ratio", 0.887}}, table},
+             {"D", "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)", {{"final_radius", "3"}},
+              {{"tof_days", 31.15}, {"mass_ratio", 0.946}}, table}};
   i.default_transcription = "gauss-lobatto-7";
   // Meshes on which each transcription resolves case A's TOF to better than 0.03% (docs/lunar-transfer.md).
   i.default_segments = {{"gauss-lobatto-7", {40, 30}}, {"hermite-simpson", {160, 120}}, {"trapezoid", {600, 400}}};

@@ -71,5 +71,14 @@ grep -q '"status": "iteration_limit"' "$ok/failed/solution.json" && passes=$((pa
 grep -q "largest violations:" "$work/out" && passes=$((passes + 1)) ||
   { echo "FAIL failed solve did not list the largest violations"; failures=$((failures + 1)); }
 
+lunar=$work/lunar
+check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
+if python3 "$VALIDATE" "$lunar/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then passes=$((passes + 1)); else
+  echo "FAIL validate lunar:"; cat "$work/v"; failures=$((failures + 1)); fi
+grep -q "Herman & Conway (1998), Table 1" "$work/out" && grep -q "tof_days" "$work/out" && passes=$((passes + 1)) ||
+  { echo "FAIL lunar summary lacks the Table 1 column"; cat "$work/out"; failures=$((failures + 1)); }
+check lunar-bad-isp 2 "setting 'isp' must be positive" -- "$LOBATTO" solve lunar-transfer --set isp=-1 --out "$work/x"
+nothing_written "$work/x" "lunar bad input"
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
