@@ -37,7 +37,8 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
   --problems a,b           problems (default: orbit-raising)
   --transcriptions a,b     transcriptions (default: all)
   --solvers a,b            back ends (default: ipopt)
-  --segments N             segments per phase (default: 100)
+  --case NAME              a case of the problems (e.g. A for lunar-transfer)
+  --segments N             segments per phase (default: the problem's default mesh)
   --repeat N               repetitions of each measurement (default: 5)
   --out DIR                write bench.csv and bench.md there
 )";
@@ -46,7 +47,8 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
 
 int run_bench(const std::vector<std::string>& args) {
   std::vector<std::string> problems = {"orbit-raising"}, transcriptions, solvers = {"ipopt"};
-  int segments = 100, repeat = 5;
+  int segments = 0, repeat = 5;  // 0: each problem's default mesh
+  std::string case_name;
   std::string out;
   for (const auto* e : transcription_registry().list()) transcriptions.push_back(e->name);
   for (size_t i = 0; i < args.size(); ++i) {
@@ -68,6 +70,7 @@ int run_bench(const std::vector<std::string>& args) {
     else if (a == "--transcriptions") transcriptions = split(value());
     else if (a == "--solvers") solvers = split(value());
     else if (a == "--segments") segments = positive(value());
+    else if (a == "--case") case_name = value();
     else if (a == "--repeat") repeat = positive(value());
     else if (a == "--out") out = value();
     else if (a == "--help") {
@@ -91,13 +94,15 @@ int run_bench(const std::vector<std::string>& args) {
       SolveRequest req;
       req.problem = problem;
       req.transcription = tname;
-      req.segments = {segments};
+      req.case_name = case_name;
+      if (segments > 0) req.segments = {segments};
       req.verify = false;
       req.solver_options.quiet = true;
       Problem pr = build_problem(req);
       auto nlp = make_transcription(tname)->transcribe(pr);
       int total_segments = 0;
-      for (int s : nlp->segments()) total_segments += s;
+      std::string mesh;
+      for (int s : nlp->segments()) total_segments += s, mesh += (mesh.empty() ? "" : "+") + std::to_string(s);
       const auto x0 = nlp->initial_point();
       std::vector<double> jac(nlp->jacobian_nonzeros()), hess(nlp->hessian_nonzeros()),
           lambda(nlp->num_constraints(), 1.0);
@@ -126,15 +131,15 @@ int run_bench(const std::vector<std::string>& args) {
         const double ds = last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
         char line[1024];
-        std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%.4f,%.4f,%.4f,%.3f,%.3f\n",
-                      problem.c_str(), tname.c_str(), sname.c_str(), segments, last.variables, last.constraints,
+        std::snprintf(line, sizeof line, "%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%.4f,%.4f,%.4f,%.3f,%.3f\n",
+                      problem.c_str(), tname.c_str(), sname.c_str(), mesh.c_str(), last.variables, last.constraints,
                       last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
                       last.result.iterations, med, *mn, *mx, es, ds);
         csv << line;
         std::snprintf(line, sizeof line,
-                      "| %s | %s | %s | %d | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %.3f (%.3f–%.3f) | "
+                      "| %s | %s | %s | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %.3f (%.3f–%.3f) | "
                       "%.0f%% | %.0f%% |\n",
-                      problem.c_str(), tname.c_str(), sname.c_str(), segments, last.variables, last.constraints,
+                      problem.c_str(), tname.c_str(), sname.c_str(), mesh.c_str(), last.variables, last.constraints,
                       last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
                       last.result.iterations, med, *mn, *mx, 100 * es, 100 * ds);
         md << line;
