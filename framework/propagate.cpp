@@ -39,6 +39,12 @@ void step(const Rhs& rhs, State& x, double ta, double tb, const PropagateOptions
   odeint::integrate_adaptive(stepper, std::cref(rhs), x, ta, tb, (tb - ta) / 20.0);
 }
 
+const PhaseTrajectory::Segment* segment_of(const PhaseTrajectory& pt, double t) {
+  for (const auto& s : pt.segments)
+    if (t >= pt.time[s.first] && t <= pt.time[s.last]) return &s;
+  return nullptr;
+}
+
 }  // namespace
 
 PhaseTrajectory propagate(const Problem& problem, int ip, const std::vector<double>& parameters,
@@ -105,25 +111,11 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
     v.states = ph.state_names();
     v.max_error.assign(ph.num_states(), 0.0);
     State x = pt.states[0];
-    // Segment by segment, so that the control interpolant of each segment is used on it alone.
+    // Point by point, each step under the control polynomial of the segment that contains it.
     for (int k = 0; k + 1 < pt.size(); ++k) {
       const double ta = pt.time[k], tb = pt.time[k + 1];
-      const double tm = 0.5 * (ta + tb);
-      rhs.u = [&pt, tm](double t, const State&) {
-        // Evaluate the control polynomial of the segment that contains this step.
-        PhaseTrajectory::Segment const* seg = nullptr;
-        for (const auto& s : pt.segments)
-          if (tm >= pt.time[s.first] && tm <= pt.time[s.last]) { seg = &s; break; }
-        if (!seg) return pt.control_at(t);
-        std::vector<double> r(pt.controls[0].size(), 0.0);
-        for (int i = seg->first; i <= seg->last; ++i) {
-          double li = 1.0;
-          for (int j = seg->first; j <= seg->last; ++j)
-            if (j != i) li *= (t - pt.time[j]) / (pt.time[i] - pt.time[j]);
-          for (size_t q = 0; q < r.size(); ++q) r[q] += li * pt.controls[i][q];
-        }
-        return r;
-      };
+      const PhaseTrajectory::Segment* seg = segment_of(pt, 0.5 * (ta + tb));
+      rhs.u = [&pt, seg](double t, const State&) { return seg ? pt.control_at(t, *seg) : pt.control_at(t); };
       step(rhs, x, ta, tb, options);
       for (int r = 0; r < ph.num_states(); ++r)
         v.max_error[r] = std::max(v.max_error[r], std::abs(x[r] - pt.states[k + 1][r]));
@@ -133,6 +125,29 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
     out.push_back(std::move(v));
   }
   return out;
+}
+
+std::vector<double> segment_errors(const Problem& problem, const Trajectory& solution, int ip,
+                                   const PropagateOptions& options) {
+  const Phase& ph = problem.phase(ip);
+  const PhaseTrajectory& pt = solution.phases.at(ip);
+  const int np = static_cast<int>(solution.parameters.size());
+  Rhs rhs{ph.dynamics(np), ph.num_states(), ph.num_controls(), np, &solution.parameters, nullptr, {}};
+  std::vector<double> scale(ph.num_states(), 1.0);
+  for (const auto& x : pt.states)
+    for (int r = 0; r < ph.num_states(); ++r) scale[r] = std::max(scale[r], 1.0 + std::abs(x[r]));
+  std::vector<double> err;
+  for (const auto& seg : pt.segments) {
+    rhs.u = [&pt, &seg](double t, const State&) { return pt.control_at(t, seg); };
+    State x = pt.states[seg.first];
+    double e = 0;
+    for (int k = seg.first; k < seg.last; ++k) {
+      step(rhs, x, pt.time[k], pt.time[k + 1], options);
+      for (int r = 0; r < ph.num_states(); ++r) e = std::max(e, std::abs(x[r] - pt.states[k + 1][r]) / scale[r]);
+    }
+    err.push_back(e);
+  }
+  return err;
 }
 
 }  // namespace lobatto

@@ -38,4 +38,10 @@ struct PhaseVerification {
 std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& solution,
                                       const PropagateOptions& options = {});
 
+// Local error of each segment of phase ip: re-integrated from the solution's state at the
+// segment's start under the segment's own control polynomial, compared at its points; the
+// largest |error| / (1 + max |x|) over states and points.
+std::vector<double> segment_errors(const Problem& problem, const Trajectory& solution, int ip,
+                                   const PropagateOptions& options = {});
+
 }  // namespace lobatto

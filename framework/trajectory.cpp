@@ -66,10 +66,14 @@ std::vector<double> PhaseTrajectory::state_at(double t) const {
 std::vector<double> PhaseTrajectory::control_at(double t) const {
   const Segment* s = find_segment(*this, t);
   if (!s) return linear(time, controls, t);
+  return control_at(t, *s);
+}
+
+std::vector<double> PhaseTrajectory::control_at(double t, const Segment& s) const {
   std::vector<double> r(controls[0].size(), 0.0);
-  for (int i = s->first; i <= s->last; ++i) {
+  for (int i = s.first; i <= s.last; ++i) {
     double li = 1.0;
-    for (int j = s->first; j <= s->last; ++j)
+    for (int j = s.first; j <= s.last; ++j)
       if (j != i) li *= (t - time[j]) / (time[i] - time[j]);
     for (size_t k = 0; k < r.size(); ++k) r[k] += li * controls[i][k];
   }

@@ -27,6 +27,8 @@ struct PhaseTrajectory {
   double final_time() const { return time.back(); }
   std::vector<double> state_at(double t) const;
   std::vector<double> control_at(double t) const;
+  // The control polynomial of segment s at t (also outside the segment's own interval).
+  std::vector<double> control_at(double t, const Segment& s) const;
   int state_index(const std::string& n) const;
   int control_index(const std::string& n) const;
 };

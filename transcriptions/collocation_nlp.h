@@ -86,6 +86,7 @@ class LocalCollocation : public Transcription {
     return std::make_unique<CollocationNlp>(problem, scheme_);
   }
   const CollocationScheme& scheme() const { return scheme_; }
+  int order() const override { return scheme_.order; }
 
  private:
   CollocationScheme scheme_;

@@ -29,6 +29,7 @@ class Transcription {
  public:
   virtual ~Transcription() = default;
   virtual std::unique_ptr<TranscribedNlp> transcribe(const Problem& problem) const = 0;
+  virtual int order() const = 0;  // order of accuracy at segment ends
 };
 
 }  // namespace lobatto
