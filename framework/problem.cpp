@@ -51,6 +51,11 @@ Problem& Problem::summary(Summary s) {
   return *this;
 }
 
+Problem& Problem::series(SeriesFn f) {
+  series_ = std::move(f);
+  return *this;
+}
+
 Problem& Problem::published_optimum(double value, std::string source) {
   published_ = value;
   published_source_ = std::move(source);

@@ -92,6 +92,14 @@ class Problem {
   // A problem-specific summary written into solution.json.
   using Summary = std::function<nlohmann::json(const Trajectory&)>;
   Problem& summary(Summary s);
+  // Quantities derived from a solution for plots (e.g. Cartesian positions, eccentricity).
+  struct Series {
+    std::string phase, name, label;  // label: axis text with units
+    std::vector<double> time, values;
+  };
+  using SeriesFn = std::function<std::vector<Series>(const Trajectory&)>;
+  Problem& series(SeriesFn f);
+  const SeriesFn& series() const { return series_; }
   // Published optimum (for relative errors in benchmarks and tests).
   Problem& published_optimum(double value, std::string source);
 
@@ -115,6 +123,7 @@ class Problem {
   Objective objective_ = integral_costs_only();
   double sign_ = 1.0;
   Summary summary_;
+  SeriesFn series_;
   std::optional<double> published_;
   std::string published_source_;
 };

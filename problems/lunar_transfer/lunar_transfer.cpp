@@ -1,6 +1,7 @@
 // The optimal low-thrust Earth-moon transfer of Herman & Conway (1998): two phases in
 // equinoctial elements, the moon on its eccentric inclined Keplerian orbit, third-body gravity
 // in both phases, minimum total time.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -264,6 +265,53 @@ Problem make_lunar_transfer(const Settings& s) {
                           {"earth_revolutions", (e.states.back()[1] - e.states.front()[1]) / (2 * pi)},
                           {"moon_revolutions", (m.states.back()[1] - m.states.front()[1]) / (2 * pi)},
                           {"final_orbit", {{"radius_rm", xf[0]}, {"eccentricity", ecc}, {"inclination_deg", inc}}}};
+  });
+  // For plots: positions (departure on the ECI basis in R_E, arrival on the moon-plane basis in
+  // R_M), radius, eccentricity and inclination, sampled densely from the interpolant; and the
+  // moon's position during the departure (its orbit).
+  p.series([model](const Trajectory& t) {
+    std::vector<Problem::Series> out;
+    for (int ip = 0; ip < 2; ++ip) {
+      const auto& ph = t.phases[ip];
+      const std::string unit = ip == 0 ? "R_E" : "R_M";
+      const double day = ip == 0 ? kTuEarth / kDay : kTuMoon / kDay;
+      std::vector<Problem::Series> s = {{ph.name, "x", "x, " + unit},
+                                        {ph.name, "y", "y, " + unit},
+                                        {ph.name, "z", "z, " + unit},
+                                        {ph.name, "radius", "radius, " + unit},
+                                        {ph.name, "semimajor_axis", "semimajor axis, " + unit},
+                                        {ph.name, "eccentricity", "eccentricity"},
+                                        {ph.name, "inclination", "inclination, deg"},
+                                        {ph.name, "alpha", "alpha, deg"},
+                                        {ph.name, "beta", "beta, deg"}};
+      if (ip == 0)
+        for (const char* n : {"moon_x", "moon_y", "moon_z"}) s.push_back({ph.name, n, std::string(n) + ", R_E"});
+      const int samples = 4000;
+      for (int k = 0; k < samples; ++k) {
+        const double tt = ph.initial_time() + (ph.final_time() - ph.initial_time()) * k / (samples - 1.0);
+        const auto x = ph.state_at(tt);
+        const auto u = ph.control_at(tt);
+        double r[3], v[3];
+        lunar::position_velocity(x.data(), 1.0, r, v);
+        const double e = std::hypot(x[2], x[3]), inc = 2 * std::atan(std::hypot(x[4], x[5])) * 180 / pi;
+        const bool angles = model->control == ControlKind::angles;
+        const double alpha = angles ? u[0] : std::asin(std::clamp(u[2], -1.0, 1.0));
+        const double beta = angles ? u[1] : std::atan2(u[0], u[1]);
+        double vals[] = {r[0], r[1], r[2], std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), x[0], e, inc,
+                         alpha * 180 / pi, beta * 180 / pi, 0, 0, 0};
+        if (ip == 0) {
+          double rm[3], vm[3];
+          lunar::moon_state(model->moon, tt, rm, vm);
+          vals[9] = rm[0], vals[10] = rm[1], vals[11] = rm[2];
+        }
+        for (size_t i = 0; i < s.size(); ++i) {
+          s[i].time.push_back(tt * day);
+          s[i].values.push_back(vals[i]);
+        }
+      }
+      out.insert(out.end(), s.begin(), s.end());
+    }
+    return out;
   });
   return p;
 }
