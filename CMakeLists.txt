@@ -24,7 +24,9 @@ add_library(lobatto SHARED
   framework/nlp.cpp
   framework/phase.cpp
   framework/problem.cpp
+  framework/interrupt.cpp
   framework/propagate.cpp
+  framework/refine.cpp
   framework/registry.cpp
   framework/scaling.cpp
   framework/settings.cpp
@@ -36,20 +38,27 @@ add_library(lobatto SHARED
   transcriptions/local_collocation.cpp
   solvers/solver.cpp
   solvers/ipopt_solver.cpp
+  solvers/nlopt_solver.cpp
+  solvers/ceres_solver.cpp
+  solvers/ceres_feasibility.cpp
   apps/cli.cpp
+  apps/plot_command.cpp
+  apps/compare_command.cpp
   bench/bench_command.cpp
-  problems/brachistochrone/brachistochrone.cpp
-  problems/bryson_denham/bryson_denham.cpp
-  problems/orbit_raising/orbit_raising.cpp
-  problems/lunar_transfer/lunar_transfer.cpp
 )
+# A problem is a folder under problems/ and nothing else: its sources are found here.
+file(GLOB LOBATTO_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/problems/*/*.cpp)
+target_sources(lobatto PRIVATE ${LOBATTO_PROBLEM_SOURCES})
 add_library(lobatto::lobatto ALIAS lobatto)
 target_include_directories(lobatto PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/lobatto>)
+# Users need Ceres only for its header-only ceres/jet.h (the AD scalar): its include path is
+# public, its libraries (the ceres back end's) private.
 target_link_libraries(lobatto
-  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json Boost::headers
-  PRIVATE PkgConfig::IPOPT)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
+  PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
+target_include_directories(lobatto SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 
 add_executable(lobatto_cli apps/main.cpp)
 set_target_properties(lobatto_cli PROPERTIES OUTPUT_NAME lobatto)
@@ -59,3 +68,4 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+include(cmake/Install.cmake)

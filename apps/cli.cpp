@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/gnuplot.h"
 #include "framework/errors.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
@@ -14,6 +15,9 @@
 namespace lobatto {
 
 int run_bench(const std::vector<std::string>& args);  // bench/bench_command.cpp
+int run_plot(const std::vector<std::string>& args);   // apps/plot_command.cpp
+int run_compare(const std::vector<std::string>& args);  // apps/compare_command.cpp
+std::vector<std::string> plot_solution(const std::string& solution, const std::string& dir);  // apps/plot_command.cpp
 
 namespace {
 
@@ -23,6 +27,10 @@ commands:
   list                         problems (with cases and settings), transcriptions, solvers
   solve PROBLEM [options]      solve a registered problem
   bench [options]              benchmarks (see 'lobatto bench --help')
+  plot SOLUTION.json [--out DIR]
+                               figures of a solution, PNG and SVG (see 'lobatto plot --help')
+  compare PROBLEM [options]    transcriptions against mesh size: error, NLP size, time (see
+                               'lobatto compare --help')
   help                         this text
 
 solve options:
@@ -40,6 +48,7 @@ solve options:
   --out DIR                    where solution.json and the per-phase CSVs go (default: .)
   --force                      overwrite a converged solution.json with a failed one
   --quiet                      no per-iteration progress on stderr
+  --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
 
 std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s) {
@@ -150,7 +159,7 @@ bool existing_is_converged(const std::string& path) {
 int cmd_solve(const std::vector<std::string>& args) {
   SolveRequest req;
   std::string out = ".";
-  bool force = false;
+  bool force = false, plot = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -174,24 +183,39 @@ int cmd_solve(const std::vector<std::string>& args) {
     else if (a == "--out") out = value();
     else if (a == "--force") force = true;
     else if (a == "--quiet") req.solver_options.quiet = true;
+    else if (a == "--plot") plot = true;
     else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty()) req.problem = a;
     else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
   }
   if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
   validate(req);
+  if (plot) gnuplot::require();
   const SolveOutcome o = solve(req);
   print_summary(o);
   std::filesystem::create_directories(out);
   const std::string target = out + "/solution.json";
+  std::string written = target;
   if (!o.converged() && !force && existing_is_converged(target)) {
     const std::string alt = out + "/failed";
     write_solution(o, alt);
+    written = alt + "/solution.json";
     std::printf("written        %s/solution.json (kept the converged %s; --force overwrites it)\n", alt.c_str(),
                 target.c_str());
   } else {
     write_solution(o, out);
     std::printf("written        %s\n", target.c_str());
+  }
+  if (plot) {
+    std::fflush(stdout);
+    try {
+      for (const auto& f : plot_solution(written, out + "/plots")) std::printf("written        %s\n", f.c_str());
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "lobatto: plotting failed: %s\n", e.what());
+      return 1;
+    }
   }
   return o.converged() ? 0 : 1;
 }
@@ -210,7 +234,9 @@ int run_cli(int argc, char** argv) {
     if (cmd == "list") return cmd_list();
     if (cmd == "solve") return cmd_solve(args);
     if (cmd == "bench") return run_bench(args);
-    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, help");
+    if (cmd == "plot") return run_plot(args);
+    if (cmd == "compare") return run_compare(args);
+    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, help");
   } catch (const InputError& e) {
     std::fprintf(stderr, "lobatto: %s\n", e.what());
     return 2;

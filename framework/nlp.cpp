@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/errors.h"
+
 namespace lobatto {
 
 namespace {
@@ -11,6 +13,12 @@ double excess(double v, double lo, double hi) {
   return std::max({0.0, lo - v, v - hi});
 }
 }  // namespace
+
+void require_finite(const Nlp& nlp, const std::vector<double>& x, const std::string& what) {
+  for (int i = 0; i < static_cast<int>(x.size()); ++i)
+    if (!std::isfinite(x[i]))
+      throw InputError(what + " is not finite: " + nlp.variable_name(i) + " = " + std::to_string(x[i]));
+}
 
 double max_violation(Nlp& nlp, const std::vector<double>& x) {
   std::vector<double> g(nlp.num_constraints());

@@ -31,6 +31,10 @@ class Nlp {
   std::vector<int> hess_rows, hess_cols;  // row >= column
 };
 
+// Throws InputError naming the first variable (phase, state or control, point) whose value in
+// x is not finite.
+void require_finite(const Nlp& nlp, const std::vector<double>& x, const std::string& what);
+
 // Largest violation of the constraint and variable bounds at x (unscaled).
 double max_violation(Nlp& nlp, const std::vector<double>& x);
 

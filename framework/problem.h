@@ -96,6 +96,7 @@ class Problem {
   struct Series {
     std::string phase, name, label;  // label: axis text with units
     std::vector<double> time, values;
+    std::string time_label = "time";  // the time axis's text, with units
   };
   using SeriesFn = std::function<std::vector<Series>(const Trajectory&)>;
   Problem& series(SeriesFn f);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
+#include "framework/interrupt.h"
 #include "framework/registry.h"
 
 namespace lobatto {
@@ -115,7 +116,7 @@ class Adapter : public Ipopt::TNLP {
     if (!quiet_)
       std::fprintf(stderr, "  iter %4d  objective % .8e  infeasibility %.2e  dual %.2e  mu %.1e  step %.2e\n",
                    static_cast<int>(iter), obj, inf_pr, inf_du, mu, alpha_pr);
-    return true;
+    return !interrupt_requested();  // false: Ipopt stops with USER_REQUESTED_STOP
   }
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double*,
                          const double*, Ipopt::Index m, const double*, const double* lambda, double obj,
@@ -219,6 +220,7 @@ NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     result.message = "Ipopt failed to initialise";
     return result;
   }
+  InterruptScope interrupt;
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, x0, options.quiet, result);
   const auto status = app->OptimizeTNLP(tnlp);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();

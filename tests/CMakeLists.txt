@@ -6,6 +6,7 @@ add_executable(lobatto_tests
   test_propagate.cpp
   test_lunar_model.cpp
   test_lunar_transfer.cpp
+  test_refine.cpp
   test_solvers.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -17,3 +18,17 @@ gtest_discover_tests(lobatto_tests DISCOVERY_TIMEOUT 60)
 set(LOBATTO_VALIDATOR "${PROJECT_SOURCE_DIR}/../shared/tools/validate-solution.py" CACHE FILEPATH
     "validate-solution.py from the shared folder")
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_VALIDATOR})
+# plot, compare and solve --plot (gnuplot), end to end.
+add_test(NAME plot_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot_compare.sh $<TARGET_FILE:lobatto_cli>)
+set_tests_properties(plot_compare PROPERTIES TIMEOUT 120)
+
+# The installed package and the out-of-tree example (docs/examples/double_integrator) built
+# against it. Needs the build tree built (ctest's caller does that).
+add_test(NAME install_and_example
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_and_example.sh ${CMAKE_COMMAND}
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+set_tests_properties(install_and_example PROPERTIES TIMEOUT 240)
+
+# docs/cli.md and the helps print the same options.
+add_test(NAME cli_doc
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_cli_doc.sh $<TARGET_FILE:lobatto_cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)

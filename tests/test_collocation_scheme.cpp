@@ -56,8 +56,11 @@ TEST(GaussLobatto7, DefectsAreTheHermanConwayScaledForm) {
       EXPECT_NEAR(s.E(j, s.nodes[i]), -HF[j][i], 1e-13);
     }
     EXPECT_NEAR(s.E(j, s.colloc[j]), -HFC[j], 1e-14);
-    for (int c = 0; c < 3; ++c)
-      if (c != j) EXPECT_EQ(s.E(j, s.colloc[c]), 0.0);
+    for (int c = 0; c < 3; ++c) {
+      if (c != j) {
+        EXPECT_EQ(s.E(j, s.colloc[c]), 0.0);
+      }
+    }
   }
   // Slope table: D' = D / w.
   EXPECT_NEAR(s.D(0, 0) / s.quadrature[1], -6.3885614650514932, 1e-12);

@@ -16,6 +16,8 @@ namespace {
 struct Case {
   std::string problem, transcription;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.problem << "/" << c.transcription; }
+
 
 std::vector<Case> all_cases() {
   std::vector<Case> r;

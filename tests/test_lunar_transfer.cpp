@@ -31,6 +31,8 @@ struct TableRow {
   std::string name;
   double mass_percent, tof_days;
 };
+void PrintTo(const TableRow& c, std::ostream* os) { *os << "case " << c.name; }
+
 
 class Table1 : public ::testing::TestWithParam<TableRow> {};
 

@@ -13,6 +13,8 @@ struct Target {
   int segments;
   double tolerance;  // relative
 };
+void PrintTo(const Target& c, std::ostream* os) { *os << c.problem << "/" << c.transcription << "/" << c.segments; }
+
 
 class PublishedOptimum : public ::testing::TestWithParam<Target> {};
 

@@ -1,1 +1,186 @@
+// The NLopt and Ceres back ends: published optima for every transcription on small meshes,
+// option checking, honest statuses, and the ceres-feasibility presolve.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "framework/errors.h"
+#include "framework/solution_io.h"
+#include "tests/test_support.h"
+
+using namespace lobatto;
+
+namespace {
+
+SolveOutcome run(const std::string& solver, const std::string& problem, const std::string& transcription,
+                 int segments, std::vector<std::pair<std::string, std::string>> options = {},
+                 const std::string& presolve = "") {
+  SolveRequest r;
+  r.problem = problem;
+  r.transcription = transcription;
+  r.segments = {segments};
+  r.solver = solver;
+  r.verify = false;
+  r.presolve = presolve;
+  r.solver_options.quiet = true;
+  r.solver_options.values = std::move(options);
+  return solve(r);
+}
+
+// The InputError message of f(), or "" if it throws none.
+template <class F>
+std::string input_error(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct Case {
+  std::string solver, problem, transcription;
+  int segments;
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.solver << "/" << c.problem << "/" << c.transcription; }
+
+class BackEndOptimum : public ::testing::TestWithParam<Case> {};
+
+// Every case is held to the 1e-3 relative error against the published optimum; the
+// meshes are the smallest that allow it: the trapezoid's own O(h^2) error needs 20/100/40
+// segments (brachistochrone / Bryson-Denham / orbit raising: 3.0e-4, 8.8e-4, 5.2e-4, the same
+// with Ipopt), Hermite-Simpson and Gauss-Lobatto are far inside it from 5-10 segments. The
+// meshes are kept small because NLopt's SLSQP is dense, O(n^3) per iteration.
+TEST_P(BackEndOptimum, ReachesThePublishedOptimum) {
+  const Case c = GetParam();
+  const auto o = run(c.solver, c.problem, c.transcription, c.segments);
+  ASSERT_EQ(o.result.status, SolveStatus::optimal) << o.result.message;
+  ASSERT_TRUE(o.problem.published_value());
+  const double pub = *o.problem.published_value();
+  const double rel = std::abs(o.objective - pub) / std::abs(pub);
+  std::printf("%s %s %s N=%d: %.9f vs %.8g (rel %.2e), %d iterations, %.3f s\n", c.solver.c_str(),
+              c.problem.c_str(), c.transcription.c_str(), c.segments, o.objective, pub, rel, o.result.iterations,
+              o.result.wall_seconds);
+  EXPECT_LT(rel, 1e-3);
+  EXPECT_LT(o.result.max_violation, 1e-6);
+  // The same NLP solved by Ipopt: the back end found the same optimum. 1e-5 relative, because
+  // every back end stops at violations of 1e-8..1e-7 and the objective moves with them
+  // (Bryson-Denham's constrained arc most: about 1e-6 between the three back ends).
+  const auto ref = run("ipopt", c.problem, c.transcription, c.segments);
+  ASSERT_EQ(ref.result.status, SolveStatus::optimal);
+  EXPECT_NEAR(o.objective, ref.objective, 1e-5 * std::abs(ref.objective));
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> r;
+  for (const char* s : {"nlopt", "ceres"}) {
+    r.push_back({s, "brachistochrone", "trapezoid", 20});
+    r.push_back({s, "brachistochrone", "hermite-simpson", 10});
+    r.push_back({s, "brachistochrone", "gauss-lobatto-7", 10});
+    r.push_back({s, "bryson-denham", "trapezoid", 100});
+    r.push_back({s, "bryson-denham", "hermite-simpson", 10});
+    r.push_back({s, "bryson-denham", "gauss-lobatto-7", 10});
+    r.push_back({s, "orbit-raising", "trapezoid", 40});
+    r.push_back({s, "orbit-raising", "hermite-simpson", 10});
+    r.push_back({s, "orbit-raising", "gauss-lobatto-7", 5});  // 10 segments: 9 s with SLSQP
+  }
+  return r;
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, BackEndOptimum, ::testing::ValuesIn(cases()), [](const auto& info) {
+  std::string s = info.param.solver + "_" + info.param.problem + "_" + info.param.transcription;
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+});
+
+TEST(SolverOptions, UnknownKeysAreRefusedWithTheValidOnes) {
+  auto nlopt = make_solver("nlopt");
+  std::string m = input_error([&] { nlopt->check_options({{{"maxevals", "3"}}}); });
+  EXPECT_NE(m.find("unknown nlopt option 'maxevals'"), std::string::npos) << m;
+  for (const char* k : {"algorithm", "local", "constraint_tol", "xtol_rel", "ftol_rel", "maxeval", "maxtime"})
+    EXPECT_NE(m.find(k), std::string::npos) << k << " missing from: " << m;
+
+  auto ceres = make_solver("ceres");
+  m = input_error([&] { ceres->check_options({{{"max_iter", "3"}}}); });
+  EXPECT_NE(m.find("unknown ceres option 'max_iter'"), std::string::npos) << m;
+  for (const char* k : {"max_outer", "max_inner", "constraint_tol", "penalty0"})
+    EXPECT_NE(m.find(k), std::string::npos) << k << " missing from: " << m;
+
+  EXPECT_NE(input_error([&] { nlopt->check_options({{{"maxeval", "abc"}}}); }), "");
+  EXPECT_NE(input_error([&] { ceres->check_options({{{"penalty0", "-1"}}}); }), "");
+  m = input_error([&] { ceres->check_options({{{"objective", "exact"}}}); });
+  EXPECT_NE(m.find("model or sqrt"), std::string::npos) << m;
+}
+
+TEST(SolverOptions, UnknownAlgorithmsAreRefusedWithTheValidOnes) {
+  auto nlopt = make_solver("nlopt");
+  std::string m = input_error([&] { nlopt->check_options({{{"algorithm", "simplex"}}}); });
+  EXPECT_NE(m.find("unknown algorithm 'simplex'"), std::string::npos) << m;
+  for (const char* a : {"slsqp", "auglag", "LD_SLSQP", "LD_AUGLAG", "LD_AUGLAG_EQ", "LD_CCSAQ"})
+    EXPECT_NE(m.find(a), std::string::npos) << a << " missing from: " << m;
+  // A real NLopt algorithm that takes no constraints at all.
+  m = input_error([&] { nlopt->check_options({{{"algorithm", "LD_LBFGS"}}}); });
+  EXPECT_NE(m.find("cannot take the constraints"), std::string::npos) << m;
+  // 'local' belongs to the AUGLAG family only.
+  EXPECT_NE(input_error([&] { nlopt->check_options({{{"local", "mma"}}}); }), "");
+  EXPECT_NE(input_error([&] { nlopt->check_options({{{"algorithm", "auglag"}, {"local", "bfgs"}}}); }), "");
+  EXPECT_EQ(input_error([&] { nlopt->check_options({{{"algorithm", "auglag"}, {"local", "mma"}}}); }), "");
+  // An inequality-only algorithm cannot take the defects, which are equalities.
+  m = input_error([] { run("nlopt", "brachistochrone", "hermite-simpson", 5, {{"algorithm", "LD_CCSAQ"}}); });
+  EXPECT_NE(m.find("inequality constraints only"), std::string::npos) << m;
+}
+
+TEST(SolverOptions, AuglagReachesTheOptimum) {
+  // NLopt's AUGLAG with LBFGS, also through the LD_AUGLAG name (whose default local optimizer
+  // crashes NLopt 2.7.1 unless the back end supplies one).
+  for (const char* a : {"auglag", "LD_AUGLAG"}) {
+    const auto o = run("nlopt", "brachistochrone", "hermite-simpson", 10, {{"algorithm", a}});
+    EXPECT_EQ(o.result.status, SolveStatus::optimal) << a << ": " << o.result.message;
+    EXPECT_NEAR(o.objective, 1.8016, 1e-3 * 1.8016) << a;
+  }
+}
+
+TEST(SolverStatus, AnNloptRunCutShortIsNotOptimal) {
+  const auto o = run("nlopt", "orbit-raising", "hermite-simpson", 10, {{"maxeval", "3"}});
+  EXPECT_NE(o.result.status, SolveStatus::optimal) << o.result.message;
+  EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
+  EXPECT_EQ(o.result.x.size(), static_cast<size_t>(o.variables));
+  EXPECT_EQ(o.result.lambda.size(), static_cast<size_t>(o.constraints));
+  EXPECT_LE(o.result.iterations, 3);
+}
+
+TEST(SolverStatus, ACeresRunCutShortIsNotOptimal) {
+  const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"max_outer", "1"}});
+  EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
+}
+
+TEST(SolverPresolve, CeresFeasibilityReducesTheViolationOfTheDefaultGuess) {
+  const auto o = run("ipopt", "orbit-raising", "hermite-simpson", 10, {}, "ceres-feasibility");
+  std::printf("presolve: scaled max violation %.3e -> %.3e\n", o.presolve_violation_before,
+              o.presolve_violation_after);
+  EXPECT_GT(o.presolve_violation_before, 0);
+  EXPECT_GE(o.presolve_violation_after, 0);
+  EXPECT_LT(o.presolve_violation_after, o.presolve_violation_before);
+  EXPECT_EQ(o.result.status, SolveStatus::optimal) << o.result.message;
+  EXPECT_NEAR(o.objective, 1.52528, 1e-3 * 1.52528);
+  const auto j = solution_json(o);
+  ASSERT_TRUE(j.contains("presolve"));
+  EXPECT_EQ(j["presolve"]["name"], "ceres-feasibility");
+  EXPECT_DOUBLE_EQ(j["presolve"]["violation_after"].get<double>(), o.presolve_violation_after);
+  // Without a presolve the outcome says so and the JSON has no presolve object.
+  const auto plain = run("ipopt", "orbit-raising", "hermite-simpson", 10);
+  EXPECT_EQ(plain.presolve_violation_before, -1);
+  EXPECT_FALSE(solution_json(plain).contains("presolve"));
+}
+
+TEST(SolverPresolve, UnknownPresolveIsRefusedWithTheValidOnes) {
+  SolveRequest r;
+  r.problem = "orbit-raising";
+  r.presolve = "feasibility";
+  const std::string m = input_error([&] { validate(r); });
+  EXPECT_NE(m.find("unknown presolve 'feasibility'; valid: ceres-feasibility"), std::string::npos) << m;
+}
+
+}  // namespace

@@ -286,6 +286,7 @@ Problem make_lunar_transfer(const Settings& s) {
                                         {ph.name, "beta", "beta, deg"}};
       if (ip == 0)
         for (const char* n : {"moon_x", "moon_y", "moon_z"}) s.push_back({ph.name, n, std::string(n) + ", R_E"});
+      for (auto& x : s) x.time_label = "time since lunar perigee, days";
       const int samples = 4000;
       for (int k = 0; k < samples; ++k) {
         const double tt = ph.initial_time() + (ph.final_time() - ph.initial_time()) * k / (samples - 1.0);

@@ -71,6 +71,17 @@ grep -q '"status": "iteration_limit"' "$ok/failed/solution.json" && passes=$((pa
 grep -q "largest violations:" "$work/out" && passes=$((passes + 1)) ||
   { echo "FAIL failed solve did not list the largest violations"; failures=$((failures + 1)); }
 
+# Ctrl-C during a solve: the last iterate is written with status "interrupted", exit 1.
+int=$work/interrupted
+"$LOBATTO" solve lunar-transfer --case C --segments 80,60 --out "$int" --quiet >"$work/out" 2>"$work/err" &
+pid=$!
+sleep 2
+kill -INT "$pid"
+wait "$pid"
+got=$?
+if [ "$got" -eq 1 ] && grep -q '"status": "interrupted"' "$int/solution.json"; then passes=$((passes + 1)); else
+  echo "FAIL interrupt: exit $got"; cat "$work/err"; failures=$((failures + 1)); fi
+
 lunar=$work/lunar
 check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
 if python3 "$VALIDATE" "$lunar/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then passes=$((passes + 1)); else

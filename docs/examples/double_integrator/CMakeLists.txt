@@ -1,0 +1,11 @@
+# An out-of-tree problem built against an installed lobatto:
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/lobatto/prefix && cmake --build build
+cmake_minimum_required(VERSION 3.25)
+project(double_integrator LANGUAGES CXX)
+
+find_package(lobatto CONFIG REQUIRED)  # the target lobatto::lobatto, C++20, its dependencies
+
+# The problem's source goes into the executable itself: its registration runs when the program
+# starts. (Put into a static library, the unreferenced object file would be dropped.)
+add_executable(double_integrator main.cpp double_integrator.cpp)
+target_link_libraries(double_integrator PRIVATE lobatto::lobatto)

@@ -1,0 +1,391 @@
+// The ceres back end: an augmented-Lagrangian (AL) method, Conn-Gould-Toint / Birgin-Martinez
+// style, whose subproblems Ceres Solver solves as bound-constrained nonlinear least squares.
+//
+// Problem: min f(x) s.t. g_l <= g(x) <= g_u, x_l <= x <= x_u. A ranged row (g_l < g_u) gets a
+// slack s_j in [g_l, g_u]; with t_j = s_j there and t_j = g_l on an equality row, the
+// constraints are c(z) = g(x) - t = 0, z = (x, s). Outer iteration k minimises, over z within
+// its bounds,
+//     L_A(z) = f(x) + lambda^T c + (rho/2) |c|^2 = f(x) + (rho/2) |c + lambda/rho|^2 + const,
+// to a projected-gradient tolerance omega_k (0.1, 0.01, ... down to dual_tol/10), then sets
+// lambda <- lambda + rho c (safeguarded to |lambda| <= 1e12) and rho <- 10 rho when max|c| did not
+// fall by a factor 4. It stops, "optimal", when max|c| <= constraint_tol and the projected
+// gradient of the Lagrangian f + lambda^T c is <= dual_tol. Multipliers: the final lambda.
+// Ceres minimises (1/2) sum r_i^2, so the constraint part is the residuals
+// r_j = sqrt(rho) (c_j + lambda_j/rho). How the objective enters, option objective=:
+//
+//  model (default): a Gauss-Newton model. The subproblem is minimised by trust-region Newton
+//    steps; each step is one Ceres solve of the quadratic model of L_A at z_k,
+//        grad f^T d + (1/2) d^T (H + sigma C^T C + delta I) d  +  (rho_m/2) |c_k + C d + lambda_m/rho_m|^2,
+//    H the exact Hessian of the Lagrangian at mu = lambda + rho c_k, C = dc/dz the exact sparse
+//    Jacobian, the first term as residuals R d + w with R^T R its matrix (sparse Cholesky) and
+//    R^T w = grad f, rho_m = rho - sigma, lambda_m = lambda + sigma c_k: together exactly Newton's
+//    model H + rho C^T C of L_A plus the Levenberg-Marquardt term delta I (sigma only moves
+//    curvature across the constraints from one sum of squares to the other, so that the first
+//    is positive definite). A step is kept when L_A falls by at least 1% of the model's
+//    prediction, after a second-order correction back towards the curved constraints if that
+//    helps; delta follows the ratio of actual to predicted decrease.
+//    Limits: positive definiteness may need a large delta far from a solution (slow, gradient-
+//    like steps there). Each step is a fresh Ceres solve, and Ceres redoes the symbolic analysis
+//    of its normal equations every time, over the rows of R, which carry the Cholesky fill-in:
+//    that dominates on large NLPs (the lunar transfer, 2332 variables: about a minute per outer
+//    iteration, against Ipopt's second for the whole solve). Fine for small and medium meshes.
+//
+//  sqrt: the shifted square root r_0 = sqrt(2 (f - f_low)), d r_0/dx = grad f / r_0, with
+//    f_low = f(x_k) - max(1, |f(x_k)|) reset every outer iteration (a trial point with f <= f_low
+//    is a failed evaluation, Ceres shrinks its step), and Ceres's own Levenberg-Marquardt on the
+//    nonlinear residuals. Half the sum of squares is L_A exactly, so the subproblem's stationary
+//    points are right, but Ceres's model Hessian is only J^T J: rho C^T C plus a spurious
+//    rank-one grad f grad f^T / (4 (f - f_low)); the curvature of the Lagrangian never enters.
+//    Along the constraints that is a trust-region gradient method: linear convergence, slow
+//    where the optimum is set by second-order information (minimum time with a free control
+//    profile, e.g. the brachistochrone), many inner iterations for tight tolerances.
+//
+// Both: bounds are Ceres parameter bounds, one parameter block per variable and slack, one
+// residual block per constraint row (see solvers/ceres_feasibility.h); Ceres's projection of
+// its step onto the box stalls on binding bounds, so those are held explicitly. Exact
+// derivatives only: no numeric differentiation anywhere.
+#include "solvers/ceres_solver.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "framework/errors.h"
+#include "framework/interrupt.h"
+#include "framework/registry.h"
+#include "solvers/ceres_feasibility.h"
+
+namespace lobatto {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using LsObjective = CeresLeastSquares::Objective;
+
+struct Config {
+  int max_outer = 30, max_inner = 200;
+  double constraint_tol = 1e-8, dual_tol = 1e-6, penalty0 = 10;
+  bool model = true;
+};
+
+const std::vector<std::string>& option_keys() {
+  static const std::vector<std::string> k = {"max_outer", "max_inner", "constraint_tol", "dual_tol", "penalty0",
+                                             "objective"};
+  return k;
+}
+
+double positive(const std::string& key, const std::string& v) {
+  std::istringstream in(v);
+  double d;
+  if (!(in >> d) || !(in >> std::ws).eof() || !std::isfinite(d) || d <= 0)
+    throw InputError("ceres option '" + key + "' takes a positive number, got '" + v + "'");
+  return d;
+}
+
+int count(const std::string& key, const std::string& v) {
+  const double d = positive(key, v);
+  if (d != std::floor(d) || d > 1e9)
+    throw InputError("ceres option '" + key + "' takes a positive integer, got '" + v + "'");
+  return static_cast<int>(d);
+}
+
+Config parse(const SolverOptions& options) {
+  Config c;
+  for (const auto& [k, v] : options.values) {
+    if (k == "max_outer") c.max_outer = count(k, v);
+    else if (k == "max_inner") c.max_inner = count(k, v);
+    else if (k == "constraint_tol") c.constraint_tol = positive(k, v);
+    else if (k == "dual_tol") c.dual_tol = positive(k, v);
+    else if (k == "penalty0") c.penalty0 = positive(k, v);
+    else if (k == "objective") {
+      if (v != "model" && v != "sqrt") throw InputError("ceres option 'objective' takes model or sqrt, got '" + v + "'");
+      c.model = v == "model";
+    } else {
+      throw InputError("unknown ceres option '" + k + "'; valid: " + join_names(option_keys()));
+    }
+  }
+  return c;
+}
+
+double inf_norm(const std::vector<double>& v) {
+  double m = 0;
+  for (double a : v) m = std::max(m, std::abs(a));
+  return m;
+}
+
+// The quadratic model of the augmented Lagrangian L_A = f + lambda^T c + (rho/2)|c|^2 at the
+// current z = (x, s), as residuals for CeresLeastSquares::set_model. Its Hessian is
+//     H + rho C^T C + delta I,   H the Hessian of the Lagrangian f + mu^T g, mu = lambda + rho c,
+// C = dc/dz: exactly Newton's model of L_A (c's own curvature sits in H through mu) plus a
+// Levenberg-Marquardt term. Least squares needs it as a sum of squares, so it is split
+//     (H + sigma C^T C + delta I)  +  (rho - sigma) C^T C,
+// the first factored as R^T R (sparse Cholesky, AMD ordering), the second being the rows'
+// residuals with weight rho_m = rho - sigma and lambda_m = lambda + sigma c (same gradient).
+// sigma runs 0, rho/1e4 ... rho/2 to the first that makes the first part positive definite (by
+// Finsler's lemma one exists, with a large enough rho, where the reduced Hessian is); if none
+// does, delta grows. Fixed variables (x_l = x_u) are left out, with a unit diagonal.
+class ModelBuilder {
+ public:
+  ModelBuilder(Nlp& nlp, std::vector<int> slack_of, int nz)
+      : nlp_(nlp), n_(nlp.num_variables()), m_(nlp.num_constraints()), nz_(nz), slack_of_(std::move(slack_of)) {}
+
+  bool build(const std::vector<double>& z, const std::vector<double>& c, const std::vector<double>& lambda, double rho,
+             double delta, CeresLeastSquares::Model& out, NlpResult& timing) {
+    std::vector<double> mu(m_);
+    for (int j = 0; j < m_; ++j) mu[j] = lambda[j] + rho * c[j];
+    std::vector<double> h(nlp_.hessian_nonzeros()), jv(nlp_.jacobian_nonzeros()), g(n_);
+    const auto t = Clock::now();
+    try {
+      nlp_.hessian(z.data(), 1.0, mu.data(), h.data());
+      nlp_.jacobian(z.data(), jv.data());
+      nlp_.objective_gradient(z.data(), g.data());
+    } catch (const std::exception&) {
+      return false;
+    }
+    const double dt = std::chrono::duration<double>(Clock::now() - t).count();
+    timing.eval_seconds += dt;
+    timing.derivative_seconds += dt;
+    using Sparse = Eigen::SparseMatrix<double>;
+    auto fixed = [&](int i) { return i < n_ && nlp_.x_lower[i] == nlp_.x_upper[i]; };
+    std::vector<Eigen::Triplet<double>> tr;
+    for (size_t k = 0; k < h.size(); ++k) {
+      if (!std::isfinite(h[k])) return false;
+      if (!fixed(nlp_.hess_rows[k]) && !fixed(nlp_.hess_cols[k]))
+        tr.emplace_back(nlp_.hess_rows[k], nlp_.hess_cols[k], h[k]);
+    }
+    for (int i = 0; i < n_; ++i)
+      if (fixed(i)) tr.emplace_back(i, i, 1.0);
+    Sparse H(nz_, nz_), C(m_, nz_), I(nz_, nz_);
+    H.setFromTriplets(tr.begin(), tr.end());
+    tr.clear();
+    for (size_t k = 0; k < jv.size(); ++k) {
+      if (!std::isfinite(jv[k])) return false;
+      if (!fixed(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
+    }
+    for (int j = 0; j < m_; ++j)
+      if (slack_of_[j] >= 0) tr.emplace_back(j, slack_of_[j], -1.0);
+    C.setFromTriplets(tr.begin(), tr.end());
+    C_ = C;
+    I.setIdentity();
+    const Sparse CtC = Sparse(C.transpose() * C).triangularView<Eigen::Lower>();
+    Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::AMDOrdering<int>> llt;
+    double sigma = 0;
+    bool ok = false;
+    for (double share : {0.0, 1e-4, 1e-3, 1e-2, 1e-1, 0.5}) {
+      sigma = share * rho;
+      llt.compute(Sparse(H + sigma * CtC + delta * I));
+      if ((ok = llt.info() == Eigen::Success)) break;
+    }
+    if (!ok) return false;
+    // P A P^T = L L^T, so d^T A d = |L^T P d|^2: R = L^T P, and R^T w = g for w = L^-1 P g.
+    const Sparse L = llt.matrixL();
+    const Sparse R = Sparse(L.transpose()) * llt.permutationP();
+    Eigen::VectorXd gz = Eigen::VectorXd::Zero(nz_);
+    for (int i = 0; i < n_; ++i)
+      if (!fixed(i)) gz[i] = g[i];
+    const Eigen::VectorXd w = llt.matrixL().solve(llt.permutationP() * gz);
+    out = {};
+    out.center = z;
+    for (int col = 0; col < R.outerSize(); ++col)
+      for (Sparse::InnerIterator it(R, col); it; ++it) {
+        out.rows.push_back(static_cast<int>(it.row()));
+        out.cols.push_back(static_cast<int>(it.col()));
+        out.values.push_back(it.value());
+      }
+    out.offset.assign(w.data(), w.data() + nz_);
+    out.rho = rho - sigma;
+    out.lambda.resize(m_);
+    for (int j = 0; j < m_; ++j) out.lambda[j] = lambda[j] + sigma * c[j];
+    return true;
+  }
+
+  // Second-order correction: the least-norm dz with C dz = -e, C = dc/dz at the last model's
+  // centre and e the part of c at the trial point that its linearisation misses. A step along
+  // curved constraints violates them to second order, which the quadratic model cannot see
+  // and a large rho magnifies; this moves the trial point back.
+  std::vector<double> correction(const std::vector<double>& c) const {
+    using Sparse = Eigen::SparseMatrix<double>;
+    Sparse CCt = Sparse(C_ * C_.transpose());
+    Sparse I(m_, m_);
+    I.setIdentity();
+    Eigen::SimplicialLDLT<Sparse> ldlt(Sparse(CCt + 1e-10 * I));
+    if (ldlt.info() != Eigen::Success) return {};
+    const Eigen::VectorXd y = ldlt.solve(-Eigen::Map<const Eigen::VectorXd>(c.data(), m_));
+    const Eigen::VectorXd dz = C_.transpose() * y;
+    if (!dz.allFinite()) return {};
+    return std::vector<double>(dz.data(), dz.data() + nz_);
+  }
+
+ private:
+  Nlp& nlp_;
+  int n_, m_, nz_;
+  std::vector<int> slack_of_;
+  Eigen::SparseMatrix<double> C_;
+};
+
+}  // namespace
+
+void CeresSolver::check_options(const SolverOptions& options) const { parse(options); }
+
+NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
+  const Config cfg = parse(options);
+  NlpResult result;
+  const auto start = Clock::now();
+  InterruptScope interrupt;
+  const int m = nlp.num_constraints();
+  CeresLeastSquares ls(nlp, x0, cfg.model ? LsObjective::model : LsObjective::shifted_sqrt);
+  ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
+  ls.rho = cfg.penalty0;
+  ls.lambda.assign(m, 0.0);
+  double v_prev = inf_norm(ls.residual());
+  double v = v_prev, dual = INFINITY;
+  double delta = 1e-4;  // model mode: the Levenberg-Marquardt weight on |d|^2, adapted by the step ratio
+  result.status = SolveStatus::iteration_limit;
+  std::string last;
+  int outer = 0, solved = 0;  // solved: subproblems finished (to omega)
+  auto multipliers = [&] {
+    const std::vector<double> c = ls.residual();
+    std::vector<double> mu(m);
+    for (int j = 0; j < m; ++j) mu[j] = ls.lambda[j] + ls.rho * c[j];
+    return mu;
+  };
+  for (; outer < cfg.max_outer; ++outer) {
+    const double f = ls.objective();
+    if (!std::isfinite(f)) {
+      result.status = SolveStatus::failed;
+      last = "the NLP cannot be evaluated at the current point";
+      break;
+    }
+    // Inexact early subproblems, tighter as the multipliers settle.
+    const double omega = std::max(0.1 * cfg.dual_tol, std::pow(0.1, solved + 1));
+    int used = 0;
+    bool failed = false;
+    if (!cfg.model) {
+      ls.f_low = f - std::max(1.0, std::abs(f));
+      const auto inner = ls.solve(cfg.max_inner, omega);
+      used = inner.iterations;
+      last = inner.message;
+      failed = !inner.usable;
+    } else {
+      // Minimise the augmented Lagrangian by trust-region Newton steps: each step is one Ceres
+      // solve of its quadratic model (objective model with the Lagrangian's curvature, rows
+      // linearised), accepted when the true augmented Lagrangian falls by a fair share of the
+      // model's prediction; delta (a Levenberg-Marquardt weight on |d|^2) adapts to that ratio.
+      int steps = 0;
+      while (used < cfg.max_inner && steps < cfg.max_inner && !interrupt_requested()) {
+        const std::vector<double> c = ls.residual(), mu = multipliers();
+        if (ls.projected_gradient(mu) <= omega) break;
+        CeresLeastSquares::Model model;
+        double shift = delta;
+        bool built = false;
+        while (!(built = builder.build(ls.state(), c, ls.lambda, ls.rho, shift, model, result)) && shift < 1e8)
+          shift *= 10;
+        if (!built) {
+          failed = true;
+          last = "no positive definite model of the augmented Lagrangian's Hessian";
+          break;
+        }
+        ++steps;
+        const std::vector<double> z0 = ls.state();
+        const double phi0 = ls.objective() + ls.penalty();
+        ls.set_model(std::move(model));
+        const double m0 = ls.model_cost();
+        const auto inner = ls.solve(std::max(1, cfg.max_inner - used), 1e-3 * omega);
+        used += std::max(1, inner.iterations);
+        last = inner.message;
+        const double pred = m0 - ls.model_cost();
+        const double phi1 = ls.objective() + ls.penalty();
+        if (!inner.usable || !(pred > 1e-16 * (1 + std::abs(phi0)))) {
+          ls.set_state(z0);
+          if (inner.usable) break;  // the model sees no further decrease
+          delta = 4 * shift;
+          continue;
+        }
+        double ratio = std::isfinite(phi1) ? (phi0 - phi1) / pred : -1;
+        if (ratio < 0.75) {
+          // Try the second-order correction of the trial point; keep it if it does better.
+          const std::vector<double> z1 = ls.state(), lin = ls.linearised_residual();
+          std::vector<double> second = ls.residual();  // c(z1) minus its linearisation
+          for (int j = 0; j < m; ++j) second[j] -= lin[j];
+          const std::vector<double> dz = builder.correction(second);
+          if (!dz.empty()) {
+            std::vector<double> z2 = z1;
+            for (size_t k = 0; k < z2.size(); ++k) z2[k] += dz[k];
+            ls.set_state(z2);
+            const double phi2 = ls.objective() + ls.penalty();
+            const double ratio2 = std::isfinite(phi2) ? (phi0 - phi2) / pred : -1;
+            if (ratio2 > ratio) ratio = ratio2;
+            else ls.set_state(z1);
+          }
+        }
+        // The weight actually used is shift (>= delta when positive definiteness needed more).
+        if (ratio < 0.01) ls.set_state(z0);  // rejected
+        if (ratio > 0.75) delta = std::max(1e-10, shift / 3);
+        else if (ratio < 0.25) delta = std::min(1e20, shift * 4);
+        else delta = shift;
+      }
+    }
+    result.iterations += used;
+    if (failed) {
+      result.status = SolveStatus::failed;
+      break;
+    }
+    if (interrupt_requested()) {
+      result.status = SolveStatus::interrupted;
+      last = "interrupted";
+      break;
+    }
+    const std::vector<double> c = ls.residual();
+    v = inf_norm(c);
+    std::vector<double> mu(m);
+    for (int j = 0; j < m; ++j) mu[j] = ls.lambda[j] + ls.rho * c[j];
+    dual = ls.projected_gradient(mu);
+    if (!options.quiet)
+      std::fprintf(stderr, "  outer %2d  inner %4d  objective % .8e  violation %.2e  dual %.2e  rho %.1e\n", outer,
+                   used, ls.objective(), v, dual, ls.rho);
+    const bool optimal = v <= cfg.constraint_tol && dual <= cfg.dual_tol;
+    // Model mode: a subproblem left unfinished (inner budget spent) is continued by the next
+    // outer iteration with the same lambda and rho; judging the penalty by an unfinished
+    // subproblem's violation only inflates rho and the conditioning. The sqrt mode rarely
+    // finishes a subproblem and updates every time.
+    if (optimal || !cfg.model || dual <= 10 * omega) {
+      for (int j = 0; j < m; ++j) ls.lambda[j] = std::clamp(mu[j], -1e12, 1e12);
+      if (v > 0.25 * v_prev && v > cfg.constraint_tol) ls.rho = std::min(10 * ls.rho, 1e12);
+      v_prev = v;
+      ++solved;
+    }
+    if (optimal) {
+      result.status = SolveStatus::optimal;
+      ++outer;
+      break;
+    }
+  }
+  result.x = ls.x();
+  result.lambda = ls.lambda;
+  result.objective = nlp.objective(result.x.data());
+  result.max_violation = max_violation(nlp, result.x);
+  result.function_evaluations = ls.evaluations();
+  result.eval_seconds += ls.eval_seconds();
+  result.derivative_seconds += ls.derivative_seconds();
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%d outer iterations, max |c| %.2e, dual %.2e, rho %.0e (%s)", outer, v, dual, ls.rho,
+                ls.linear_solver().c_str());
+  const char* what = result.status == SolveStatus::optimal          ? "converged"
+                     : result.status == SolveStatus::iteration_limit ? "max_outer reached"
+                     : result.status == SolveStatus::interrupted     ? "interrupted"
+                                                                     : "failed";
+  result.message = std::string("Ceres augmented Lagrangian (") + (cfg.model ? "model" : "sqrt") + " objective) " +
+                   what + ", " + buf + "; last subproblem: " + last;
+  return result;
+}
+
+LOBATTO_REGISTER_SOLVER("ceres", "augmented Lagrangian, Ceres least-squares subproblems (for comparison, not speed)",
+                        [] { return std::make_unique<CeresSolver>(); });
+
+}  // namespace lobatto

@@ -1,0 +1,26 @@
+// Ceres Solver back end: an augmented-Lagrangian method whose subproblems are bound-constrained
+// least squares solved by Ceres (Levenberg-Marquardt, sparse normal Cholesky). Exact sparse
+// derivatives only. See the comment at the top of solvers/ceres_solver.cpp for the method and
+// its limits.
+//
+// Options (--solver-option KEY=VALUE):
+//   max_outer       multiplier/penalty updates (default 30)
+//   max_inner       Ceres iterations per subproblem (default 200)
+//   constraint_tol  max |c| for convergence, scaled problem (default 1e-8)
+//   dual_tol        max projected gradient of the Lagrangian for convergence (default 1e-6)
+//   penalty0        initial penalty rho (default 10)
+//   objective       model (default: Newton steps with the exact Hessian of the Lagrangian) or
+//                   sqrt (Ceres's own Gauss-Newton on a square-root objective residual; slow)
+#pragma once
+
+#include "solvers/solver.h"
+
+namespace lobatto {
+
+class CeresSolver : public Solver {
+ public:
+  void check_options(const SolverOptions& options) const override;
+  NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) override;
+};
+
+}  // namespace lobatto
