@@ -9,6 +9,8 @@
 
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
+#include "framework/interrupt.h"
+#include "framework/refine.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
 
@@ -48,6 +50,9 @@ solve options:
   --out DIR                    where solution.json and the per-phase CSVs go (default: .)
   --force                      overwrite a converged solution.json with a failed one
   --quiet                      no per-iteration progress on stderr
+  --refine TOL                 refine the mesh until every segment's re-integration error <= TOL
+  --refine-passes N            at most N re-solves when refining (default 6)
+  --mesh FILE                  the segment fractions of every phase from a solution.json
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
 
@@ -156,10 +161,22 @@ bool existing_is_converged(const std::string& path) {
   }
 }
 
+double positive_number(const std::string& flag, const std::string& v) {
+  try {
+    size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used == v.size() && d > 0 && std::isfinite(d)) return d;
+  } catch (const std::logic_error&) {
+  }
+  throw InputError(flag + " takes a positive number, got '" + v + "'");
+}
+
 int cmd_solve(const std::vector<std::string>& args) {
   SolveRequest req;
   std::string out = ".";
   bool force = false, plot = false;
+  RefineOptions refine;
+  refine.tolerance = 0;  // off
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -184,6 +201,9 @@ int cmd_solve(const std::vector<std::string>& args) {
     else if (a == "--force") force = true;
     else if (a == "--quiet") req.solver_options.quiet = true;
     else if (a == "--plot") plot = true;
+    else if (a == "--refine") refine.tolerance = positive_number(a, value());
+    else if (a == "--refine-passes") refine.max_passes = static_cast<int>(positive_number(a, value()));
+    else if (a == "--mesh") req.mesh = read_mesh(value());
     else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty()) req.problem = a;
     else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
@@ -191,7 +211,23 @@ int cmd_solve(const std::vector<std::string>& args) {
   if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
   validate(req);
   if (plot) gnuplot::require();
-  const SolveOutcome o = solve(req);
+  InterruptScope interrupt;  // Ctrl-C from here on stops the solve and keeps its last iterate
+  SolveOutcome o;
+  if (refine.tolerance > 0) {
+    const RefineResult r = solve_refined(req, refine, [](const RefinePass& p) {
+      std::fprintf(stderr, "refine pass %d: segments", p.pass);
+      for (int n : p.segments) std::fprintf(stderr, " %d", n);
+      std::fprintf(stderr, ", max segment error");
+      for (double e : p.max_error) std::fprintf(stderr, " %.2e", e);
+      std::fprintf(stderr, ", objective %.10g, %s, %d iterations, %.2f s\n", p.objective, to_string(p.status).c_str(),
+                   p.iterations, p.seconds);
+    });
+    std::fprintf(stderr, "refine: %s after %zu passes\n", r.met ? "tolerance met" : "tolerance NOT met",
+                 r.passes.size());
+    o = r.outcome;
+  } else {
+    o = solve(req);
+  }
   print_summary(o);
   std::filesystem::create_directories(out);
   const std::string target = out + "/solution.json";

@@ -46,6 +46,10 @@ nlohmann::json solution_json(const SolveOutcome& o) {
     ph["control_names"] = p.control_names;
     ph["states"] = p.states;
     ph["controls"] = p.controls;
+    std::vector<double> mesh;  // segment fractions of the phase: the mesh, to solve on again
+    for (const auto& seg : p.segments)
+      mesh.push_back((p.time[seg.last] - p.time[seg.first]) / (p.final_time() - p.initial_time()));
+    ph["mesh"] = mesh;
     phases.push_back(ph);
   }
   j["phases"] = phases;
@@ -94,6 +98,22 @@ void write_solution(const SolveOutcome& o, const std::string& dir) {
     }
     write_file_atomically(dir + "/" + p.name + ".csv", csv.str());
   }
+}
+
+std::vector<std::vector<double>> read_mesh(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError("cannot read '" + path + "'");
+  std::vector<std::vector<double>> mesh;
+  try {
+    nlohmann::json j;
+    f >> j;
+    for (const auto& ph : j.at("phases")) mesh.push_back(ph.at("mesh").get<std::vector<double>>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("'" + path + "' has no mesh: " + e.what());
+  }
+  for (const auto& m : mesh)
+    if (m.empty()) throw InputError("'" + path + "' has a phase with an empty mesh");
+  return mesh;
 }
 
 Trajectory read_trajectory(const std::string& path) {

@@ -40,6 +40,12 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
       problem.phase(i).segments(s);
     }
   }
+  if (!request.mesh.empty()) {
+    if (static_cast<int>(request.mesh.size()) != problem.num_phases())
+      throw InputError("the mesh has " + std::to_string(request.mesh.size()) + " phases, the problem " +
+                       std::to_string(problem.num_phases()));
+    for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).mesh(request.mesh[i]);
+  }
   if (effective) *effective = settings.all();
   return problem;
 }
@@ -89,6 +95,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   out.segments = nlp->segments();
 
   const std::vector<double> x0 = nlp->initial_point();
+  require_finite(*nlp, x0, "the initial guess");
   const Scaling scaling = request.scaling
                               ? automatic_scaling(*nlp, x0, nlp->variable_scale_hint, nlp->constraint_scale_hint)
                               : identity_scaling(*nlp);

@@ -20,6 +20,7 @@ struct SolveRequest {
   std::string transcription;                                  // empty: the problem's default
   std::string solver = "ipopt";
   std::vector<int> segments;  // one value for every phase, or one per phase; empty: the problem's
+  std::vector<std::vector<double>> mesh;  // segment fractions per phase (overrides segments)
   SolverOptions solver_options;
   bool scaling = true;
   bool verify = true;

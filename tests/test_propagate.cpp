@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "framework/errors.h"
 #include "framework/propagate.h"
 #include "tests/test_support.h"
 
@@ -61,6 +62,22 @@ TEST(Propagate, AGuessByPropagationSolves) {
   const auto o = test::solve_with(p, "hermite-simpson");
   EXPECT_EQ(o.result.status, SolveStatus::optimal);
   EXPECT_NEAR(o.objective, 1.52528, 1e-4);
+}
+
+TEST(Guess, ANonFiniteGuessIsRefusedByName) {
+  SolveRequest r;
+  r.problem = "orbit-raising";
+  Problem p = build_problem(r);
+  PhaseTrajectory g = *p.phase(0).guess();
+  g.states[0][2] = std::nan("");  // vr at the first point
+  p.phase(0).guess(g);
+  try {
+    test::solve_with(p, "trapezoid");
+    FAIL() << "a NaN guess was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the initial guess is not finite: transfer: vr at point 0"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

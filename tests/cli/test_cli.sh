@@ -71,6 +71,20 @@ grep -q '"status": "iteration_limit"' "$ok/failed/solution.json" && passes=$((pa
 grep -q "largest violations:" "$work/out" && passes=$((passes + 1)) ||
   { echo "FAIL failed solve did not list the largest violations"; failures=$((failures + 1)); }
 
+# Mesh refinement, and a second solve on the refined mesh stored in solution.json.
+ref=$work/refine
+check refine 0 "refine: tolerance met" -- "$LOBATTO" solve orbit-raising --transcription gauss-lobatto-7 \
+  --segments 6 --refine 1e-7 --out "$ref" --quiet
+check mesh 0 "" -- "$LOBATTO" solve orbit-raising --transcription gauss-lobatto-7 --mesh "$ref/solution.json" \
+  --out "$work/mesh" --quiet
+python3 - "$ref/solution.json" "$work/mesh/solution.json" <<'PY' && passes=$((passes + 1)) || { echo "FAIL mesh: not repeated"; failures=$((failures + 1)); }
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["phases"][0]["mesh"] == b["phases"][0]["mesh"], "meshes differ"
+assert abs(a["objective"] - b["objective"]) < 1e-9, (a["objective"], b["objective"])
+PY
+check bad-refine 2 "--refine takes a positive number" -- "$LOBATTO" solve orbit-raising --refine -1 --out "$work/x"
+
 # Ctrl-C during a solve: the last iterate is written with status "interrupted", exit 1.
 int=$work/interrupted
 "$LOBATTO" solve lunar-transfer --case C --segments 80,60 --out "$int" --quiet >"$work/out" 2>"$work/err" &
