@@ -1,5 +1,7 @@
 # The two set-up commands of the README. Both install what is missing, configure and build.
 BUILD ?= build
+# ccache (if installed) hits across clones when paths are made relative to the checkout.
+export CCACHE_BASEDIR ?= $(CURDIR)
 JOBS ?= 2
 OUT ?= out
 
