@@ -1,5 +1,7 @@
 // `lobatto bench`: derivative-evaluation cost per segment and whole-solve times, per problem
 // and transcription. Medians over --repeat runs (the machines are noisy), min and max beside.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +29,14 @@ std::vector<std::string> split(const std::string& s) {
   return r;
 }
 
+// The process's peak resident set so far (getrusage): rows run in one process, so a row's
+// figure is the largest of it and every row before it.
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
@@ -38,6 +48,7 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
   --transcriptions a,b     transcriptions (default: all)
   --solvers a,b            back ends (default: ipopt)
   --case NAME              a case of the problems (e.g. A for lunar-transfer)
+  --solver-option K=V      passed to every back end of the run (repeatable)
   --segments N             segments per phase (default: the problem's default mesh)
   --repeat N               repetitions of each measurement (default: 5)
   --out DIR                write bench.csv and bench.md there
@@ -49,6 +60,7 @@ int run_bench(const std::vector<std::string>& args) {
   std::vector<std::string> problems = {"orbit-raising"}, transcriptions, solvers = {"ipopt"};
   int segments = 0, repeat = 5;  // 0: each problem's default mesh
   std::string case_name;
+  std::vector<std::pair<std::string, std::string>> solver_options;
   std::string out;
   for (const auto* e : transcription_registry().list()) transcriptions.push_back(e->name);
   for (size_t i = 0; i < args.size(); ++i) {
@@ -71,6 +83,12 @@ int run_bench(const std::vector<std::string>& args) {
     else if (a == "--solvers") solvers = split(value());
     else if (a == "--segments") segments = positive(value());
     else if (a == "--case") case_name = value();
+    else if (a == "--solver-option") {
+      const std::string kv = value();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw InputError("--solver-option takes KEY=VALUE, got '" + kv + "'");
+      solver_options.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+    }
     else if (a == "--repeat") repeat = positive(value());
     else if (a == "--out") out = value();
     else if (a == "--help") {
@@ -83,12 +101,12 @@ int run_bench(const std::vector<std::string>& args) {
   for (const auto& s : solvers) make_solver(s);
 
   std::ostringstream csv, md;
-  csv << "problem,transcription,solver,segments,variables,constraints,jacobian_nonzeros,"
+  csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
          "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
-         "median_s,min_s,max_s,eval_share,derivative_share\n";
-  md << "| problem | transcription | solver | segments | NLP vars / cons / jac nnz | Jacobian µs/segment | "
-        "Hessian µs/segment | status | objective | rel. error | iterations | median s (min–max) | eval share | "
-        "derivative share |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb\n";
+  md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian µs/seg | "
+        "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
+        "eval share | derivative share | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& problem : problems)
     for (const auto& tname : transcriptions) {
       SolveRequest req;
@@ -118,11 +136,39 @@ int run_bench(const std::vector<std::string>& args) {
       const double jus = 1e6 * median(tj) / total_segments, hus = 1e6 * median(th) / total_segments;
       for (const auto& sname : solvers) {
         req.solver = sname;
+        req.solver_options.values = solver_options;
+        std::string algorithm = sname == "ipopt" ? "interior point, exact Hessian"
+                                : sname == "nlopt" ? "LD_SLSQP"
+                                : sname == "ceres" ? "augmented Lagrangian"
+                                                   : sname;
+        for (const auto& [k, v] : solver_options)
+          if (k == "algorithm" || k == "hessian" || k == "objective") algorithm = k + "=" + v;
         std::vector<double> wall;
         SolveOutcome last;
-        for (int r = 0; r < repeat; ++r) {
-          last = solve(req);
-          wall.push_back(last.result.wall_seconds);
+        std::string failure;
+        try {  // one failing row does not stop the others; its status says why
+          for (int r = 0; r < repeat; ++r) {
+            last = solve(req);
+            wall.push_back(last.result.wall_seconds);
+          }
+        } catch (const std::exception& e) {
+          failure = e.what();
+        }
+        char line[2048];
+        if (!failure.empty()) {
+          for (char& c : failure)
+            if (c == ',' || c == '|' || c == '\n') c = ' ';
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f\n", problem.c_str(),
+                        case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
+                        failure.c_str(), peak_rss_mb());
+          csv << line;
+          std::snprintf(line, sizeof line, "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
+                        problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
+                        failure.c_str(), peak_rss_mb());
+          md << line;
+          std::fprintf(stderr, "bench: %s %s %s failed: %s\n", problem.c_str(), tname.c_str(), sname.c_str(),
+                       failure.c_str());
+          continue;
         }
         const double med = median(wall);
         const auto pub = last.problem.published_value();
@@ -130,18 +176,21 @@ int run_bench(const std::vector<std::string>& args) {
         const double es = last.result.wall_seconds > 0 ? last.result.eval_seconds / last.result.wall_seconds : 0;
         const double ds = last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
-        char line[1024];
-        std::snprintf(line, sizeof line, "%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%.4f,%.4f,%.4f,%.3f,%.3f\n",
-                      problem.c_str(), tname.c_str(), sname.c_str(), mesh.c_str(), last.variables, last.constraints,
-                      last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
-                      last.result.iterations, med, *mn, *mx, es, ds);
+        std::snprintf(line, sizeof line,
+                      "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f\n",
+                      problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(),
+                      mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
+                      to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
+                      last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb());
         csv << line;
         std::snprintf(line, sizeof line,
-                      "| %s | %s | %s | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %.3f (%.3f–%.3f) | "
-                      "%.0f%% | %.0f%% |\n",
-                      problem.c_str(), tname.c_str(), sname.c_str(), mesh.c_str(), last.variables, last.constraints,
+                      "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
+                      "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f |\n",
+                      problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), tname.c_str(),
+                      sname.c_str(), algorithm.c_str(), mesh.c_str(), last.variables, last.constraints,
                       last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
-                      last.result.iterations, med, *mn, *mx, 100 * es, 100 * ds);
+                      last.result.iterations, last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds,
+                      peak_rss_mb());
         md << line;
         std::fprintf(stderr, "bench: %s %s %s done (median %.3f s)\n", problem.c_str(), tname.c_str(),
                      sname.c_str(), med);

@@ -32,11 +32,26 @@ struct Rhs {
   }
 };
 
-void step(const Rhs& rhs, State& x, double ta, double tb, const PropagateOptions& o) {
-  if (ta == tb) return;
+// Integrates x from ta to tb. Returns false (x then holds NaN) when the state stops being
+// finite or the step count runs out, so that a badly resolved solution's dynamics (a
+// near-parabolic orbit, a collision) cannot stall a verification.
+bool step(const Rhs& rhs, State& x, double ta, double tb, const PropagateOptions& o) {
+  if (ta == tb) return true;
   auto stepper = odeint::make_controlled(o.absolute_tolerance, o.relative_tolerance,
                                          odeint::runge_kutta_fehlberg78<State>());
-  odeint::integrate_adaptive(stepper, std::cref(rhs), x, ta, tb, (tb - ta) / 20.0);
+  double t = ta, dt = (tb - ta) / 20.0;
+  const double dir = tb > ta ? 1.0 : -1.0;
+  for (int n = 0; dir * (tb - t) > 0; ++n) {
+    if (dir * (t + dt - tb) > 0) dt = tb - t;
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    if (n >= o.max_steps || !finite) {
+      std::fill(x.begin(), x.end(), std::nan(""));
+      return false;
+    }
+    stepper.try_step(std::cref(rhs), x, t, dt);  // advances t and x on success, adapts dt always
+  }
+  return true;
 }
 
 const PhaseTrajectory::Segment* segment_of(const PhaseTrajectory& pt, double t) {
@@ -71,7 +86,7 @@ PhaseTrajectory propagate(const Problem& problem, int ip, const std::vector<doub
   for (int k = 1; k < n; ++k) {
     const double tn = t0 + k * dt;
     State xn = x;
-    step(rhs, xn, t, tn, options);
+    if (!step(rhs, xn, t, tn, options)) return tr;  // the trajectory so far
     if (stop) {
       const double e = stop(tn, xn);
       if ((e_prev < 0) != (e < 0)) {
@@ -116,12 +131,16 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
       const double ta = pt.time[k], tb = pt.time[k + 1];
       const PhaseTrajectory::Segment* seg = segment_of(pt, 0.5 * (ta + tb));
       rhs.u = [&pt, seg](double t, const State&) { return seg ? pt.control_at(t, *seg) : pt.control_at(t); };
-      step(rhs, x, ta, tb, options);
+      if (!step(rhs, x, ta, tb, options)) {  // diverged or stalled: the error is unbounded
+        std::fill(v.max_error.begin(), v.max_error.end(), INFINITY);
+        break;
+      }
       for (int r = 0; r < ph.num_states(); ++r)
         v.max_error[r] = std::max(v.max_error[r], std::abs(x[r] - pt.states[k + 1][r]));
     }
     v.final_error.resize(ph.num_states());
-    for (int r = 0; r < ph.num_states(); ++r) v.final_error[r] = std::abs(x[r] - pt.states.back()[r]);
+    for (int r = 0; r < ph.num_states(); ++r)
+      v.final_error[r] = std::isfinite(x[r]) ? std::abs(x[r] - pt.states.back()[r]) : INFINITY;
     out.push_back(std::move(v));
   }
   return out;
@@ -142,7 +161,10 @@ std::vector<double> segment_errors(const Problem& problem, const Trajectory& sol
     State x = pt.states[seg.first];
     double e = 0;
     for (int k = seg.first; k < seg.last; ++k) {
-      step(rhs, x, pt.time[k], pt.time[k + 1], options);
+      if (!step(rhs, x, pt.time[k], pt.time[k + 1], options)) {
+        e = INFINITY;
+        break;
+      }
       for (int r = 0; r < ph.num_states(); ++r) e = std::max(e, std::abs(x[r] - pt.states[k + 1][r]) / scale[r]);
     }
     err.push_back(e);

@@ -16,6 +16,7 @@ struct PropagateOptions {
   double relative_tolerance = 1e-11;
   double absolute_tolerance = 1e-12;
   int samples = 200;  // points written into the trajectory
+  int max_steps = 200000;  // per interval between two points; beyond it the result is NaN
 };
 
 using ControlLaw = std::function<std::vector<double>(double t, const std::vector<double>& x)>;

@@ -46,9 +46,12 @@ RefineResult solve_refined(const SolveRequest& request, const RefineOptions& opt
       for (size_t s = 0; s < old.size(); ++s) {
         const double e = errors[ip][s];
         int k = 1;
-        if (e > options.tolerance)
-          k = std::clamp(static_cast<int>(std::ceil(std::pow(e / options.tolerance, 1.0 / (order + 1)))), 2,
-                         options.max_split);
+        if (!std::isfinite(e)) {
+          k = options.max_split;  // the re-integration diverged: split as much as allowed
+        } else if (e > options.tolerance) {
+          const double pieces = std::ceil(std::pow(e / options.tolerance, 1.0 / (order + 1)));
+          k = static_cast<int>(std::clamp(pieces, 2.0, static_cast<double>(options.max_split)));
+        }
         for (int i = 0; i < k; ++i) mesh.push_back(old[s] / k);
       }
       problem.phase(ip).mesh(mesh);
