@@ -86,7 +86,8 @@ int cmd_list() {
   std::printf("problems:\n");
   for (const auto* e : problem_registry().list()) {
     const ProblemInfo info = e->factory();
-    std::printf("  %-18s %s\n", e->name.c_str(), info.description.c_str());
+    // The registration's one-line description; the ProblemInfo's longer one when it has one.
+    std::printf("  %-18s %s\n", e->name.c_str(), (info.description.empty() ? e->description : info.description).c_str());
     for (const auto& s : info.settings)
       std::printf("      setting %-20s default %-10s %s\n", s.name.c_str(), s.default_value.c_str(),
                   s.description.c_str());

@@ -52,6 +52,7 @@ Phase& Phase::final_time(double lower, double upper, double guess) {
   if (!(lower <= upper)) throw InputError("phase '" + name_ + "': final time bounds are crossed");
   tf_ = {"tf", lower, upper};
   tf_guess_ = guess;
+  final_time_given_ = true;
   return *this;
 }
 

@@ -93,6 +93,7 @@ class Phase {
   int state_index(const std::string& n) const;  // throws InputError listing valid names
   const VariableSpec& t0() const { return t0_; }
   const VariableSpec& tf() const { return tf_; }
+  bool final_time_given() const { return final_time_given_; }
   double t0_guess() const;
   double tf_guess() const;
   const std::vector<double>& initial_lower() const { return x0_lower_; }
@@ -127,6 +128,7 @@ class Phase {
   FunctionFactory dynamics_;
   std::vector<VariableSpec> states_, controls_;
   VariableSpec t0_{"t0", 0.0, 0.0}, tf_{"tf", 1.0, 1.0};
+  bool final_time_given_ = false;  // the initial time defaults to a fixed 0, the final has none
   double t0_guess_ = kFree, tf_guess_ = kFree;
   std::vector<double> x0_lower_, x0_upper_, xf_lower_, xf_upper_;
   std::vector<Deferred> path_, boundary_;

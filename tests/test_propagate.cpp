@@ -6,6 +6,7 @@
 
 #include "framework/errors.h"
 #include "framework/propagate.h"
+#include "framework/registry.h"
 #include "tests/test_support.h"
 
 using namespace lobatto;
@@ -62,6 +63,16 @@ TEST(Propagate, AGuessByPropagationSolves) {
   const auto o = test::solve_with(p, "hermite-simpson");
   EXPECT_EQ(o.result.status, SolveStatus::optimal);
   EXPECT_NEAR(o.objective, 1.52528, 1e-4);
+}
+
+TEST(Phase, AMissingFinalTimeIsAnError) {
+  Problem p = kepler();  // states and dynamics, but no time() or final_time()
+  try {
+    make_transcription("trapezoid")->transcribe(p);
+    FAIL() << "a phase without a final time was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("phase 'orbit' has no final time"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Guess, ANonFiniteGuessIsRefusedByName) {

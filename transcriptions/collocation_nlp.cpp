@@ -148,6 +148,9 @@ void CollocationNlp::build_phase(int ip) {
   pd.np = np;
   pd.m = pd.nx + pd.nu + np + 1;
   if (pd.nx == 0) throw InputError("phase '" + ph.name() + "' has no states");
+  if (!ph.final_time_given())
+    throw InputError("phase '" + ph.name() + "' has no final time: call time(t0, tf) for fixed times, or "
+                     "final_time(lower, upper[, guess]) (and initial_time(...) if it is not a fixed 0)");
   if (pd.m > 24)
     throw InputError("phase '" + ph.name() + "': states + controls + parameters + 1 = " +
                      std::to_string(pd.m) + " exceeds 24, the widest per-point derivative compiled");
