@@ -14,14 +14,7 @@ namespace {
 // Two-body motion on the circular orbit x = cos t, y = sin t: nonlinear dynamics whose exact
 // solution is entire, so the asymptotic regime starts at moderate step sizes.
 double error_at_segment_ends(const std::string& transcription, int segments, double tf) {
-  Phase ph("kepler", [](const auto* x, const auto*, const auto&, auto* dx) {
-    const auto r2 = x[0] * x[0] + x[1] * x[1];
-    const auto r3 = r2 * sqrt(r2);
-    dx[0] = x[2];
-    dx[1] = x[3];
-    dx[2] = -x[0] / r3;
-    dx[3] = -x[1] / r3;
-  });
+  Phase ph("kepler", test::TwoBody{});
   ph.states({{"x", -2, 2}, {"y", -2, 2}, {"vx", -2, 2}, {"vy", -2, 2}})
       .time(0.0, tf)
       .initial({1.0, 0.0, 0.0, 1.0})

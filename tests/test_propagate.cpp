@@ -14,14 +14,7 @@ using namespace lobatto;
 namespace {
 
 Problem kepler() {
-  Phase ph("orbit", [](const auto* x, const auto*, const auto&, auto* dx) {
-    const auto r2 = x[0] * x[0] + x[1] * x[1];
-    const auto r3 = r2 * sqrt(r2);
-    dx[0] = x[2];
-    dx[1] = x[3];
-    dx[2] = -x[0] / r3;
-    dx[3] = -x[1] / r3;
-  });
+  Phase ph("orbit", test::TwoBody{});
   ph.states({{"x"}, {"y"}, {"vx"}, {"vy"}});
   Problem p;
   p.add(ph);

@@ -5,6 +5,20 @@
 
 namespace lobatto::test {
 
+// Planar two-body motion with mu = 1, states (x, y, vx, vy): nonlinear, with the closed-form
+// circular orbit x = cos t, y = sin t from (1, 0, 0, 1).
+struct TwoBody {
+  template <class T>
+  void operator()(const T* x, const T*, const T&, T* dx) const {
+    const T r2 = x[0] * x[0] + x[1] * x[1];
+    const T r3 = r2 * sqrt(r2);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = -x[0] / r3;
+    dx[3] = -x[1] / r3;
+  }
+};
+
 inline SolveOutcome solve_with(const Problem& p, const std::string& transcription, bool verify = false,
                                std::vector<std::pair<std::string, std::string>> options = {}) {
   SolveRequest r;
