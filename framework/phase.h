@@ -150,6 +150,8 @@ T call_point(const G& g, const T* x, const T* u, const T* p, const T& t) {
   if constexpr (std::is_invocable_v<const G&, cptr<T>, cptr<T>, cptr<T>, const T&>) {
     return g(x, u, p, t);
   } else {
+    static_assert(std::is_invocable_v<const G&, cptr<T>, cptr<T>, const T&>,
+                  "a path constraint or integrand takes (x, u, t) or (x, u, p, t) and returns the value");
     return g(x, u, t);
   }
 }
@@ -158,6 +160,8 @@ T call_end(const G& g, const T* x, const T& t, const T* p) {
   if constexpr (std::is_invocable_v<const G&, cptr<T>, const T&, cptr<T>>) {
     return g(x, t, p);
   } else {
+    static_assert(std::is_invocable_v<const G&, cptr<T>, const T&>,
+                  "an initial() or final() function takes (x, t) or (x, t, p) and returns the value");
     return g(x, t);
   }
 }
@@ -175,6 +179,8 @@ Phase::Phase(std::string name, Dynamics dynamics) : name_(std::move(name)) {
       if constexpr (std::is_invocable_v<const Dynamics&, const T*, const T*, const T*, const T&, T*>) {
         dyn(x, u, p, t, out);
       } else {
+        static_assert(std::is_invocable_v<const Dynamics&, const T*, const T*, const T&, T*>,
+                      "dynamics take (x, u, t, dx) or (x, u, p, t, dx), writing dx");
         dyn(x, u, t, out);
       }
     };
