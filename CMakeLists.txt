@@ -15,6 +15,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/Sanitizers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

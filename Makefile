@@ -5,7 +5,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 JOBS ?= 2
 OUT ?= out
 
-.PHONY: all deps configure build run test bench clean
+.PHONY: all deps configure build run test test-sanitize bench clean
 
 all: build
 
@@ -28,8 +28,18 @@ RUN_NAME ?= lunar-A
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (cmake/Sanitizers.cmake), in its own build tree.
+# The slowest suites (minutes under ASan) are left out.
+ASAN_BUILD ?= build-asan
+SANITIZE_EXCLUDE ?= install_and_example|SwitchRadius|Table1|TranscriptionsAgree|Refine.Lunar|Solvers
+
+test-sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBATTO_SANITIZE=ON
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
+
 bench: build
 	./$(BUILD)/lobatto bench --out $(OUT)/bench
 
 clean:
-	rm -rf $(BUILD) $(OUT)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(OUT)

@@ -172,6 +172,16 @@ double positive_number(const std::string& flag, const std::string& v) {
   throw InputError(flag + " takes a positive number, got '" + v + "'");
 }
 
+int positive_integer(const std::string& flag, const std::string& v) {
+  try {
+    size_t used = 0;
+    const int n = std::stoi(v, &used);  // std::out_of_range beyond int
+    if (used == v.size() && n >= 1) return n;
+  } catch (const std::logic_error&) {
+  }
+  throw InputError(flag + " takes a positive integer, got '" + v + "'");
+}
+
 int cmd_solve(const std::vector<std::string>& args) {
   SolveRequest req;
   std::string out = ".";
@@ -203,7 +213,7 @@ int cmd_solve(const std::vector<std::string>& args) {
     else if (a == "--quiet") req.solver_options.quiet = true;
     else if (a == "--plot") plot = true;
     else if (a == "--refine") refine.tolerance = positive_number(a, value());
-    else if (a == "--refine-passes") refine.max_passes = static_cast<int>(positive_number(a, value()));
+    else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
     else if (a == "--mesh") req.mesh = read_mesh(value());
     else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty()) req.problem = a;

@@ -1,6 +1,7 @@
 #include "framework/settings.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "framework/errors.h"
@@ -45,8 +46,10 @@ int Settings::integer(const std::string& name) const {
   const std::string& v = text(name);
   std::istringstream in(v);
   long d;
-  if (!(in >> d) || !(in >> std::ws).eof())
-    throw InputError("setting '" + name + "' must be an integer, got '" + v + "'");
+  if (!(in >> d) || !(in >> std::ws).eof() || d < std::numeric_limits<int>::min() ||
+      d > std::numeric_limits<int>::max())
+    throw InputError("setting '" + name + "' must be an integer (at most " +
+                     std::to_string(std::numeric_limits<int>::max()) + " in magnitude), got '" + v + "'");
   return static_cast<int>(d);
 }
 

@@ -104,9 +104,13 @@ std::vector<std::vector<double>> read_mesh(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw InputError("cannot read '" + path + "'");
   std::vector<std::vector<double>> mesh;
+  nlohmann::json j;
   try {
-    nlohmann::json j;
-    f >> j;
+    f >> j;  // a read error (a directory opens) is a std::ios_base::failure, not a json exception
+  } catch (const std::exception& e) {
+    throw InputError("'" + path + "' is not valid JSON: " + e.what());
+  }
+  try {
     for (const auto& ph : j.at("phases")) mesh.push_back(ph.at("mesh").get<std::vector<double>>());
   } catch (const nlohmann::json::exception& e) {
     throw InputError("'" + path + "' has no mesh: " + e.what());
@@ -125,7 +129,8 @@ Trajectory read_trajectory(const std::string& path) {
   } catch (const std::exception& e) {
     throw InputError("'" + path + "' is not valid JSON: " + e.what());
   }
-  if (j.value("format", "") != "lobatto-solution/1")
+  // (not j.value(): that throws a json type_error for a document or "format" of another type)
+  if (!j.is_object() || !j.contains("format") || j["format"] != "lobatto-solution/1")
     throw InputError("'" + path + "' is not a lobatto-solution/1 file");
   Trajectory t;
   try {
@@ -146,6 +151,17 @@ Trajectory read_trajectory(const std::string& path) {
   for (const auto& p : t.phases)
     if (p.time.empty() || p.states.size() != p.time.size() || p.controls.size() != p.time.size())
       throw InputError("'" + path + "': phase '" + p.name + "' has time, states and controls of unequal length");
+  // A short row would be read past by the warm start's interpolation.
+  for (const auto& p : t.phases) {
+    for (const auto& row : p.states)
+      if (row.size() != p.state_names.size())
+        throw InputError("'" + path + "': phase '" + p.name + "' has a state row of " + std::to_string(row.size()) +
+                         " values for " + std::to_string(p.state_names.size()) + " states");
+    for (const auto& row : p.controls)
+      if (row.size() != p.control_names.size())
+        throw InputError("'" + path + "': phase '" + p.name + "' has a control row of " + std::to_string(row.size()) +
+                         " values for " + std::to_string(p.control_names.size()) + " controls");
+  }
   return t;
 }
 

@@ -8,11 +8,23 @@ add_executable(lobatto_tests
   test_lunar_transfer.cpp
   test_refine.cpp
   test_solvers.cpp
+  test_fuzz_inputs.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(lobatto_tests DISCOVERY_TIMEOUT 60)
+if(LOBATTO_SANITIZE)
+  # The sanitizers' options and leak suppressions (cmake/Sanitizers.cmake) for every discovered
+  # test, set by a script ctest reads after the discovered list (gtest_discover_tests' own
+  # PROPERTIES would split the list-valued ENVIRONMENT into separate arguments).
+  set(LOBATTO_SANITIZE_SCRIPT "${CMAKE_CURRENT_BINARY_DIR}/lobatto_tests_sanitize.cmake")
+  file(WRITE "${LOBATTO_SANITIZE_SCRIPT}"
+       "if(lobatto_tests_TESTS)\n"
+       "  set_tests_properties(\${lobatto_tests_TESTS} PROPERTIES ENVIRONMENT [==[${LOBATTO_SANITIZE_ENV}]==])\n"
+       "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${LOBATTO_SANITIZE_SCRIPT}")
+endif()
 
 # The command line, end to end. The solution-format validator lives in ../shared/tools.
 set(LOBATTO_VALIDATOR "${PROJECT_SOURCE_DIR}/../shared/tools/validate-solution.py" CACHE FILEPATH
@@ -32,3 +44,7 @@ set_tests_properties(install_and_example PROPERTIES TIMEOUT 240)
 # docs/cli.md and the helps print the same options.
 add_test(NAME cli_doc
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_cli_doc.sh $<TARGET_FILE:lobatto_cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)
+
+if(LOBATTO_SANITIZE)
+  set_tests_properties(cli plot_compare install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
+endif()
