@@ -42,6 +42,7 @@ add_library(lobatto SHARED
   solvers/nlopt_solver.cpp
   solvers/ceres_solver.cpp
   solvers/ceres_feasibility.cpp
+  apps/arguments.cpp
   apps/cli.cpp
   apps/plot_command.cpp
   apps/compare_command.cpp

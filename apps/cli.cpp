@@ -1,5 +1,7 @@
 #include "apps/cli.h"
 
+#include "apps/arguments.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -55,13 +57,6 @@ solve options:
   --mesh FILE                  the segment fractions of every phase from a solution.json
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
-
-std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s) {
-  const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(flag + " takes KEY=VALUE, got '" + s + "'");
-  return {s.substr(0, eq), s.substr(eq + 1)};
-}
 
 std::vector<int> parse_segments(const std::string& s) {
   std::vector<int> r;
@@ -160,26 +155,6 @@ bool existing_is_converged(const std::string& path) {
   } catch (...) {
     return false;
   }
-}
-
-double positive_number(const std::string& flag, const std::string& v) {
-  try {
-    size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used == v.size() && d > 0 && std::isfinite(d)) return d;
-  } catch (const std::logic_error&) {
-  }
-  throw InputError(flag + " takes a positive number, got '" + v + "'");
-}
-
-int positive_integer(const std::string& flag, const std::string& v) {
-  try {
-    size_t used = 0;
-    const int n = std::stoi(v, &used);  // std::out_of_range beyond int
-    if (used == v.size() && n >= 1) return n;
-  } catch (const std::logic_error&) {
-  }
-  throw InputError(flag + " takes a positive integer, got '" + v + "'");
 }
 
 int cmd_solve(const std::vector<std::string>& args) {

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "apps/gnuplot.h"
+#include "apps/arguments.h"
 #include "framework/errors.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
@@ -61,26 +62,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-int positive_int(const std::string& flag, const std::string& v) {
-  try {
-    size_t used;
-    const int n = std::stoi(v, &used);
-    if (used == v.size() && n >= 1) return n;
-  } catch (const std::logic_error&) {
-  }
-  throw InputError(flag + " takes a positive integer, got '" + v + "'");
-}
-
-double positive_number(const std::string& flag, const std::string& v) {
-  try {
-    size_t used;
-    const double x = std::stod(v, &used);
-    if (used == v.size() && x > 0 && std::isfinite(x)) return x;
-  } catch (const std::logic_error&) {
-  }
-  throw InputError(flag + " takes a positive number, got '" + v + "'");
 }
 
 std::vector<std::vector<int>> parse_mesh_list(const std::string& s) {
@@ -311,16 +292,12 @@ int run_compare(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (a == "--case") base.case_name = value();
-    else if (a == "--set") {
-      const std::string s = value();
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--set takes KEY=VALUE, got '" + s + "'");
-      base.settings.push_back({s.substr(0, eq), s.substr(eq + 1)});
-    } else if (a == "--transcriptions") transcriptions = split(value(), ',');
+    else if (a == "--set") base.settings.push_back(key_value(a, value()));
+    else if (a == "--transcriptions") transcriptions = split(value(), ',');
     else if (a == "--segments") meshes = parse_mesh_list(value());
     else if (a == "--sweep") sweep = true;
     else if (a == "--solver") base.solver = value();
-    else if (a == "--repeat") repeat = positive_int(a, value());
+    else if (a == "--repeat") repeat = positive_integer(a, value());
     else if (a == "--refine") refine = positive_number(a, value());
     else if (a == "--target") target = positive_number(a, value());
     else if (a == "--verify-timeout") verify_limit = positive_number(a, value());

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "apps/arguments.h"
 #include "framework/errors.h"
 #include "framework/scaling.h"
 #include "framework/solution_io.h"
@@ -69,27 +70,13 @@ int run_bench(const std::vector<std::string>& args) {
       return args[++i];
     };
     const std::string& a = args[i];
-    auto positive = [&](const std::string& v) {
-      try {
-        size_t used;
-        const int n = std::stoi(v, &used);
-        if (used == v.size() && n >= 1) return n;
-      } catch (const std::logic_error&) {
-      }
-      throw InputError(a + " takes a positive integer, got '" + v + "'");
-    };
     if (a == "--problems") problems = split(value());
     else if (a == "--transcriptions") transcriptions = split(value());
     else if (a == "--solvers") solvers = split(value());
-    else if (a == "--segments") segments = positive(value());
+    else if (a == "--segments") segments = positive_integer(a, value());
     else if (a == "--case") case_name = value();
-    else if (a == "--solver-option") {
-      const std::string kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--solver-option takes KEY=VALUE, got '" + kv + "'");
-      solver_options.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
-    }
-    else if (a == "--repeat") repeat = positive(value());
+    else if (a == "--solver-option") solver_options.push_back(key_value(a, value()));
+    else if (a == "--repeat") repeat = positive_integer(a, value());
     else if (a == "--out") out = value();
     else if (a == "--help") {
       std::fputs(kBenchUsage, stdout);

@@ -1,0 +1,36 @@
+#include "apps/arguments.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "framework/errors.h"
+
+namespace lobatto {
+
+std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(flag + " takes KEY=VALUE, got '" + s + "'");
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
+double positive_number(const std::string& flag, const std::string& v) {
+  try {
+    size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used == v.size() && d > 0 && std::isfinite(d)) return d;
+  } catch (const std::logic_error&) {
+  }
+  throw InputError(flag + " takes a positive number, got '" + v + "'");
+}
+
+int positive_integer(const std::string& flag, const std::string& v) {
+  try {
+    size_t used = 0;
+    const int n = std::stoi(v, &used);  // std::out_of_range beyond int
+    if (used == v.size() && n >= 1) return n;
+  } catch (const std::logic_error&) {
+  }
+  throw InputError(flag + " takes a positive integer, got '" + v + "'");
+}
+
+}  // namespace lobatto
