@@ -52,13 +52,15 @@ add_library(lobatto SHARED
 file(GLOB LOBATTO_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/problems/*/*.cpp)
 target_sources(lobatto PRIVATE ${LOBATTO_PROBLEM_SOURCES})
 add_library(lobatto::lobatto ALIAS lobatto)
+# SOVERSION: a reinstall over an older build replaces libraries by their ABI version.
+set_target_properties(lobatto PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(lobatto PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/lobatto>)
 # Users need Ceres only for its header-only ceres/jet.h (the AD scalar): its include path is
 # public, its libraries (the ceres back end's) private.
 target_link_libraries(lobatto
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_include_directories(lobatto SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 

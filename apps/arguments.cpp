@@ -33,4 +33,14 @@ int positive_integer(const std::string& flag, const std::string& v) {
   throw InputError(flag + " takes a positive integer, got '" + v + "'");
 }
 
+int thread_count(const std::string& flag, const std::string& v) {
+  if (v == "0") return 0;
+  try {
+    return positive_integer(flag, v);
+  } catch (const InputError&) {
+    throw InputError(flag + " takes a thread count (a positive integer, or 0 for one per hardware thread), got '" +
+                     v + "'");
+  }
+}
+
 }  // namespace lobatto

@@ -10,5 +10,6 @@ namespace lobatto {
 std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s);
 double positive_number(const std::string& flag, const std::string& v);
 int positive_integer(const std::string& flag, const std::string& v);
+int thread_count(const std::string& flag, const std::string& v);  // 0: one per hardware thread
 
 }  // namespace lobatto

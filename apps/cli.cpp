@@ -55,6 +55,7 @@ solve options:
   --refine TOL                 refine the mesh until every segment's re-integration error <= TOL
   --refine-passes N            at most N re-solves when refining (default 6)
   --mesh FILE                  the segment fractions of every phase from a solution.json
+  --threads N                  threads for the derivative evaluations (default 1; 0: all)
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
 
@@ -190,6 +191,7 @@ int cmd_solve(const std::vector<std::string>& args) {
     else if (a == "--refine") refine.tolerance = positive_number(a, value());
     else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
     else if (a == "--mesh") req.mesh = read_mesh(value());
+    else if (a == "--threads") req.threads = thread_count(a, value());
     else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty()) req.problem = a;
     else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");

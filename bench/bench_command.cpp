@@ -11,6 +11,7 @@
 
 #include "apps/arguments.h"
 #include "framework/errors.h"
+#include "framework/parallel_for.h"
 #include "framework/scaling.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
@@ -52,6 +53,7 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
   --solver-option K=V      passed to every back end of the run (repeatable)
   --segments N             segments per phase (default: the problem's default mesh)
   --repeat N               repetitions of each measurement (default: 5)
+  --threads N              threads for the per-point evaluations (default 1; 0: all)
   --out DIR                write bench.csv and bench.md there
 )";
 
@@ -59,7 +61,7 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
 
 int run_bench(const std::vector<std::string>& args) {
   std::vector<std::string> problems = {"orbit-raising"}, transcriptions, solvers = {"ipopt"};
-  int segments = 0, repeat = 5;  // 0: each problem's default mesh
+  int segments = 0, repeat = 5, threads = 1;  // segments 0: each problem's default mesh
   std::string case_name;
   std::vector<std::pair<std::string, std::string>> solver_options;
   std::string out;
@@ -78,6 +80,7 @@ int run_bench(const std::vector<std::string>& args) {
     else if (a == "--solver-option") solver_options.push_back(key_value(a, value()));
     else if (a == "--repeat") repeat = positive_integer(a, value());
     else if (a == "--out") out = value();
+    else if (a == "--threads") threads = thread_count(a, value());
     else if (a == "--help") {
       std::fputs(kBenchUsage, stdout);
       return 0;
@@ -90,7 +93,7 @@ int run_bench(const std::vector<std::string>& args) {
   std::ostringstream csv, md;
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
          "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
-         "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb\n";
+         "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb,threads\n";
   md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian µs/seg | "
         "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
         "eval share | derivative share | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -102,9 +105,11 @@ int run_bench(const std::vector<std::string>& args) {
       req.case_name = case_name;
       if (segments > 0) req.segments = {segments};
       req.verify = false;
+      req.threads = threads;
       req.solver_options.quiet = true;
       Problem pr = build_problem(req);
       auto nlp = make_transcription(tname)->transcribe(pr);
+      nlp->threads = threads;
       int total_segments = 0;
       std::string mesh;
       for (int s : nlp->segments()) total_segments += s, mesh += (mesh.empty() ? "" : "+") + std::to_string(s);
@@ -145,9 +150,9 @@ int run_bench(const std::vector<std::string>& args) {
         if (!failure.empty()) {
           for (char& c : failure)
             if (c == ',' || c == '|' || c == '\n') c = ' ';
-          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f\n", problem.c_str(),
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f,%d\n", problem.c_str(),
                         case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
-                        failure.c_str(), peak_rss_mb());
+                        failure.c_str(), peak_rss_mb(), resolve_threads(threads));
           csv << line;
           std::snprintf(line, sizeof line, "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
                         problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
@@ -164,11 +169,12 @@ int run_bench(const std::vector<std::string>& args) {
         const double ds = last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
         std::snprintf(line, sizeof line,
-                      "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f\n",
+                      "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d\n",
                       problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(),
                       mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
                       to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
-                      last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb());
+                      last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(),
+                      resolve_threads(threads));
         csv << line;
         std::snprintf(line, sizeof line,
                       "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
@@ -187,7 +193,8 @@ int run_bench(const std::vector<std::string>& args) {
   if (!out.empty()) {
     std::filesystem::create_directories(out);
     write_file_atomically(out + "/bench.csv", csv.str());
-    write_file_atomically(out + "/bench.md", "Medians over " + std::to_string(repeat) + " runs.\n\n" + md.str());
+    write_file_atomically(out + "/bench.md", "Medians over " + std::to_string(repeat) + " runs, " +
+                                                  std::to_string(resolve_threads(threads)) + " evaluation thread(s).\n\n" + md.str());
   }
   return 0;
 }

@@ -13,6 +13,7 @@ lobatto_require(Ceres libceres-dev CONFIG)
 lobatto_require(nlohmann_json nlohmann-json3-dev CONFIG)
 lobatto_require(Boost libboost-dev 1.74 CONFIG)
 lobatto_require(NLopt libnlopt-cxx-dev CONFIG)
+find_package(Threads REQUIRED)  # parallel per-point evaluations (framework/parallel_for.h)
 
 find_package(PkgConfig QUIET)
 if(NOT PkgConfig_FOUND)

@@ -59,6 +59,9 @@ void check_presolve(const std::string& presolve) {
 
 void validate(const SolveRequest& request) {
   check_presolve(request.presolve);
+  if (request.threads < 0)
+    throw InputError("threads must be 0 (one per hardware thread) or a positive count, got " +
+                     std::to_string(request.threads));
   const ProblemInfo info = find_problem(request.problem);
   build_problem(request);
   make_transcription(request.transcription.empty() ? info.default_transcription : request.transcription);
@@ -87,6 +90,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   check_presolve(request.presolve);
 
   auto nlp = transcription->transcribe(out.problem);
+  nlp->threads = request.threads;
   if (request.guess) nlp->set_initial_point(*request.guess);
   out.variables = nlp->num_variables();
   out.constraints = nlp->num_constraints();

@@ -26,6 +26,7 @@ struct SolveRequest {
   bool verify = true;
   std::optional<Trajectory> guess;
   std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
+  int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
 };
 
 struct SolveOutcome {

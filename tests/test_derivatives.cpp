@@ -116,6 +116,39 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
   EXPECT_LE(herr, 1e-5 * std::max(1.0, hscale));
 }
 
+// Parallel evaluation changes who computes each point, not the arithmetic: values, Jacobian and
+// Hessian with 2 and 3 threads are bitwise those of 1 (the assembly is serial, in a fixed order).
+TEST_P(Derivatives, IndependentOfThreadCount) {
+  const Case c = GetParam();
+  SolveRequest req;
+  req.problem = c.problem;
+  const ProblemInfo info = find_problem(c.problem);
+  if (!info.cases.empty()) req.case_name = info.cases.front().name;
+  Problem problem = build_problem(req);
+  for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).segments(5);
+  auto nlp = make_transcription(c.transcription)->transcribe(problem);
+  const std::vector<double> x = nlp->initial_point();
+  std::vector<double> lambda(nlp->num_constraints());
+  for (size_t j = 0; j < lambda.size(); ++j) lambda[j] = std::sin(1.0 + j);
+  auto evaluate = [&](int threads) {
+    nlp->threads = threads;
+    std::vector<double> g(nlp->num_constraints()), jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()),
+        grad(nlp->num_variables());
+    nlp->constraints(x.data(), g.data());
+    nlp->jacobian(x.data(), jv.data());
+    nlp->objective_gradient(x.data(), grad.data());
+    nlp->hessian(x.data(), 0.7, lambda.data(), hv.data());
+    g.insert(g.end(), jv.begin(), jv.end());
+    g.insert(g.end(), grad.begin(), grad.end());
+    g.insert(g.end(), hv.begin(), hv.end());
+    g.push_back(nlp->objective(x.data()));
+    return g;
+  };
+  const auto serial = evaluate(1);
+  EXPECT_EQ(evaluate(2), serial);
+  EXPECT_EQ(evaluate(3), serial);
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::ValuesIn(all_cases()),
                          [](const auto& info) {
                            std::string s = info.param.problem + "_" + info.param.transcription;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
+#include "framework/parallel_for.h"
 
 namespace lobatto {
 
@@ -460,20 +461,42 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   if (pd.integrand) pieces.push_back(pd.integrand);
   const int Lrow = pd.integrand ? nx + pd.npath : -1;
 
-  std::vector<double> z(m);
-  auto fill_z = [&](const double* xs, int k) {
+  auto fill_z = [&](const double* xs, int k, double* z) {
     for (int r = 0; r < nx; ++r) z[r] = xs[r];
     for (int r = 0; r < nu; ++r) z[nx + r] = x[pd.uvar[k] + r];
     for (int q = 0; q < np; ++q) z[nx + nu + q] = x[param_var_[q]];
     z[m - 1] = t0 + pd.tau[k] * (tf - t0);
   };
 
+  // The per-point evaluations (all the AD work) are independent given the node values, so they
+  // run in two parallel sweeps, nodes then collocation points; the assembly below is serial.
   // Node points, once each (adjacent segments share their end nodes).
   std::vector<PointEval> node(pd.npts);
+  parallel_for(pd.npts, threads, [&](int k) {
+    if (pd.xvar[k] < 0) return;
+    std::vector<double> z(m);
+    fill_z(x + pd.xvar[k], k, z.data());
+    eval_point(pieces, m, pd.nq, z.data(), level, node[k]);
+  });
+  // Collocation points of every segment: state from the Hermite interpolant.
+  std::vector<PointEval> col_all(static_cast<size_t>(pd.S) * pd.nc);
+  parallel_for(pd.S * pd.nc, threads, [&](int idx) {
+    const int s = idx / pd.nc, ci = idx % pd.nc;
+    const int base = s * (pd.P - 1);
+    const double h = pd.seg_len[s] * (tf - t0);
+    const int j = sc.colloc[ci];
+    Eigen::VectorXd xc = Eigen::VectorXd::Zero(nx);
+    for (int i = 0; i < pd.nn; ++i) {
+      const int k = base + sc.nodes[i];
+      xc += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) + h * sc.B(ci, i) * node[k].q.head(nx);
+    }
+    std::vector<double> z(m);
+    fill_z(xc.data(), base + j, z.data());
+    eval_point(pieces, m, pd.nq, z.data(), level, col_all[idx]);
+  });
+
   for (int k = 0; k < pd.npts; ++k) {
     if (pd.xvar[k] < 0) continue;
-    fill_z(x + pd.xvar[k], k);
-    eval_point(pieces, m, pd.nq, z.data(), level, node[k]);
     for (int i = 0; i < pd.npath; ++i) {
       const int row = pd.path_row0 + k * pd.npath + i;
       if (g) g[row] = node[k].q[nx + i];
@@ -501,25 +524,13 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
   }
 
-  std::vector<PointEval> col(pd.nc);
   std::vector<Eigen::MatrixXd> Zp(pd.P);  // d z_j / d v for every point of the segment
   Eigen::RowVectorXd dh = Eigen::RowVectorXd::Zero(nv);
   for (int s = 0; s < pd.S; ++s) {
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
     const double h = sigma_s * (tf - t0);
-    // Collocation points: state from the Hermite interpolant.
-    std::vector<Eigen::VectorXd> xc(pd.nc, Eigen::VectorXd::Zero(nx));
-    for (int ci = 0; ci < pd.nc; ++ci) {
-      const int j = sc.colloc[ci];
-      for (int i = 0; i < pd.nn; ++i) {
-        const int k = base + sc.nodes[i];
-        xc[ci] += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) +
-                  h * sc.B(ci, i) * node[k].q.head(nx);
-      }
-      fill_z(xc[ci].data(), base + j);
-      eval_point(pieces, m, pd.nq, z.data(), level, col[ci]);
-    }
+    const PointEval* col = col_all.data() + static_cast<size_t>(s) * pd.nc;
     auto point_eval = [&](int j) -> const PointEval& {
       if (sc.is_node[j]) return node[base + j];
       const int ci = static_cast<int>(std::find(sc.colloc.begin(), sc.colloc.end(), j) - sc.colloc.begin());

@@ -23,6 +23,11 @@ class TranscribedNlp : public Nlp {
   // measures (defects) or 0. The automatic scaling starts from these.
   std::vector<double> variable_scale_hint;
   std::vector<double> constraint_scale_hint;
+
+  // Threads for the per-point function and derivative evaluations (0: one per hardware thread).
+  // With more than one, the problem's functions are called concurrently, so they must not
+  // modify shared state (functors built from const members, as every registered problem is).
+  int threads = 1;
 };
 
 class Transcription {

@@ -275,17 +275,24 @@ Problem make_lunar_transfer(const Settings& s) {
       const auto& ph = t.phases[ip];
       const std::string unit = ip == 0 ? "R_E" : "R_M";
       const double day = ip == 0 ? kTuEarth / kDay : kTuMoon / kDay;
-      std::vector<Problem::Series> s = {{ph.name, "x", "x, " + unit},
-                                        {ph.name, "y", "y, " + unit},
-                                        {ph.name, "z", "z, " + unit},
-                                        {ph.name, "radius", "radius, " + unit},
-                                        {ph.name, "semimajor_axis", "semimajor axis, " + unit},
-                                        {ph.name, "eccentricity", "eccentricity"},
-                                        {ph.name, "inclination", "inclination, deg"},
-                                        {ph.name, "alpha", "alpha, deg"},
-                                        {ph.name, "beta", "beta, deg"}};
+      auto series = [&](std::string name, std::string label) {
+        Problem::Series r;
+        r.phase = ph.name;
+        r.name = std::move(name);
+        r.label = std::move(label);
+        return r;
+      };
+      std::vector<Problem::Series> s = {series("x", "x, " + unit),
+                                        series("y", "y, " + unit),
+                                        series("z", "z, " + unit),
+                                        series("radius", "radius, " + unit),
+                                        series("semimajor_axis", "semimajor axis, " + unit),
+                                        series("eccentricity", "eccentricity"),
+                                        series("inclination", "inclination, deg"),
+                                        series("alpha", "alpha, deg"),
+                                        series("beta", "beta, deg")};
       if (ip == 0)
-        for (const char* n : {"moon_x", "moon_y", "moon_z"}) s.push_back({ph.name, n, std::string(n) + ", R_E"});
+        for (const char* n : {"moon_x", "moon_y", "moon_z"}) s.push_back(series(n, std::string(n) + ", R_E"));
       for (auto& x : s) x.time_label = "time since lunar perigee, days";
       const int samples = 4000;
       for (int k = 0; k < samples; ++k) {
