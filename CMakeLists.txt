@@ -46,6 +46,15 @@ add_library(lobatto SHARED
   apps/cli.cpp
   apps/plot_command.cpp
   apps/compare_command.cpp
+  apps/sweep_command.cpp
+  apps/sweep_grid.cpp
+  apps/sweep_ledger.cpp
+  apps/sweep_local.cpp
+  apps/sweep_plan.cpp
+  apps/sweep_point.cpp
+  apps/sweep_progress.cpp
+  apps/sweep_record.cpp
+  apps/sweep_signals.cpp
   bench/bench_command.cpp
 )
 # A problem is a folder under problems/ and nothing else: its sources are found here.
@@ -61,6 +70,21 @@ target_link_libraries(lobatto
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
   PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_include_directories(lobatto SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+# `mpirun lobatto sweep`: apps/sweep_mpi.cpp alone sees mpi.h and LOBATTO_WITH_MPI (an object
+# library, so the MPI compile flags stay out of every other file); liblobatto.so links libmpi
+# PRIVATE, like Ipopt. Without MPI the same file refuses to run under mpirun.
+if(LOBATTO_WITH_MPI)
+  add_library(lobatto_mpi OBJECT apps/sweep_mpi.cpp)
+  set_target_properties(lobatto_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(lobatto_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(lobatto_mpi SYSTEM PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(lobatto_mpi PRIVATE MPI::MPI_CXX Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers)
+  target_compile_definitions(lobatto_mpi PRIVATE LOBATTO_WITH_MPI)
+  target_sources(lobatto PRIVATE $<TARGET_OBJECTS:lobatto_mpi>)
+  target_link_libraries(lobatto PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+else()
+  target_sources(lobatto PRIVATE apps/sweep_mpi.cpp)
+endif()
 
 add_executable(lobatto_cli apps/main.cpp)
 set_target_properties(lobatto_cli PROPERTIES OUTPUT_NAME lobatto)

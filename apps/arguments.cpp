@@ -1,6 +1,7 @@
 #include "apps/arguments.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "framework/errors.h"
@@ -31,6 +32,25 @@ int positive_integer(const std::string& flag, const std::string& v) {
   } catch (const std::logic_error&) {
   }
   throw InputError(flag + " takes a positive integer, got '" + v + "'");
+}
+
+std::vector<int> parse_segments(const std::string& s) {
+  std::vector<int> r;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      size_t used = 0;
+      const int v = std::stoi(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      if (v < 1) throw InputError("--segments values must be at least 1, got " + item);
+      r.push_back(v);
+    } catch (const std::logic_error&) {
+      throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
+    }
+  }
+  if (r.empty()) throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
+  return r;
 }
 
 }  // namespace lobatto

@@ -21,6 +21,7 @@ namespace lobatto {
 int run_bench(const std::vector<std::string>& args);  // bench/bench_command.cpp
 int run_plot(const std::vector<std::string>& args);   // apps/plot_command.cpp
 int run_compare(const std::vector<std::string>& args);  // apps/compare_command.cpp
+int run_sweep(const std::vector<std::string>& args);    // apps/sweep_command.cpp
 std::vector<std::string> plot_solution(const std::string& solution, const std::string& dir);  // apps/plot_command.cpp
 
 namespace {
@@ -35,6 +36,9 @@ commands:
                                figures of a solution, PNG and SVG (see 'lobatto plot --help')
   compare PROBLEM [options]    transcriptions against mesh size: error, NLP size, time (see
                                'lobatto compare --help')
+  sweep PROBLEM --grid KEY=V1,V2,... [options]
+                               every point of a grid of settings, in parallel processes or under
+                               mpirun, resumable (see 'lobatto sweep --help')
   help                         this text
 
 solve options:
@@ -57,25 +61,6 @@ solve options:
   --mesh FILE                  the segment fractions of every phase from a solution.json
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
-
-std::vector<int> parse_segments(const std::string& s) {
-  std::vector<int> r;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      const int v = std::stoi(item, &used);
-      if (used != item.size()) throw std::invalid_argument(item);
-      if (v < 1) throw InputError("--segments values must be at least 1, got " + item);
-      r.push_back(v);
-    } catch (const std::logic_error&) {
-      throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
-    }
-  }
-  if (r.empty()) throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
-  return r;
-}
 
 int cmd_list() {
   std::printf("problems:\n");
@@ -258,7 +243,8 @@ int run_cli(int argc, char** argv) {
     if (cmd == "bench") return run_bench(args);
     if (cmd == "plot") return run_plot(args);
     if (cmd == "compare") return run_compare(args);
-    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, help");
+    if (cmd == "sweep") return run_sweep(args);
+    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, sweep, help");
   } catch (const InputError& e) {
     std::fprintf(stderr, "lobatto: %s\n", e.what());
     return 2;

@@ -29,3 +29,13 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     message(FATAL_ERROR "GoogleTest not found: install the Debian package libgtest-dev")
   endif()
 endif()
+
+# MPI is optional: `mpirun lobatto sweep` (docs/sweeps.md). On by default when found (Debian:
+# libopenmpi-dev, openmpi-bin); -DLOBATTO_WITH_MPI=OFF builds without it even then.
+find_package(MPI QUIET COMPONENTS CXX)
+option(LOBATTO_WITH_MPI "MPI support for lobatto sweep (found: ${MPI_CXX_FOUND})" ${MPI_CXX_FOUND})
+if(LOBATTO_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "LOBATTO_WITH_MPI is ON but MPI was not found: install the Debian packages "
+                      "libopenmpi-dev openmpi-bin, or configure with -DLOBATTO_WITH_MPI=OFF")
+endif()
+message(STATUS "lobatto: MPI support for sweep ${LOBATTO_WITH_MPI}")

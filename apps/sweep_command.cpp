@@ -1,0 +1,75 @@
+// `lobatto sweep PROBLEM --grid KEY=... [...]`: every point of a grid of problem settings, each
+// solved in its own process (apps/sweep_point.h), warm-started from its nearest converged
+// neighbour, resumable (apps/sweep_ledger.h); --jobs N on one machine (apps/sweep_local.h) or
+// under mpirun (apps/sweep_mpi.h). See docs/sweeps.md.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "apps/arguments.h"
+#include "apps/sweep_local.h"
+#include "apps/sweep_mpi.h"
+#include "apps/sweep_plan.h"
+#include "framework/errors.h"
+
+namespace lobatto {
+
+namespace {
+
+const char* kSweepUsage = R"(usage: lobatto sweep PROBLEM --grid KEY=V1,V2,... [--grid KEY=START:STOP:COUNT ...] [options]
+  --grid KEY=V1,V2,...     a problem setting and its values; KEY=START:STOP:COUNT gives COUNT evenly
+                           spaced values, both ends included (repeatable: the grid is the product)
+  --case NAME              a preset of settings defined by the problem
+  --set KEY=VALUE          a setting for every point (repeatable; not a grid key)
+  --transcription NAME     trapezoid | hermite-simpson | gauss-lobatto-7 (default: the problem's)
+  --solver NAME            NLP back end (default: ipopt)
+  --segments N[,N...]      segments for every phase, or one value per phase
+  --solver-option KEY=VALUE
+                           passed to the back end, checked first (repeatable)
+  --presolve NAME          ceres-feasibility before each solve
+  --no-verify              skip re-integration of the solutions
+  --out DIR                where sweep.csv and points/<id>/ go (default: .); a rerun resumes
+  --jobs N                 points solved at once, each in its own process (default: 1; not under mpirun)
+exit codes: 0 every point converged, 1 some did not (or Ctrl-C), 2 bad input (nothing solved)
+)";
+
+}  // namespace
+
+int run_sweep(const std::vector<std::string>& args) {
+  SolveRequest base;
+  std::vector<std::string> grid;
+  std::string out = ".";
+  int jobs = 1;
+  bool jobs_given = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw InputError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--grid") grid.push_back(value());
+    else if (a == "--case") base.case_name = value();
+    else if (a == "--set") base.settings.push_back(key_value(a, value()));
+    else if (a == "--transcription") base.transcription = value();
+    else if (a == "--solver") base.solver = value();
+    else if (a == "--segments") base.segments = parse_segments(value());
+    else if (a == "--solver-option") base.solver_options.values.push_back(key_value(a, value()));
+    else if (a == "--presolve") base.presolve = value();
+    else if (a == "--no-verify") base.verify = false;
+    else if (a == "--out") out = value();
+    else if (a == "--jobs") jobs = positive_integer(a, value()), jobs_given = true;
+    else if (a == "--help") {
+      std::fputs(kSweepUsage, stdout);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for sweep; see 'lobatto sweep --help'");
+    else if (base.problem.empty()) base.problem = a;
+    else throw InputError("sweep takes one problem, got '" + base.problem + "' and '" + a + "'");
+  }
+  if (base.problem.empty()) throw InputError("sweep needs a problem name; 'lobatto list' shows them");
+  if (out.empty()) throw InputError("--out needs a folder name");
+  base.solver_options.quiet = true;  // many solves at once: progress per point, not per iteration
+  const SweepPlan plan = make_plan(base, grid, out);
+  return launched_by_mpi() ? run_sweep_mpi(plan, jobs, jobs_given) : run_sweep_local(plan, jobs);
+}
+
+}  // namespace lobatto

@@ -1,0 +1,123 @@
+#include "apps/sweep_ledger.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "framework/errors.h"
+#include "framework/solution_io.h"
+
+namespace lobatto {
+
+namespace {
+
+// The first field in which two sweep.json identities differ, for the message.
+std::string first_difference(const nlohmann::json& stored, const nlohmann::json& now) {
+  for (const auto& [k, v] : now.items())
+    if (!stored.contains(k) || stored[k] != v)
+      return k + " is " + (stored.contains(k) ? stored[k].dump() : std::string("missing")) + " there, " + v.dump() +
+             " now";
+  return "an extra field there";
+}
+
+}  // namespace
+
+SweepLedger::SweepLedger(const SweepPlan& plan) : plan_(plan), records_(plan.points.size()), fresh_(plan.points.size(), false) {
+  namespace fs = std::filesystem;
+  const std::string& out = plan.out;
+  try {
+    fs::create_directories(out + "/points");
+  } catch (const fs::filesystem_error& e) {
+    throw InputError("cannot create '" + out + "/points': " + e.code().message());
+  }
+  lock_fd_ = open((out + "/.sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw InputError("cannot open '" + out + "/.sweep.lock'");
+  if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(lock_fd_);
+    throw InputError("another sweep is running in '" + out + "' (it holds " + out + "/.sweep.lock); wait for it or use another --out");
+  }
+  const std::string identity_path = out + "/sweep.json";
+  const nlohmann::json identity = plan.identity();
+  if (fs::exists(identity_path)) {
+    nlohmann::json stored;
+    try {
+      std::ifstream f(identity_path);
+      f >> stored;
+    } catch (const std::exception&) {
+      stored = nullptr;
+    }
+    if (!stored.is_object() || stored.value("format", nlohmann::json()) != "lobatto-sweep/1")
+      throw InputError("'" + identity_path + "' is not a lobatto-sweep/1 file; use another --out");
+    if (stored != identity)
+      throw InputError("'" + out + "' holds another sweep (" + first_difference(stored, identity) +
+                       "); rerun it with the same options, or use another --out");
+  } else {
+    write_file_atomically(identity_path, identity.dump(1) + "\n");
+  }
+  for (size_t i = 0; i < plan.points.size(); ++i) {
+    auto r = read_record(plan.record_path(i));
+    // A record of another point (a hash collision, a hand-copied folder) is not trusted.
+    if (!r || r->id != plan.points[i].id || r->settings != plan.points[i].settings) continue;
+    if (r->final()) ++skipped_;
+    records_[i] = std::move(*r);
+  }
+  csv_pending_ = true;
+  flush();
+}
+
+SweepLedger::~SweepLedger() {
+  if (lock_fd_ >= 0) close(lock_fd_);  // releases the lock
+}
+
+std::vector<size_t> SweepLedger::todo() const {
+  std::vector<size_t> t;
+  for (size_t i = 0; i < records_.size(); ++i)
+    if (!records_[i] || !records_[i]->final()) t.push_back(i);
+  return t;
+}
+
+std::optional<size_t> SweepLedger::neighbour_for(size_t i) const {
+  return nearest_point(plan_.points, i, [&](size_t j) { return records_[j] && records_[j]->converged(); });
+}
+
+void SweepLedger::record(size_t i, PointRecord r) {
+  records_[i] = std::move(r);
+  fresh_[i] = true;
+  csv_pending_ = true;
+  // Rewriting the whole file after every point would be quadratic in a large grid.
+  if (std::chrono::steady_clock::now() - last_csv_ >= std::chrono::seconds(1)) flush();
+}
+
+void SweepLedger::flush() {
+  if (!csv_pending_) return;
+  std::vector<const PointRecord*> rows;
+  for (const auto& r : records_)
+    if (r) rows.push_back(&*r);
+  write_file_atomically(plan_.out + "/sweep.csv", sweep_csv(plan_.keys(), rows));
+  last_csv_ = std::chrono::steady_clock::now();
+  csv_pending_ = false;
+}
+
+size_t SweepLedger::done() const {
+  size_t n = 0;
+  for (size_t i = 0; i < records_.size(); ++i) n += records_[i] && (records_[i]->final() || fresh_[i]);
+  return n;
+}
+
+size_t SweepLedger::failed() const {
+  size_t n = 0;
+  for (size_t i = 0; i < records_.size(); ++i)
+    n += records_[i] && (records_[i]->final() || fresh_[i]) && !records_[i]->converged();
+  return n;
+}
+
+bool SweepLedger::all_converged() const {
+  for (const auto& r : records_)
+    if (!r || !r->converged()) return false;
+  return true;
+}
+
+}  // namespace lobatto

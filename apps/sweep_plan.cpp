@@ -1,0 +1,56 @@
+#include "apps/sweep_plan.h"
+
+#include "framework/errors.h"
+
+namespace lobatto {
+
+SolveRequest SweepPlan::request(size_t i) const {
+  SolveRequest r = base;
+  for (const auto& kv : points[i].settings) r.settings.push_back(kv);
+  return r;
+}
+
+std::vector<std::string> SweepPlan::keys() const {
+  std::vector<std::string> k;
+  for (const auto& a : axes) k.push_back(a.key);
+  return k;
+}
+
+nlohmann::json SweepPlan::identity() const {
+  nlohmann::json settings = nlohmann::json::array(), options = nlohmann::json::array();
+  for (const auto& [k, v] : base.settings) settings.push_back({k, v});
+  for (const auto& [k, v] : base.solver_options.values) options.push_back({k, v});
+  return {{"format", "lobatto-sweep/1"},
+          {"problem", base.problem},
+          {"case", base.case_name},
+          {"set", settings},
+          {"grid_keys", keys()},
+          {"transcription", base.transcription},
+          {"solver", base.solver},
+          {"segments", base.segments},
+          {"solver_options", options},
+          {"presolve", base.presolve},
+          {"verify", base.verify}};
+}
+
+SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs, const std::string& out) {
+  SweepPlan plan;
+  plan.base = base;
+  plan.out = out;
+  plan.axes = parse_grid(grid_specs);
+  for (const auto& a : plan.axes)
+    for (const auto& [k, v] : base.settings)
+      if (k == a.key) throw InputError("'" + k + "' is both a --set and a --grid key; give it in one of them");
+  plan.points = grid_points(plan.axes);
+  find_problem(base.problem);  // an unknown problem once, not once per point
+  for (size_t i = 0; i < plan.points.size(); ++i) {
+    try {
+      validate(plan.request(i));  // builds the problem: ~3 ms a point for the lunar transfer
+    } catch (const InputError& e) {
+      throw InputError("grid point " + plan.points[i].id + ": " + e.what());
+    }
+  }
+  return plan;
+}
+
+}  // namespace lobatto

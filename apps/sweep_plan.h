@@ -1,0 +1,37 @@
+// What a sweep solves, fixed before the first solve: the base request (problem, case, --set,
+// transcription, solver, segments, options), the grid and its points, and the output folder.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/sweep_grid.h"
+#include "framework/solve.h"
+
+namespace lobatto {
+
+struct SweepPlan {
+  SolveRequest base;
+  std::vector<GridAxis> axes;
+  std::vector<GridPoint> points;
+  std::string out = ".";
+
+  // The base request with point i's grid settings added.
+  SolveRequest request(size_t i) const;
+  std::string point_dir(size_t i) const { return out + "/points/" + points[i].id; }
+  std::string solution_path(size_t i) const { return point_dir(i) + "/solution.json"; }
+  std::string record_path(size_t i) const { return point_dir(i) + "/result.json"; }
+  std::vector<std::string> keys() const;
+  // Everything but the grid's values ("lobatto-sweep/1"): stored as DIR/sweep.json, so a rerun
+  // in the same folder with another problem, transcription, ... is refused instead of mixing
+  // results. The values may change (an extended grid reuses the finished points).
+  nlohmann::json identity() const;
+};
+
+// The plan of `base` over `grid_specs` (the --grid values), with every point's request checked
+// by validate() before anything runs: a bad key or value is an InputError naming the point.
+SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs, const std::string& out);
+
+}  // namespace lobatto

@@ -1,0 +1,151 @@
+#include "apps/sweep_point.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "framework/interrupt.h"
+#include "framework/solution_io.h"
+
+namespace lobatto {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string start_of(const SweepPlan& plan, const std::optional<size_t>& neighbour) {
+  return neighbour ? "neighbour:" + plan.points[*neighbour].id : "default";
+}
+
+PointRecord blank_record(const SweepPlan& plan, size_t i) {
+  PointRecord r;
+  r.id = plan.points[i].id;
+  r.settings = plan.points[i].settings;
+  return r;
+}
+
+void fill_from(PointRecord& r, const SolveOutcome& o) {
+  r.status = to_string(o.result.status);
+  r.objective = o.objective;
+  r.iterations = o.result.iterations;
+  r.message = o.result.message;
+  for (const auto& v : o.verification)
+    for (double e : v.max_error)
+      r.max_verification_error = std::isnan(r.max_verification_error) ? e : std::max(r.max_verification_error, e);
+  for (const auto& [k, v] : o.summary.items())
+    if (v.is_number()) r.summary[k] = v.get<double>();
+}
+
+// The child's whole life: never returns, never runs the parent's exit handlers (an MPI rank's
+// among them), only _exit()s.
+[[noreturn]] void run_child(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour, pid_t parent) {
+  setpgid(0, 0);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(4);  // the parent died before prctl took effect
+  signal(SIGCHLD, SIG_DFL);
+  signal(SIGINT, SIG_DFL);
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+  const auto started = Clock::now();
+  const std::string dir = plan.point_dir(i);
+  PointRecord rec = blank_record(plan, i);
+  rec.start = "default";
+  try {
+    std::filesystem::create_directories(dir);
+    // The solve's own words (warnings, a crash's last message) go to the point's log.
+    const int log = open((dir + "/solve.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log >= 0) {
+      dup2(log, 1);
+      dup2(log, 2);
+      close(log);
+    }
+    InterruptScope interrupt;  // the parent's forwarded SIGINT stops the solve at its next iteration
+    SolveRequest req = plan.request(i);
+    req.solver_options.quiet = true;
+    std::optional<SolveOutcome> outcome;
+    std::string warm_note;
+    if (neighbour) {
+      const std::string from = plan.points[*neighbour].id;
+      try {
+        req.guess = read_trajectory(plan.solution_path(*neighbour));
+        outcome = solve(req);
+        rec.start = "neighbour:" + from;
+        if (!outcome->converged()) warm_note = "from neighbour " + from + ": " + to_string(outcome->result.status);
+      } catch (const std::exception& e) {
+        warm_note = "from neighbour " + from + ": " + e.what();
+      }
+      const bool interrupted = outcome && outcome->result.status == SolveStatus::interrupted;
+      if (!warm_note.empty() && !interrupted && !interrupt_requested()) {
+        req.guess.reset();
+        outcome = solve(req);
+        rec.start = "default-after-neighbour";
+      }
+    } else {
+      outcome = solve(req);
+    }
+    write_solution(*outcome, dir);
+    fill_from(rec, *outcome);
+    if (!warm_note.empty() && rec.start == "default-after-neighbour") rec.message = warm_note + "; then " + rec.message;
+  } catch (const std::exception& e) {
+    rec.status = "error";
+    rec.message = e.what();
+  }
+  rec.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  int code = 0;
+  try {
+    write_record(rec, plan.record_path(i));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lobatto sweep: %s\n", e.what());
+    code = 3;
+  }
+  std::fflush(nullptr);
+  _exit(code);
+}
+
+}  // namespace
+
+pid_t start_point(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour) {
+  std::error_code ignored;
+  std::filesystem::remove(plan.record_path(i), ignored);  // a stale (crashed, interrupted) record
+  std::fflush(nullptr);  // the child must not write the parent's buffered output again
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) run_child(plan, i, neighbour, parent);
+  setpgid(pid, pid);  // also here: the parent may forward a signal before the child ran setpgid
+  return pid;
+}
+
+PointRecord finish_point(const SweepPlan& plan, size_t i, int wait_status, double seconds,
+                         const std::optional<size_t>& neighbour) {
+  // A complete record of this point is the result, even if the child died after writing it.
+  if (auto r = read_record(plan.record_path(i)); r && r->id == plan.points[i].id && r->settings == plan.points[i].settings)
+    return *r;
+  PointRecord rec = blank_record(plan, i);
+  rec.status = "crashed";
+  rec.start = start_of(plan, neighbour);
+  rec.wall_seconds = seconds;
+  if (WIFSIGNALED(wait_status)) {
+    const int sig = WTERMSIG(wait_status);
+    rec.message = "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  } else if (WIFEXITED(wait_status)) {
+    rec.message = "exited with code " + std::to_string(WEXITSTATUS(wait_status)) + " without a result record";
+  } else {
+    rec.message = "ended without a result record";
+  }
+  std::filesystem::create_directories(plan.point_dir(i));
+  write_record(rec, plan.record_path(i));
+  return rec;
+}
+
+}  // namespace lobatto
