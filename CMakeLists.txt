@@ -79,7 +79,7 @@ if(LOBATTO_WITH_MPI)
   target_include_directories(lobatto_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(lobatto_mpi SYSTEM PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
   target_link_libraries(lobatto_mpi PRIVATE MPI::MPI_CXX Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers)
-  target_compile_definitions(lobatto_mpi PRIVATE LOBATTO_WITH_MPI)
+  target_compile_definitions(lobatto_mpi PRIVATE LOBATTO_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # the C API only
   target_sources(lobatto PRIVATE $<TARGET_OBJECTS:lobatto_mpi>)
   target_link_libraries(lobatto PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
 else()

@@ -44,33 +44,36 @@ using Clock = std::chrono::steady_clock;
 constexpr int kTagResult = 1;      // worker -> rank 0: the record of its last point ("" at first)
 constexpr int kTagAssignment = 2;  // rank 0 -> worker: {"index", "id", "neighbour"} or {"stop"}
 
+// Every MPI call goes to its PMPI_ name: Debian's sequential MUMPS (under Ipopt, loaded before
+// libmpi) exports dummy MPI_Init, MPI_Comm_rank, MPI_Finalize and MPI_Wtime, which would
+// otherwise shadow the real ones. The profiling names exist in every MPI and nowhere else.
 class MpiSession {
  public:
   MpiSession() {
     // The point processes are fork()ed from the ranks; they never call MPI and only _exit().
     setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
-    MPI_Init(nullptr, nullptr);
+    PMPI_Init(nullptr, nullptr);
   }
-  ~MpiSession() { MPI_Finalize(); }
+  ~MpiSession() { PMPI_Finalize(); }
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 };
 
 void send_text(int destination, int tag, const std::string& text) {
-  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, destination, tag, MPI_COMM_WORLD);
+  PMPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, destination, tag, MPI_COMM_WORLD);
 }
 
 std::string receive_text(const MPI_Status& probed, int tag) {
   int n = 0;
-  MPI_Get_count(&probed, MPI_CHAR, &n);
+  PMPI_Get_count(&probed, MPI_CHAR, &n);
   std::string text(static_cast<size_t>(n), '\0');
-  MPI_Recv(text.data(), n, MPI_CHAR, probed.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  PMPI_Recv(text.data(), n, MPI_CHAR, probed.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return text;
 }
 
 [[noreturn]] void abort_job(const std::exception& e) {
   std::fprintf(stderr, "lobatto sweep: %s; aborting the MPI job\n", e.what());
-  MPI_Abort(MPI_COMM_WORLD, 3);
+  PMPI_Abort(MPI_COMM_WORLD, 3);
   std::abort();
 }
 
@@ -83,7 +86,7 @@ int coordinate(const SweepPlan& plan, int workers) {
     refusal = e.what();
   }
   int go = refusal.empty();
-  MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  PMPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!go) throw InputError(refusal);
   try {
     report_skipped(plan, *ledger);
@@ -100,7 +103,7 @@ int coordinate(const SweepPlan& plan, int workers) {
       MPI_Status probed;
       // MPI_Iprobe and a short sleep, not a blocking receive: Open MPI's blocking calls spin,
       // and rank 0 would take a core from a solving worker.
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &arrived, &probed);
+      PMPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &arrived, &probed);
       if (!arrived) {
         signals.wait(5);
         continue;
@@ -119,7 +122,6 @@ int coordinate(const SweepPlan& plan, int workers) {
           record->message = "rank " + std::to_string(from) + " sent an unreadable record";
         }
         ledger->record(i, *record);
-        progress.update(ledger->done(), ledger->failed(), assigned.size());
       }
       if (signals.interrupts() == 0 && next < todo.size()) {
         const size_t i = todo[next++];
@@ -129,13 +131,13 @@ int coordinate(const SweepPlan& plan, int workers) {
                                   {"neighbour", neighbour ? static_cast<long long>(*neighbour) : -1LL}};
         send_text(from, kTagAssignment, a.dump());
         assigned[from] = i;
-        if (!shown && assigned.size() == first_wave) {
-          progress.update(ledger->done(), ledger->failed(), assigned.size());
-          shown = true;
-        }
       } else {
         send_text(from, kTagAssignment, R"({"stop":true})");
         --active;
+      }
+      if (!text.empty() || (!shown && assigned.size() == first_wave)) {
+        progress.update(ledger->done(), ledger->failed(), assigned.size());
+        shown = true;
       }
     }
     progress.finish();
@@ -149,13 +151,13 @@ int coordinate(const SweepPlan& plan, int workers) {
 
 int work(const SweepPlan& plan) {
   int go = 0;
-  MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  PMPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (!go) return 2;  // rank 0 says why
   try {
     send_text(0, kTagResult, "");
     while (true) {
       MPI_Status probed;
-      MPI_Probe(0, kTagAssignment, MPI_COMM_WORLD, &probed);
+      PMPI_Probe(0, kTagAssignment, MPI_COMM_WORLD, &probed);
       const nlohmann::json a = nlohmann::json::parse(receive_text(probed, kTagAssignment));
       if (a.contains("stop")) return 0;
       const size_t i = a.at("index").get<size_t>();
@@ -182,8 +184,8 @@ int work(const SweepPlan& plan) {
 int run_sweep_mpi(const SweepPlan& plan, int jobs, bool jobs_given) {
   MpiSession session;
   int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  PMPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  PMPI_Comm_size(MPI_COMM_WORLD, &size);
   if (size == 1) return run_sweep_local(plan, jobs);
   if (jobs_given)
     throw InputError("--jobs is for one machine; under mpirun each worker rank solves one point at a time: start "

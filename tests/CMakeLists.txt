@@ -30,6 +30,14 @@ endif()
 set(LOBATTO_VALIDATOR "${PROJECT_SOURCE_DIR}/../shared/tools/validate-solution.py" CACHE FILEPATH
     "validate-solution.py from the shared folder")
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_VALIDATOR})
+# lobatto sweep on one machine (worker processes, resume, crashes, Ctrl-C), end to end.
+add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_VALIDATOR})
+set_tests_properties(sweep PROPERTIES TIMEOUT 180)
+# The same grid under mpirun gives the same rows as the local run (only with MPI support).
+if(LOBATTO_WITH_MPI)
+  add_test(NAME sweep_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep_mpi.sh $<TARGET_FILE:lobatto_cli> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 180)
+endif()
 # plot, compare and solve --plot (gnuplot), end to end.
 add_test(NAME plot_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot_compare.sh $<TARGET_FILE:lobatto_cli>)
 set_tests_properties(plot_compare PROPERTIES TIMEOUT 120)
@@ -46,5 +54,5 @@ add_test(NAME cli_doc
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_cli_doc.sh $<TARGET_FILE:lobatto_cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)
 
 if(LOBATTO_SANITIZE)
-  set_tests_properties(cli plot_compare install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
+  set_tests_properties(cli sweep plot_compare install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
 endif()

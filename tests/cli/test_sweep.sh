@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# End-to-end checks of `lobatto sweep` on one machine: bad grids are refused before anything
+# runs; a 2-key grid with --jobs 2 writes one valid solution.json and one CSV row per point,
+# warm-starting the later points; a rerun skips everything and rewrites the CSV byte for byte;
+# a garbage result record is not trusted; a sweep killed with SIGKILL resumes; a point whose
+# process is killed is a `crashed` row; Ctrl-C leaves `interrupted` rows; one sweep per folder.
+#
+# usage: test_sweep.sh LOBATTO VALIDATOR
+set -u
+LOBATTO=$1
+VALIDATE=$2
+work=$(mktemp -d)
+bg=""
+trap '[ -n "$bg" ] && kill -KILL $bg 2>/dev/null; rm -rf "$work"' EXIT
+failures=0
+passes=0
+
+pass() { passes=$((passes + 1)); }
+fail() { echo "FAIL $*"; failures=$((failures + 1)); }
+
+check() {  # name expected_exit expected_stderr_fragment -- command...
+  local name=$1 want=$2 fragment=$3
+  shift 4
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    fail "$name: exit $got, expected $want"; cat "$work/err"; return
+  fi
+  if [ -n "$fragment" ] && ! grep -qF -- "$fragment" "$work/err"; then
+    fail "$name: stderr lacks '$fragment':"; cat "$work/err"; return
+  fi
+  pass
+}
+
+column() {  # CSV column by name, one value per row (no header); fields without quoted commas
+  python3 - "$1" "$2" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for r in rows: print(r[sys.argv[2]])
+PY
+}
+
+# Waits (at most 60 s) until the command succeeds.
+wait_for() {
+  local i
+  for i in $(seq 600); do
+    if eval "$1"; then return 0; fi
+    sleep 0.1
+  done
+  return 1
+}
+
+# --- bad input: exit 2, a clear message, nothing written ------------------------------------
+bad=$work/bad
+check unknown-key 2 "grid point gg=1: unknown setting 'gg'; valid settings: g" -- \
+  "$LOBATTO" sweep brachistochrone --grid gg=1,2 --out "$bad"
+check bad-value 2 "setting 'g' must be a finite number, got 'abc'" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1,abc --out "$bad"
+check out-of-range-value 2 "grid point g=-1: setting 'g' must be positive" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1,-1 --out "$bad"
+check count-zero 2 "--grid g: COUNT must be an integer from 1 to" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1:2:0 --out "$bad"
+check short-range 2 "a range is START:STOP:COUNT" -- "$LOBATTO" sweep brachistochrone --grid g=1:2 --out "$bad"
+check empty-list 2 "--grid g has no values" -- "$LOBATTO" sweep brachistochrone --grid g= --out "$bad"
+check empty-item 2 "--grid g has an empty value" -- "$LOBATTO" sweep brachistochrone --grid g=1,,2 --out "$bad"
+check repeated-value 2 "--grid g gives the value '1' twice" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1,2,1 --out "$bad"
+check duplicate-key 2 "--grid g is given twice" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1 --grid g=2 --out "$bad"
+check no-grid 2 "sweep needs at least one --grid" -- "$LOBATTO" sweep brachistochrone --out "$bad"
+check set-and-grid 2 "'g' is both a --set and a --grid key" -- \
+  "$LOBATTO" sweep brachistochrone --set g=3 --grid g=1,2 --out "$bad"
+check bad-jobs 2 "--jobs takes a positive integer" -- "$LOBATTO" sweep brachistochrone --grid g=1 --jobs 0 --out "$bad"
+check unknown-option 2 "unknown option '--guess' for sweep" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1 --guess x --out "$bad"
+check bad-transcription 2 "unknown transcription 'simpson'" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=1 --transcription simpson --out "$bad"
+# The first point is good, the second not: nothing runs before every point is checked.
+check later-point-bad 2 "grid point isp=4000,final_radius=-3" -- \
+  "$LOBATTO" sweep lunar-transfer --grid isp=4000,5000 --grid final_radius=2,-3 --out "$bad"
+if [ -e "$bad" ]; then fail "bad input wrote $bad"; else pass; fi
+
+# --- a 2-key grid, two processes at once ----------------------------------------------------
+# The lunar transfer is the registered problem with more than one numeric setting; a coarse
+# gauss-lobatto-7 mesh keeps each point under a few seconds.
+grid=(lunar-transfer --grid isp=4500,5000 --grid final_radius=2,2.2 --transcription gauss-lobatto-7 --segments 10,8)
+s=$work/sweep
+check sweep 0 "sweep: 4/4 done, 0 failed" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+rows=$(($(wc -l <"$s/sweep.csv") - 1))
+[ "$rows" -eq 4 ] && pass || fail "sweep.csv has $rows rows, expected 4"
+head -1 "$s/sweep.csv" | grep -q "^id,isp,final_radius,status,start,objective,iterations,wall_seconds,max_verification_error," &&
+  head -1 "$s/sweep.csv" | grep -q ",mass_ratio," && head -1 "$s/sweep.csv" | grep -q ",tof_days," && pass ||
+  { fail "sweep.csv header:"; head -1 "$s/sweep.csv"; }
+[ "$(column "$s/sweep.csv" status | sort -u)" = optimal ] && pass || { fail "statuses:"; column "$s/sweep.csv" status; }
+n=0
+for id in "isp=4500,final_radius=2" "isp=4500,final_radius=2.2" "isp=5000,final_radius=2" "isp=5000,final_radius=2.2"; do
+  if python3 "$VALIDATE" "$s/points/$id/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then n=$((n + 1)); else
+    fail "validate $id:"; cat "$work/v"; fi
+done
+[ "$n" -eq 4 ] && pass
+# The two points handed out last had a converged point to start from.
+starts=$(column "$s/sweep.csv" start | tail -2 | grep -c "neighbour")
+[ "$starts" -eq 2 ] && pass || { fail "the later points were not warm-started:"; column "$s/sweep.csv" start; }
+
+# --- a rerun skips every point and rewrites the same CSV ------------------------------------
+cp "$s/sweep.csv" "$work/first.csv"
+cp "$s/points/isp=5000,final_radius=2/result.json" "$work/first-result.json"
+check rerun 0 "sweep: skipped 4 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+cmp -s "$s/sweep.csv" "$work/first.csv" && pass || fail "rerun changed sweep.csv"
+cmp -s "$s/points/isp=5000,final_radius=2/result.json" "$work/first-result.json" && pass ||
+  fail "rerun solved a finished point again"
+
+# --- a half-written record is not trusted -------------------------------------------------
+head -c 60 "$work/first-result.json" >"$s/points/isp=5000,final_radius=2/result.json"
+echo '{"format": "lobatto-sweep-point/1", "id": 3}' >"$s/points/isp=4500,final_radius=2/result.json"
+check garbage-record 0 "sweep: skipped 2 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+[ "$(column "$s/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "after garbage records:"; cat "$s/sweep.csv"; }
+
+# --- another sweep in the same folder is refused --------------------------------------------
+check other-sweep 2 "holds another sweep (segments is" -- \
+  "$LOBATTO" sweep lunar-transfer --grid isp=4500 --grid final_radius=2 --out "$s"
+flock "$s/.sweep.lock" sleep 3 &
+locker=$!
+sleep 0.3
+check locked 2 "another sweep is running in" -- "$LOBATTO" sweep "${grid[@]}" --out "$s"
+wait "$locker"
+
+# --- kill -9 the sweep in the middle; the rerun does the rest -------------------------------
+k=$work/killed
+"$LOBATTO" sweep "${grid[@]}" --jobs 1 --out "$k" >"$work/k.out" 2>"$work/k.err" &
+bg=$!
+wait_for "[ \$(ls $k/points/*/result.json 2>/dev/null | wc -l) -ge 1 ]" || fail "killed: no point finished"
+kill -KILL "$bg"
+wait "$bg" 2>/dev/null
+bg=""
+done_at_kill=$(ls "$k"/points/*/result.json 2>/dev/null | wc -l)
+sleep 2  # the point in flight dies with its parent (PR_SET_PDEATHSIG): no record appears later
+[ "$(ls "$k"/points/*/result.json 2>/dev/null | wc -l)" -eq "$done_at_kill" ] && pass ||
+  fail "a point process outlived its killed sweep"
+[ "$done_at_kill" -lt 4 ] && pass || fail "killed: every point had finished before the kill (test proves nothing)"
+check resumed 0 "sweep: skipped $done_at_kill of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$k"
+[ "$(column "$k/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "resumed:"; cat "$k/sweep.csv"; }
+
+# --- a point process killed by a signal is a crashed row; the sweep goes on -----------------
+# One slow point (a fine mesh) and one quick one; the slow point's process is killed.
+slow=(lunar-transfer --grid final_radius=2 --grid isp=5000 --segments 80,60 --no-verify)
+c=$work/crashed
+"$LOBATTO" sweep "${slow[@]}" --out "$c" >"$work/c.out" 2>"$work/c.err" &
+bg=$!
+wait_for "pgrep -P $bg >/dev/null" || fail "crash: no point process appeared"
+sleep 0.5
+pkill -KILL -P "$bg"
+wait "$bg"
+got=$?
+bg=""
+[ "$got" -eq 1 ] && pass || { fail "crash: exit $got, expected 1"; cat "$work/c.err"; }
+[ "$(column "$c/sweep.csv" status)" = crashed ] && grep -q "killed by signal 9" "$c/sweep.csv" && pass ||
+  { fail "crash: no crashed row"; cat "$c/sweep.csv"; }
+grep -q "1/1 done, 1 failed" "$work/c.err" && pass || { fail "crash: progress"; cat "$work/c.err"; }
+
+# --- Ctrl-C: the running point writes its last iterate as interrupted -----------------------
+i=$work/interrupted
+"$LOBATTO" sweep "${slow[@]}" --out "$i" >"$work/i.out" 2>"$work/i.err" &
+bg=$!
+wait_for "pgrep -P $bg >/dev/null" || fail "interrupt: no point process appeared"
+sleep 1
+kill -INT "$bg"
+wait "$bg"
+got=$?
+bg=""
+[ "$got" -eq 1 ] && pass || { fail "interrupt: exit $got, expected 1"; cat "$work/i.err"; }
+[ "$(column "$i/sweep.csv" status)" = interrupted ] &&
+  grep -q '"status": "interrupted"' "$i/points/final_radius=2,isp=5000/solution.json" && pass ||
+  { fail "interrupt: no interrupted row"; cat "$i/sweep.csv"; }
+
+echo "$passes passed, $failures failed"
+[ "$failures" -eq 0 ]
