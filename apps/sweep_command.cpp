@@ -16,7 +16,8 @@ namespace lobatto {
 
 namespace {
 
-const char* kSweepUsage = R"(usage: lobatto sweep PROBLEM --grid KEY=V1,V2,... [--grid KEY=START:STOP:COUNT ...] [options]
+const char* kSweepUsage =
+    R"(usage: lobatto sweep PROBLEM --grid KEY=V1,V2,... [--grid KEY=START:STOP:COUNT ...] [options]
   --grid KEY=V1,V2,...     a problem setting and its values; KEY=START:STOP:COUNT gives COUNT evenly
                            spaced values, both ends included (repeatable: the grid is the product)
   --case NAME              a preset of settings defined by the problem
@@ -47,6 +48,8 @@ int run_sweep(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw InputError(a + " needs a value");
       return args[++i];
     };
+    // One flag a line, as in the other commands.
+    // clang-format off
     if (a == "--grid") grid.push_back(value());
     else if (a == "--case") base.case_name = value();
     else if (a == "--set") base.settings.push_back(key_value(a, value()));
@@ -64,6 +67,7 @@ int run_sweep(const std::vector<std::string>& args) {
     } else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for sweep; see 'lobatto sweep --help'");
     else if (base.problem.empty()) base.problem = a;
     else throw InputError("sweep takes one problem, got '" + base.problem + "' and '" + a + "'");
+    // clang-format on
   }
   if (base.problem.empty()) throw InputError("sweep needs a problem name; 'lobatto list' shows them");
   if (out.empty()) throw InputError("--out needs a folder name");

@@ -21,8 +21,10 @@ std::string shown(const std::string& s) {  // a bounded excerpt for messages
 std::vector<std::string> split_keep_empty(const std::string& s, char sep) {
   std::vector<std::string> r(1);
   for (char c : s)
-    if (c == sep) r.emplace_back();
-    else r.back() += c;
+    if (c == sep)
+      r.emplace_back();
+    else
+      r.back() += c;
   return r;
 }
 
@@ -56,12 +58,14 @@ std::vector<std::string> range_values(const std::string& key, const std::string&
     count = 0;
   }
   if (count < 1 || static_cast<size_t>(count) > kMaxGridValues)
-    throw InputError("--grid " + key + ": COUNT must be an integer from 1 to " + std::to_string(kMaxGridValues) +
-                     ", got '" + shown(parts[2]) + "'");
+    throw InputError("--grid " + key + ": COUNT must be an integer from 1 to " +
+                     std::to_string(kMaxGridValues) + ", got '" + shown(parts[2]) + "'");
   std::vector<std::string> values;
   for (long k = 0; k < count; ++k) {
     // Both ends exact; %.12g keeps the ids readable (0:1:5 gives 0, 0.25, 0.5, 0.75, 1).
-    const double v = k == 0 ? start : k == count - 1 ? stop : start + (stop - start) * double(k) / double(count - 1);
+    const double v = k == 0           ? start
+                     : k == count - 1 ? stop
+                                      : start + (stop - start) * double(k) / double(count - 1);
     char b[40];
     std::snprintf(b, sizeof b, "%.12g", v);
     values.push_back(b);
@@ -79,7 +83,8 @@ uint64_t fnv1a(const std::string& s) {
 
 GridAxis parse_grid_axis(const std::string& spec) {
   const auto eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError(std::string(kGridForms) + ", got '" + shown(spec) + "'");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(std::string(kGridForms) + ", got '" + shown(spec) + "'");
   GridAxis axis;
   axis.key = spec.substr(0, eq);
   for (char c : axis.key)
@@ -93,8 +98,8 @@ GridAxis parse_grid_axis(const std::string& spec) {
   } else {
     axis.values = split_keep_empty(rest, ',');
     if (axis.values.size() > kMaxGridValues)
-      throw InputError("--grid " + axis.key + " has " + std::to_string(axis.values.size()) + " values, at most " +
-                       std::to_string(kMaxGridValues) + " are accepted");
+      throw InputError("--grid " + axis.key + " has " + std::to_string(axis.values.size()) +
+                       " values, at most " + std::to_string(kMaxGridValues) + " are accepted");
     for (const auto& v : axis.values)
       if (v.empty()) throw InputError("--grid " + axis.key + " has an empty value in '" + shown(rest) + "'");
   }
@@ -102,19 +107,22 @@ GridAxis parse_grid_axis(const std::string& spec) {
   for (const auto& v : axis.values)
     if (!seen.insert(v).second)
       throw InputError("--grid " + axis.key + " gives the value '" + shown(v) + "' twice" +
-                       (rest.find(':') != std::string::npos ? " (at 12 significant digits: fewer points, or ends further apart)"
-                                                            : ""));
+                       (rest.find(':') != std::string::npos
+                            ? " (at 12 significant digits: fewer points, or ends further apart)"
+                            : ""));
   return axis;
 }
 
 std::vector<GridAxis> parse_grid(const std::vector<std::string>& specs) {
-  if (specs.empty()) throw InputError("sweep needs at least one --grid KEY=V1,V2,... or KEY=START:STOP:COUNT");
+  if (specs.empty())
+    throw InputError("sweep needs at least one --grid KEY=V1,V2,... or KEY=START:STOP:COUNT");
   std::vector<GridAxis> axes;
   std::set<std::string> keys;
   size_t product = 1;
   for (const auto& s : specs) {
     GridAxis a = parse_grid_axis(s);
-    if (!keys.insert(a.key).second) throw InputError("--grid " + a.key + " is given twice; give each key once");
+    if (!keys.insert(a.key).second)
+      throw InputError("--grid " + a.key + " is given twice; give each key once");
     product *= a.values.size();  // each factor <= kMaxGridValues, checked before it can overflow
     if (product > kMaxGridPoints)
       throw InputError("the grid has more than " + std::to_string(kMaxGridPoints) + " points");

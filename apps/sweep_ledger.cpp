@@ -18,14 +18,15 @@ namespace {
 std::string first_difference(const nlohmann::json& stored, const nlohmann::json& now) {
   for (const auto& [k, v] : now.items())
     if (!stored.contains(k) || stored[k] != v)
-      return k + " is " + (stored.contains(k) ? stored[k].dump() : std::string("missing")) + " there, " + v.dump() +
-             " now";
+      return k + " is " + (stored.contains(k) ? stored[k].dump() : std::string("missing")) + " there, " +
+             v.dump() + " now";
   return "an extra field there";
 }
 
 }  // namespace
 
-SweepLedger::SweepLedger(const SweepPlan& plan) : plan_(plan), records_(plan.points.size()), fresh_(plan.points.size(), false) {
+SweepLedger::SweepLedger(const SweepPlan& plan)
+    : plan_(plan), records_(plan.points.size()), fresh_(plan.points.size(), false) {
   namespace fs = std::filesystem;
   const std::string& out = plan.out;
   try {
@@ -37,7 +38,8 @@ SweepLedger::SweepLedger(const SweepPlan& plan) : plan_(plan), records_(plan.poi
   if (lock_fd_ < 0) throw InputError("cannot open '" + out + "/.sweep.lock'");
   if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     close(lock_fd_);
-    throw InputError("another sweep is running in '" + out + "' (it holds " + out + "/.sweep.lock); wait for it or use another --out");
+    throw InputError("another sweep is running in '" + out + "' (it holds " + out +
+                     "/.sweep.lock); wait for it or use another --out");
   }
   const std::string identity_path = out + "/sweep.json";
   const nlohmann::json identity = plan.identity();

@@ -26,8 +26,8 @@ struct Running {
 
 void report_skipped(const SweepPlan& plan, const SweepLedger& ledger) {
   if (ledger.skipped() > 0)
-    std::fprintf(stderr, "sweep: skipped %zu of %zu points, finished by an earlier run in %s\n", ledger.skipped(),
-                 ledger.total(), plan.out.c_str());
+    std::fprintf(stderr, "sweep: skipped %zu of %zu points, finished by an earlier run in %s\n",
+                 ledger.skipped(), ledger.total(), plan.out.c_str());
 }
 
 int report_sweep(const SweepPlan& plan, SweepLedger& ledger, bool interrupted) {

@@ -32,7 +32,8 @@ bool launched_by_mpi() {
 
 int run_sweep_mpi(const SweepPlan&, int, bool) {
   throw InputError(
-      "launched by mpirun or srun (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK is set), but this lobatto was built "
+      "launched by mpirun or srun (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK is set), but this lobatto was "
+      "built "
       "without MPI: install libopenmpi-dev and rebuild (LOBATTO_WITH_MPI), or run the sweep without mpirun");
 }
 
@@ -90,7 +91,8 @@ int coordinate(const SweepPlan& plan, int workers) {
   if (!go) throw InputError(refusal);
   try {
     report_skipped(plan, *ledger);
-    SweepSignals signals;  // Ctrl-C reaching rank 0: no new points (mpirun itself ends the job on its own Ctrl-C)
+    SweepSignals
+        signals;  // Ctrl-C reaching rank 0: no new points (mpirun itself ends the job on its own Ctrl-C)
     SweepProgress progress(ledger->total(), ledger->done());
     const std::vector<size_t> todo = ledger->todo();
     const size_t first_wave = std::min(todo.size(), static_cast<size_t>(workers));
@@ -142,9 +144,7 @@ int coordinate(const SweepPlan& plan, int workers) {
     }
     progress.finish();
     return report_sweep(plan, *ledger, signals.interrupts() > 0);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // the workers wait for rank 0: end the job, not just this rank
     abort_job(e);
   }
 }
@@ -162,7 +162,8 @@ int work(const SweepPlan& plan) {
       if (a.contains("stop")) return 0;
       const size_t i = a.at("index").get<size_t>();
       if (i >= plan.points.size() || plan.points[i].id != a.at("id").get<std::string>())
-        throw std::runtime_error("rank 0 and this rank disagree on the grid (were they given the same arguments?)");
+        throw std::runtime_error(
+            "rank 0 and this rank disagree on the grid (were they given the same arguments?)");
       const long long n = a.at("neighbour").get<long long>();
       const std::optional<size_t> neighbour =
           n >= 0 && static_cast<size_t>(n) < plan.points.size() ? std::optional<size_t>(n) : std::nullopt;
@@ -188,8 +189,9 @@ int run_sweep_mpi(const SweepPlan& plan, int jobs, bool jobs_given) {
   PMPI_Comm_size(MPI_COMM_WORLD, &size);
   if (size == 1) return run_sweep_local(plan, jobs);
   if (jobs_given)
-    throw InputError("--jobs is for one machine; under mpirun each worker rank solves one point at a time: start "
-                     "more ranks (mpirun -np K) instead");
+    throw InputError(
+        "--jobs is for one machine; under mpirun each worker rank solves one point at a time: start "
+        "more ranks (mpirun -np K) instead");
   return rank == 0 ? coordinate(plan, size - 1) : work(plan);
 }
 

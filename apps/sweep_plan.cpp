@@ -20,29 +20,26 @@ nlohmann::json SweepPlan::identity() const {
   nlohmann::json settings = nlohmann::json::array(), options = nlohmann::json::array();
   for (const auto& [k, v] : base.settings) settings.push_back({k, v});
   for (const auto& [k, v] : base.solver_options.values) options.push_back({k, v});
-  return {{"format", "lobatto-sweep/1"},
-          {"problem", base.problem},
-          {"case", base.case_name},
-          {"set", settings},
-          {"grid_keys", keys()},
-          {"transcription", base.transcription},
-          {"solver", base.solver},
-          {"segments", base.segments},
-          {"solver_options", options},
-          {"presolve", base.presolve},
+  return {{"format", "lobatto-sweep/1"}, {"problem", base.problem},
+          {"case", base.case_name},      {"set", settings},
+          {"grid_keys", keys()},         {"transcription", base.transcription},
+          {"solver", base.solver},       {"segments", base.segments},
+          {"solver_options", options},   {"presolve", base.presolve},
           {"verify", base.verify}};
 }
 
-SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs, const std::string& out) {
+SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs,
+                    const std::string& out) {
   SweepPlan plan;
   plan.base = base;
   plan.out = out;
+  find_problem(base.problem);  // an unknown problem first, and once, not once per point
   plan.axes = parse_grid(grid_specs);
   for (const auto& a : plan.axes)
     for (const auto& [k, v] : base.settings)
-      if (k == a.key) throw InputError("'" + k + "' is both a --set and a --grid key; give it in one of them");
+      if (k == a.key)
+        throw InputError("'" + k + "' is both a --set and a --grid key; give it in one of them");
   plan.points = grid_points(plan.axes);
-  find_problem(base.problem);  // an unknown problem once, not once per point
   for (size_t i = 0; i < plan.points.size(); ++i) {
     try {
       validate(plan.request(i));  // builds the problem: ~3 ms a point for the lunar transfer

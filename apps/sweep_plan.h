@@ -2,10 +2,9 @@
 // transcription, solver, segments, options), the grid and its points, and the output folder.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/sweep_grid.h"
 #include "framework/solve.h"
@@ -32,6 +31,7 @@ struct SweepPlan {
 
 // The plan of `base` over `grid_specs` (the --grid values), with every point's request checked
 // by validate() before anything runs: a bad key or value is an InputError naming the point.
-SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs, const std::string& out);
+SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs,
+                    const std::string& out);
 
 }  // namespace lobatto

@@ -40,14 +40,16 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
   r.message = o.result.message;
   for (const auto& v : o.verification)
     for (double e : v.max_error)
-      r.max_verification_error = std::isnan(r.max_verification_error) ? e : std::max(r.max_verification_error, e);
+      r.max_verification_error =
+          std::isnan(r.max_verification_error) ? e : std::max(r.max_verification_error, e);
   for (const auto& [k, v] : o.summary.items())
     if (v.is_number()) r.summary[k] = v.get<double>();
 }
 
 // The child's whole life: never returns, never runs the parent's exit handlers (an MPI rank's
 // among them), only _exit()s.
-[[noreturn]] void run_child(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour, pid_t parent) {
+[[noreturn]] void run_child(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour,
+                            pid_t parent) {
   setpgid(0, 0);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(4);  // the parent died before prctl took effect
@@ -80,7 +82,8 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
         req.guess = read_trajectory(plan.solution_path(*neighbour));
         outcome = solve(req);
         rec.start = "neighbour:" + from;
-        if (!outcome->converged()) warm_note = "from neighbour " + from + ": " + to_string(outcome->result.status);
+        if (!outcome->converged())
+          warm_note = "from neighbour " + from + ": " + to_string(outcome->result.status);
       } catch (const std::exception& e) {
         warm_note = "from neighbour " + from + ": " + e.what();
       }
@@ -95,7 +98,8 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
     }
     write_solution(*outcome, dir);
     fill_from(rec, *outcome);
-    if (!warm_note.empty() && rec.start == "default-after-neighbour") rec.message = warm_note + "; then " + rec.message;
+    if (!warm_note.empty() && rec.start == "default-after-neighbour")
+      rec.message = warm_note + "; then " + rec.message;
   } catch (const std::exception& e) {
     rec.status = "error";
     rec.message = e.what();
@@ -129,7 +133,8 @@ pid_t start_point(const SweepPlan& plan, size_t i, const std::optional<size_t>& 
 PointRecord finish_point(const SweepPlan& plan, size_t i, int wait_status, double seconds,
                          const std::optional<size_t>& neighbour) {
   // A complete record of this point is the result, even if the child died after writing it.
-  if (auto r = read_record(plan.record_path(i)); r && r->id == plan.points[i].id && r->settings == plan.points[i].settings)
+  if (auto r = read_record(plan.record_path(i));
+      r && r->id == plan.points[i].id && r->settings == plan.points[i].settings)
     return *r;
   PointRecord rec = blank_record(plan, i);
   rec.status = "crashed";

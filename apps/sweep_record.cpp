@@ -14,7 +14,9 @@ namespace {
 
 constexpr const char* kFormat = "lobatto-sweep-point/1";
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 double number_from(const nlohmann::json& j) {
   if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();
@@ -113,7 +115,8 @@ std::string sweep_csv(const std::vector<std::string>& keys, const std::vector<co
       csv << "," << csv_field(v);
     }
     csv << "," << csv_field(r->status) << "," << csv_field(r->start) << "," << csv_number(r->objective) << ","
-        << r->iterations << "," << csv_number(r->wall_seconds) << "," << csv_number(r->max_verification_error);
+        << r->iterations << "," << csv_number(r->wall_seconds) << ","
+        << csv_number(r->max_verification_error);
     for (const auto& k : summary_keys) {
       auto it = r->summary.find(k);
       csv << "," << (it == r->summary.end() ? "" : csv_number(it->second));

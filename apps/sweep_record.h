@@ -5,12 +5,11 @@
 
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace lobatto {
 
@@ -21,10 +20,10 @@ struct PointRecord {
   std::string start;   // "default", "neighbour:<id>" or "default-after-neighbour"
   double objective = std::numeric_limits<double>::quiet_NaN();
   int iterations = 0;
-  double wall_seconds = 0;                       // the point's process, start to record
+  double wall_seconds = 0;  // the point's process, start to record
   double max_verification_error = std::numeric_limits<double>::quiet_NaN();  // NaN: not verified
-  std::map<std::string, double> summary;         // the numeric fields of the problem's summary
-  std::string message;                           // the solver's words, the error, or the signal
+  std::map<std::string, double> summary;  // the numeric fields of the problem's summary
+  std::string message;                    // the solver's words, the error, or the signal
 
   bool converged() const { return status == "optimal"; }
   // Crashed and interrupted points are redone by a rerun; every other status is final.

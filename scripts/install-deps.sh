@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages lobatto needs to build, test and plot. Idempotent: it checks
+# Installs the Debian packages lobatto needs to build, test and plot (and MPI, for `mpirun lobatto sweep`;
+# optional to CMake, which builds without it when it is missing). Idempotent: it checks
 # each package first and runs apt-get only when something is missing.
 set -euo pipefail
 
@@ -15,6 +16,7 @@ packages=(
   libbenchmark-dev
   python3
   gnuplot-nox
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

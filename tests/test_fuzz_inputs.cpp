@@ -1,5 +1,6 @@
 // Bounded randomized tests of everything that reads user input: solution.json (read_trajectory,
-// read_mesh), problem settings, and the `solve` command line. Fixed seeds, a few thousand cases,
+// read_mesh), problem settings, the `solve` and `sweep` command lines, sweep grids (--grid) and
+// sweep result records. Fixed seeds, a few thousand cases,
 // a few seconds. Every input must either be accepted or rejected with lobatto::InputError: no
 // crash, no hang, no other exception. An input that ever failed stays below as a regression case.
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli.h"
+#include "apps/sweep_grid.h"
+#include "apps/sweep_record.h"
 #include "framework/errors.h"
 #include "framework/settings.h"
 #include "framework/solution_io.h"
@@ -386,6 +390,145 @@ TEST_F(Fuzz, SolveOptionRegressions) {
               2)
         << v;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// --grid values: accepted (with a product that matches the points, unique file-name-safe ids)
+// or an InputError.
+std::string random_grid_spec(Rng& r) {
+  const std::vector<std::string> keys = {"g", "isp", "final_radius", "a.b", "x-y", "", "=", "k k", "ü"};
+  std::string spec = r.chance(90) ? r.pick(keys) : random_bytes(r, 4);
+  if (r.chance(95)) spec += "=";
+  const bool range = r.chance(40);
+  const size_t n = r.below(4) + (range ? 2 : 0);
+  for (size_t k = 0; k <= n; ++k) {
+    if (k > 0) spec += range && r.chance(90) ? ":" : ",";
+    spec += r.chance(15) ? std::to_string(r.below(12000)) : random_value(r);
+  }
+  return spec;
+}
+
+TEST(FuzzSweepGrid, RandomSpecs) {
+  Rng r(20261213);
+  int accepted = 0;
+  for (int c = 0; c < 4000; ++c) {
+    std::vector<std::string> specs;
+    for (size_t k = r.below(4); k > 0; --k) specs.push_back(random_grid_spec(r));
+    if (r.chance(5) && !specs.empty()) specs.push_back(specs.front());  // a repeated key
+    std::string line;
+    for (const auto& s : specs) line += " --grid '" + excerpt(s) + "'";
+    try {
+      const std::vector<GridAxis> axes = parse_grid(specs);
+      ++accepted;
+      size_t product = 1;
+      std::set<std::string> keys;
+      for (const auto& a : axes) {
+        product *= a.values.size();
+        EXPECT_TRUE(keys.insert(a.key).second) << line;
+        EXPECT_FALSE(a.values.empty()) << line;
+        for (const auto& v : a.values) EXPECT_FALSE(v.empty()) << line;
+      }
+      EXPECT_LE(product, kMaxGridPoints) << line;
+      if (product > 2000) continue;  // enumerating is the same code, only slower
+      const std::vector<GridPoint> points = grid_points(axes);
+      ASSERT_EQ(points.size(), product) << line;
+      std::set<std::string> ids;
+      for (const auto& p : points) {
+        EXPECT_TRUE(ids.insert(p.id).second) << "duplicate id " << p.id << " from" << line;
+        EXPECT_FALSE(p.id.empty()) << line;
+        EXPECT_LE(p.id.size(), 200u) << line;
+        EXPECT_EQ(p.id.find_first_of(std::string("/\0", 2)), std::string::npos) << p.id;
+      }
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << c << ": " << typeid(e).name() << ": " << e.what() << "\n" << line;
+    }
+  }
+  EXPECT_GT(accepted, 100);  // the generator reaches the accepting paths too
+}
+
+TEST(FuzzSweepGrid, Regressions) {
+  for (const char* spec : {"g=1:2:0", "g=1:2:-1", "g=1:2:10001", "g=1:2:1e3", "g=1:2", "g=1:2:3:4", "g=nan:1:3",
+                           "g=1:inf:3", "g=1:1:2", "g=", "g=,", "g=1,,2", "=1", "g", "k k=1", "g=1,1"})
+    EXPECT_THROW(parse_grid({spec}), InputError) << spec;
+  EXPECT_THROW(parse_grid({}), InputError);
+  EXPECT_THROW(parse_grid({"g=1", "g=2"}), InputError);
+  EXPECT_THROW(parse_grid({"a=0:1:10000", "b=0:1:11"}), InputError);  // more than kMaxGridPoints
+  const auto axes = parse_grid({"isp=4000:6000:3", "final_radius=2,3"});
+  const auto points = grid_points(axes);
+  ASSERT_EQ(points.size(), 6u);
+  EXPECT_EQ(points[0].id, "isp=4000,final_radius=2");
+  EXPECT_EQ(points[1].id, "isp=4000,final_radius=3");
+  EXPECT_EQ(points[2].id, "isp=5000,final_radius=2");
+  EXPECT_EQ(parse_grid({"x=0:1:5"})[0].values, (std::vector<std::string>{"0", "0.25", "0.5", "0.75", "1"}));
+  // Characters a file name should not carry are replaced, and a hash keeps the ids apart.
+  const std::string a = point_id({{"x", "a/b"}}), b = point_id({{"x", "a_b"}});
+  EXPECT_NE(a, b);
+  EXPECT_EQ(b, "x=a_b");
+  EXPECT_EQ(a.find('/'), std::string::npos);
+  // Nearest converged neighbour in grid-index space; ties to the earlier point.
+  const auto n = nearest_point(points, 5, [](size_t i) { return i == 0 || i == 3 || i == 4; });
+  ASSERT_TRUE(n);
+  EXPECT_EQ(*n, 3u);
+  EXPECT_FALSE(nearest_point(points, 0, [](size_t i) { return i == 0; }));
+}
+
+// Result records are read back from disk after crashes: anything is parsed or refused, never thrown.
+TEST(FuzzSweepRecord, TruncatedAndMutated) {
+  PointRecord rec;
+  rec.id = "isp=5000,final_radius=2";
+  rec.settings = {{"isp", "5000"}, {"final_radius", "2"}};
+  rec.status = "optimal";
+  rec.start = "neighbour:isp=4000,final_radius=2";
+  rec.objective = 33.75;
+  rec.iterations = 12;
+  rec.wall_seconds = 0.5;
+  rec.summary = {{"tof_days", 33.75}, {"mass_ratio", 0.94}};
+  rec.message = "Ipopt: SUCCESS";
+  const std::string text = record_json(rec).dump(1);
+  const auto back = parse_record(text);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(record_json(*back), record_json(rec));
+  for (size_t n = 0; n < text.size(); ++n) EXPECT_FALSE(parse_record(text.substr(0, n))) << n;  // every truncation
+  Rng r(20261214);
+  for (int c = 0; c < 3000; ++c) {
+    std::string t = text;
+    for (size_t k = 1 + r.below(4); k > 0; --k) {
+      const size_t at = r.below(t.size());
+      switch (r.below(3)) {
+        case 0: t[at] = static_cast<char>(r.below(256)); break;
+        case 1: t.erase(at, 1 + r.below(8)); break;
+        default: t.insert(at, r.pick(kNasty)); break;
+      }
+    }
+    try {
+      parse_record(t);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << c << ": " << typeid(e).name() << ": " << e.what();
+    }
+  }
+}
+
+// `sweep nope <random options>`: like `solve`, every value is parsed before the problem is
+// looked up, so the answer is always 2 and nothing is solved.
+TEST_F(Fuzz, SweepOptions) {
+  const std::vector<std::string> flags = {"--grid", "--case", "--set", "--transcription", "--solver", "--segments",
+                                          "--solver-option", "--presolve", "--no-verify", "--out", "--jobs",
+                                          "--bogus", "-", "--", "extra"};
+  Rng r(20261215);
+  for (int c = 0; c < 1500; ++c) {
+    std::vector<std::string> args = {"lobatto", "sweep", "nope"};
+    for (size_t k = 1 + r.below(5); k > 0; --k) {
+      args.push_back(r.chance(95) ? r.pick(flags) : random_value(r));
+      if (r.chance(85)) args.push_back(args.back() == "--grid" && r.chance(60) ? random_grid_spec(r) : random_value(r));
+    }
+    std::string line;
+    for (const auto& a : args) line += " '" + excerpt(a) + "'";
+    try {
+      EXPECT_EQ(cli(args), 2) << "case " << c << ":" << line;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << c << ": " << typeid(e).name() << ": " << e.what() << "\n" << line;
+    }
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # docs/cli.md must not drift from the helps: every option printed by `lobatto help`,
-# `lobatto bench --help`, `lobatto plot --help` or `lobatto compare --help` (every token starting
-# with --) appears in docs/cli.md, and every --option docs/cli.md mentions is printed by one of them.
+# `lobatto bench --help`, `lobatto plot --help`, `lobatto compare --help` or `lobatto sweep --help`
+# (every token starting with --) appears in docs/cli.md, and every --option docs/cli.md mentions
+# is printed by one of them.
 #
 # usage: test_cli_doc.sh LOBATTO DOCS_CLI_MD
 set -u
@@ -20,6 +21,7 @@ options() { grep -oE -- '--[a-z][a-z0-9-]*' | sort -u; }
 "$LOBATTO" bench --help >>"$work/help" 2>&1 || { echo "FAIL lobatto bench --help exited $?"; exit 1; }
 "$LOBATTO" plot --help >>"$work/help" 2>&1 || { echo "FAIL lobatto plot --help exited $?"; exit 1; }
 "$LOBATTO" compare --help >>"$work/help" 2>&1 || { echo "FAIL lobatto compare --help exited $?"; exit 1; }
+"$LOBATTO" sweep --help >>"$work/help" 2>&1 || { echo "FAIL lobatto sweep --help exited $?"; exit 1; }
 options <"$work/help" >"$work/printed"
 options <"$DOC" >"$work/documented"
 printf '%s\n' "${accepted_not_in_help[@]}" | sort -u >"$work/exempt"
@@ -31,7 +33,7 @@ if [ -n "$undocumented" ]; then
 fi
 unprinted=$(comm -23 "$work/documented" "$work/printed" | comm -23 - "$work/exempt")
 if [ -n "$unprinted" ]; then
-  echo "FAIL in $DOC but printed by none of the helps (lobatto help, bench/plot/compare --help):"
+  echo "FAIL in $DOC but printed by none of the helps (lobatto help, bench/plot/compare/sweep --help):"
   echo "$unprinted" | sed 's/^/  /'; failures=$((failures + 1))
 fi
 # The exemptions stay honest: each is a real solve option (parsing reaches the problem lookup).
