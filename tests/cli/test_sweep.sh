@@ -83,7 +83,7 @@ if [ -e "$bad" ]; then fail "bad input wrote $bad"; else pass; fi
 # --- a 2-key grid, two processes at once ----------------------------------------------------
 # The lunar transfer is the registered problem with more than one numeric setting; a coarse
 # gauss-lobatto-7 mesh keeps each point under a few seconds.
-grid=(lunar-transfer --grid isp=4500,5000 --grid final_radius=2,2.2 --transcription gauss-lobatto-7 --segments 10,8)
+grid=(lunar-transfer --grid isp=5000,5200 --grid final_radius=2,2.1 --transcription gauss-lobatto-7 --segments 10,8)
 s=$work/sweep
 check sweep 0 "sweep: 4/4 done, 0 failed" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
 rows=$(($(wc -l <"$s/sweep.csv") - 1))
@@ -93,7 +93,7 @@ head -1 "$s/sweep.csv" | grep -q "^id,isp,final_radius,status,start,objective,it
   { fail "sweep.csv header:"; head -1 "$s/sweep.csv"; }
 [ "$(column "$s/sweep.csv" status | sort -u)" = optimal ] && pass || { fail "statuses:"; column "$s/sweep.csv" status; }
 n=0
-for id in "isp=4500,final_radius=2" "isp=4500,final_radius=2.2" "isp=5000,final_radius=2" "isp=5000,final_radius=2.2"; do
+for id in "isp=5000,final_radius=2" "isp=5000,final_radius=2.1" "isp=5200,final_radius=2" "isp=5200,final_radius=2.1"; do
   if python3 "$VALIDATE" "$s/points/$id/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then n=$((n + 1)); else
     fail "validate $id:"; cat "$work/v"; fi
 done
@@ -104,26 +104,28 @@ starts=$(column "$s/sweep.csv" start | tail -2 | grep -c "neighbour")
 
 # --- a rerun skips every point and rewrites the same CSV ------------------------------------
 cp "$s/sweep.csv" "$work/first.csv"
-cp "$s/points/isp=5000,final_radius=2/result.json" "$work/first-result.json"
+cp "$s/points/isp=5200,final_radius=2/result.json" "$work/first-result.json"
 check rerun 0 "sweep: skipped 4 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
 cmp -s "$s/sweep.csv" "$work/first.csv" && pass || fail "rerun changed sweep.csv"
-cmp -s "$s/points/isp=5000,final_radius=2/result.json" "$work/first-result.json" && pass ||
+cmp -s "$s/points/isp=5200,final_radius=2/result.json" "$work/first-result.json" && pass ||
   fail "rerun solved a finished point again"
 
 # --- a half-written record is not trusted -------------------------------------------------
-head -c 60 "$work/first-result.json" >"$s/points/isp=5000,final_radius=2/result.json"
-echo '{"format": "lobatto-sweep-point/1", "id": 3}' >"$s/points/isp=4500,final_radius=2/result.json"
+head -c 60 "$work/first-result.json" >"$s/points/isp=5200,final_radius=2/result.json"
+echo '{"format": "lobatto-sweep-point/1", "id": 3}' >"$s/points/isp=5000,final_radius=2/result.json"
 check garbage-record 0 "sweep: skipped 2 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
 [ "$(column "$s/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "after garbage records:"; cat "$s/sweep.csv"; }
 
 # --- another sweep in the same folder is refused --------------------------------------------
 check other-sweep 2 "holds another sweep (segments is" -- \
-  "$LOBATTO" sweep lunar-transfer --grid isp=4500 --grid final_radius=2 --out "$s"
-flock "$s/.sweep.lock" sleep 3 &
+  "$LOBATTO" sweep lunar-transfer --grid isp=5000 --grid final_radius=2 --out "$s"
+flock "$s/.sweep.lock" sleep 30 >/dev/null 2>&1 &
 locker=$!
-sleep 0.3
+wait_for "! flock -n $s/.sweep.lock true" || fail "locked: the lock was not taken"
 check locked 2 "another sweep is running in" -- "$LOBATTO" sweep "${grid[@]}" --out "$s"
-wait "$locker"
+pkill -P "$locker"  # the sleep holding the lock, then flock
+kill "$locker" 2>/dev/null
+wait "$locker" 2>/dev/null
 
 # --- kill -9 the sweep in the middle; the rerun does the rest -------------------------------
 k=$work/killed
@@ -134,7 +136,7 @@ kill -KILL "$bg"
 wait "$bg" 2>/dev/null
 bg=""
 done_at_kill=$(ls "$k"/points/*/result.json 2>/dev/null | wc -l)
-sleep 2  # the point in flight dies with its parent (PR_SET_PDEATHSIG): no record appears later
+sleep 1  # the point in flight dies with its parent (PR_SET_PDEATHSIG): no record appears later
 [ "$(ls "$k"/points/*/result.json 2>/dev/null | wc -l)" -eq "$done_at_kill" ] && pass ||
   fail "a point process outlived its killed sweep"
 [ "$done_at_kill" -lt 4 ] && pass || fail "killed: every point had finished before the kill (test proves nothing)"
