@@ -20,12 +20,22 @@ nlohmann::json SweepPlan::identity() const {
   nlohmann::json settings = nlohmann::json::array(), options = nlohmann::json::array();
   for (const auto& [k, v] : base.settings) settings.push_back({k, v});
   for (const auto& [k, v] : base.solver_options.values) options.push_back({k, v});
-  return {{"format", "lobatto-sweep/1"}, {"problem", base.problem},
-          {"case", base.case_name},      {"set", settings},
-          {"grid_keys", keys()},         {"transcription", base.transcription},
-          {"solver", base.solver},       {"segments", base.segments},
-          {"solver_options", options},   {"presolve", base.presolve},
-          {"verify", base.verify}};
+  // The default transcription spelled out, so that naming it explicitly is the same sweep.
+  const std::string transcription =
+      base.transcription.empty() ? find_problem(base.problem).default_transcription : base.transcription;
+  nlohmann::json id = nlohmann::json::object();
+  id["format"] = "lobatto-sweep/1";
+  id["problem"] = base.problem;
+  id["case"] = base.case_name;
+  id["set"] = settings;
+  id["grid_keys"] = keys();
+  id["transcription"] = transcription;
+  id["solver"] = base.solver;
+  id["segments"] = base.segments;
+  id["solver_options"] = options;
+  id["presolve"] = base.presolve;
+  id["verify"] = base.verify;
+  return id;
 }
 
 SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs,

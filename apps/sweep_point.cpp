@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -87,8 +88,11 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
       } catch (const std::exception& e) {
         warm_note = "from neighbour " + from + ": " + e.what();
       }
-      const bool interrupted = outcome && outcome->result.status == SolveStatus::interrupted;
-      if (!warm_note.empty() && !interrupted && !interrupt_requested()) {
+      // Retried unless Ctrl-C ended the warm start; with no outcome at all (the neighbour's file
+      // was unreadable) always, so that the point has a solution to write.
+      const bool interrupted =
+          interrupt_requested() || (outcome && outcome->result.status == SolveStatus::interrupted);
+      if (!outcome || (!warm_note.empty() && !interrupted)) {
         req.guess.reset();
         outcome = solve(req);
         rec.start = "default-after-neighbour";
