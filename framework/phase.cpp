@@ -1,6 +1,7 @@
 #include "framework/phase.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "framework/errors.h"
@@ -106,6 +107,13 @@ Phase& Phase::final_state(const std::string& state, double lower, double upper) 
   const int i = state_index(state);
   xf_lower_[i] = lower;
   xf_upper_[i] = upper;
+  return *this;
+}
+
+Phase& Phase::default_mesh_scale(double k) {
+  if (!(k > 0) || !std::isfinite(k))
+    throw InputError("phase '" + name_ + "': the default mesh scale must be a positive number, got " + std::to_string(k));
+  mesh_scale_ = k;
   return *this;
 }
 

@@ -78,6 +78,12 @@ class Phase {
   // A monotone map g of [0, 1] onto [0, 1]: segment k of n spans [g(k/n), g((k+1)/n)] of the
   // phase. It stays in force when the number of segments changes (e.g. by --segments).
   Phase& mesh_grading(std::function<double(double)> g);
+  // Multiplies the default segment count of the problem's registration (ProblemInfo::
+  // default_segments, tuned for its reference settings) when no --segments is given: a problem
+  // whose settings lengthen a phase (e.g. more revolutions of a spiral) keeps its resolution per
+  // unit of motion. Explicit --segments, --mesh and segments() are used as given.
+  Phase& default_mesh_scale(double k);
+  double default_mesh_scale() const { return mesh_scale_; }
 
   // Initial guess: sampled states and controls over time (interpolated onto the mesh).
   Phase& guess(PhaseTrajectory g);
@@ -135,6 +141,7 @@ class Phase {
   FunctionFactory integrand_;
   std::vector<double> mesh_ = std::vector<double>(10, 0.1);
   std::function<double(double)> grading_;
+  double mesh_scale_ = 1.0;
   std::optional<PhaseTrajectory> guess_;
 };
 

@@ -1,5 +1,7 @@
 #include "framework/solve.h"
 
+#include <cmath>
+
 #include "framework/errors.h"
 #include "framework/scaling.h"
 #include "solvers/ceres_feasibility.h"
@@ -25,7 +27,8 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
   Problem problem = info.make(settings);
   const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
   std::vector<int> segments = request.segments;
-  if (segments.empty()) {
+  const bool defaults = segments.empty();
+  if (defaults) {
     auto it = info.default_segments.find(transcription);
     if (it != info.default_segments.end()) segments = it->second;
   }
@@ -35,9 +38,16 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
       throw InputError("--segments takes one value or one per phase (" + std::to_string(n) + "), got " +
                        std::to_string(segments.size()));
     for (int i = 0; i < n; ++i) {
-      const int s = segments.size() == 1 ? segments[0] : segments[i];
+      int s = segments.size() == 1 ? segments[0] : segments[i];
       if (s < 1) throw InputError("segments must be at least 1, got " + std::to_string(s));
+      if (defaults) s = static_cast<int>(std::ceil(s * problem.phase(i).default_mesh_scale() - 1e-9));
       problem.phase(i).segments(s);
+    }
+  } else {  // no registered default: the phases' own segment counts are the defaults
+    for (int i = 0; i < problem.num_phases(); ++i) {
+      Phase& ph = problem.phase(i);
+      if (ph.default_mesh_scale() != 1.0)
+        ph.segments(static_cast<int>(std::ceil(ph.num_segments() * ph.default_mesh_scale() - 1e-9)));
     }
   }
   if (!request.mesh.empty()) {

@@ -129,4 +129,33 @@ TEST(LunarTransfer, InvalidSettingsAreRefused) {
   }
 }
 
+// The default mesh keeps its resolution per revolution: lower thrust (longer spirals) and a
+// lower final orbit get more segments; cases A-D keep the registered 40+30; explicit
+// --segments are used as given.
+TEST(LunarTransfer, DefaultMeshScalesWithTheRevolutions) {
+  auto segments = [](std::vector<std::pair<std::string, std::string>> settings, std::vector<int> given = {}) {
+    SolveRequest r;
+    r.problem = "lunar-transfer";
+    r.case_name = "A";
+    r.settings = std::move(settings);
+    r.segments = std::move(given);
+    const Problem p = build_problem(r);
+    return std::vector<int>{p.phase(0).num_segments(), p.phase(1).num_segments()};
+  };
+  EXPECT_EQ(segments({}), (std::vector<int>{40, 30}));
+  for (const char* c : {"C", "D"}) {
+    SolveRequest r;
+    r.problem = "lunar-transfer";
+    r.case_name = c;
+    const Problem p = build_problem(r);
+    EXPECT_EQ(p.phase(0).num_segments(), 40) << c;
+    EXPECT_EQ(p.phase(1).num_segments(), 30) << c;
+  }
+  const auto slow = segments({{"gamma0", "5e-5"}, {"final_radius", "1.5"}});
+  EXPECT_GE(slow[0], 70);  // ~2x the revolutions about the Earth
+  EXPECT_GE(slow[1], 90);  // ~3.6x about the moon
+  EXPECT_EQ(segments({{"gamma0", "2e-4"}}), (std::vector<int>{40, 30}));  // shorter: never fewer
+  EXPECT_EQ(segments({{"gamma0", "5e-5"}}, {10, 5}), (std::vector<int>{10, 5}));
+}
+
 }  // namespace

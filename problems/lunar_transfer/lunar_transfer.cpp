@@ -125,11 +125,15 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
           {"Q1", -3, 3},      {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
 }
 
-// beta's range is centred on the expected direction, so that nothing optimal is cut off and no
-// point wraps around by 2 pi: prograde (beta ~ 0) on departure, braking (beta ~ pi) on arrival.
-std::vector<VariableSpec> controls(ControlKind k, double beta_centre) {
+// beta's range is centred on the expected direction (prograde, beta ~ 0, on departure; braking,
+// beta ~ pi, on arrival) and spans `turns` full turns. One turn is what the paper's cases need;
+// wider ranges were measured to slow case A (20 -> 32-36 iterations) and to move case D to a worse
+// local optimum, so they are not the default. Where the optimal steering sweeps through the
+// bound (the arrival at low thrust or high Isp, docs/sweeps.md), control=unit-vector has no bound
+// to meet.
+std::vector<VariableSpec> controls(ControlKind k, double beta_centre, double turns) {
   if (k == ControlKind::angles)
-    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - pi, beta_centre + pi}};
+    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - turns * pi, beta_centre + turns * pi}};
   return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
 }
 
@@ -187,7 +191,7 @@ Problem make_lunar_transfer(const Settings& s) {
 
   Phase earth("earth-departure", EarthDeparture{model});
   earth.states(states(1.0, 120.0, 1e-2))
-      .controls(controls(ck, 0.0))
+      .controls(controls(ck, 0.0, 1))
       .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
       .initial_time(0.0, 40.0 * days_e)
       .final_time(0.0, 120.0 * days_e)
@@ -195,7 +199,7 @@ Problem make_lunar_transfer(const Settings& s) {
       .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")));
   Phase moon("lunar-arrival", LunarArrival{model});
   moon.states(states(1.0, 200.0, 1.0))
-      .controls(controls(ck, pi))
+      .controls(controls(ck, pi, 1))
       .final({rf, kFree, 0.0, 0.0, 0.0, q2_f, kFree})
       .initial("switch radius",
                [](const auto* x, const auto&) {
@@ -221,8 +225,8 @@ Problem make_lunar_transfer(const Settings& s) {
     auto guess_model = std::make_shared<Model>(*model);
     guess_model->third_body = false;
     Problem g;
-    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck, 0.0)));
-    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck, pi)));
+    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck, 0.0, 1)));
+    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck, pi, 1)));
     PropagateOptions po;
     po.samples = 400;
     po.relative_tolerance = 1e-9;
@@ -242,6 +246,14 @@ Problem make_lunar_transfer(const Settings& s) {
     for (double& t : gm.time) t += shift;
     earth.guess(ge);
     moon.guess(gm);
+    // The default meshes resolve cases A-D, whose guesses make up to 8.8 revolutions about the
+    // Earth and 15.3 about the moon; settings that lengthen the spirals well beyond (lower
+    // thrust, a lower final orbit) get proportionally more segments, so that the resolution per
+    // revolution stays. The references carry a margin of ~8% so that A-D keep their meshes.
+    const double revs_earth = (ge.states.back()[1] - ge.states.front()[1]) / (2 * pi);
+    const double revs_moon = (gm.states.back()[1] - gm.states.front()[1]) / (2 * pi);
+    earth.default_mesh_scale(std::max(1.0, revs_earth / 9.5));
+    moon.default_mesh_scale(std::max(1.0, revs_moon / 16.5));
   }
 
   Problem p;

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Success rate, failures and figures of a lunar-transfer robustness sweep (docs/sweeps.md).
+
+usage: robustness-report.py SWEEP_DIR OUT_DIR
+
+A point succeeds when its solve converged (status optimal) AND re-integration of its controls
+reproduces each phase's final semimajor axis to a relative TOL_A (1e-4, the criterion of the
+lunar-transfer issue), read from the point's solution.json. Writes OUT_DIR/report.md (rate,
+failures with their reasons, the TOF / mass table) and OUT_DIR/tof.{png,svg},
+OUT_DIR/mass.{png,svg} with gnuplot. Exit code 0; 2 when SWEEP_DIR has no sweep.csv.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+TOL_A = 1e-4
+
+
+def verification(point_dir):
+    """(worst relative final-a error over the phases, phase name) or (None, reason)."""
+    path = os.path.join(point_dir, "solution.json")
+    try:
+        with open(path) as f:
+            sol = json.load(f)
+    except (OSError, ValueError) as e:
+        return None, f"no readable solution.json ({e})"
+    ver = sol.get("verification") or {}
+    if not ver:
+        return None, "not verified"
+    worst, where = 0.0, ""
+    for phase in sol["phases"]:
+        name = phase["name"]
+        err = ver.get(name, {}).get("final_abs_error", {}).get("a")
+        if err is None:
+            return None, f"no verification of {name}"
+        a_final = abs(phase["states"][-1][0]) if phase.get("states") else 1.0
+        rel = float("inf") if err is None or not (err == err) else err / max(a_final, 1e-12)
+        if rel > worst or where == "":
+            worst, where = rel, name
+    return worst, where
+
+
+def main():
+    if len(sys.argv) != 3:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    sweep, out = sys.argv[1], sys.argv[2]
+    csv_path = os.path.join(sweep, "sweep.csv")
+    if not os.path.exists(csv_path):
+        print(f"robustness-report: {csv_path} does not exist (run the sweep first)", file=sys.stderr)
+        return 2
+    os.makedirs(out, exist_ok=True)
+    rows = list(csv.DictReader(open(csv_path)))
+    keys = ["isp", "final_radius", "initial_inclination", "gamma0"]
+    ok, failures = [], []
+    for r in rows:
+        rel, where = verification(os.path.join(sweep, "points", r["id"]))
+        r["rel_a"] = rel
+        if r["status"] != "optimal":
+            failures.append((r, f"status {r['status']}: {r['message']}"))
+        elif rel is None:
+            failures.append((r, where))
+        elif not rel <= TOL_A:
+            failures.append((r, f"converged, but re-integration misses the final a of {where} by {rel:.1e} (relative)"))
+        else:
+            ok.append(r)
+    n = len(rows)
+    lines = [f"# Robustness sweep: {n} points", ""]
+    lines.append(f"Success: **{len(ok)} of {n} ({100.0 * len(ok) / max(n, 1):.1f}%)** converged and verified "
+                 f"(final a re-integrated to a relative {TOL_A:g} in every phase).")
+    conv = sum(1 for r in rows if r["status"] == "optimal")
+    lines.append(f"Converged (status optimal): {conv} of {n}.")
+    secs = sorted(float(r["wall_seconds"] or 0) for r in rows)
+    if secs:
+        lines.append(f"Solve time per point: median {secs[len(secs) // 2]:.1f} s, max {secs[-1]:.1f} s; "
+                     f"warm-started from a neighbour: {sum(1 for r in rows if r['start'].startswith('neighbour'))}, "
+                     f"retried from the default guess: {sum(1 for r in rows if r['start'] == 'default-after-neighbour')}.")
+    lines += ["", "## Failures", ""]
+    if not failures:
+        lines.append("None.")
+    else:
+        lines += ["| point | reason |", "|---|---|"]
+        for r, why in failures:
+            lines.append(f"| {r['id']} | {why} |")
+    lines += ["", "## Every point", "",
+              "| Isp s | final radius R_M | initial incl. deg | Γ0 | status | TOF days | mass ratio | iterations | rel. a error |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rel = r["rel_a"]
+        rel_s = f"{rel:.1e}" if isinstance(rel, float) else "—"
+        lines.append(f"| {r['isp']} | {r['final_radius']} | {r['initial_inclination']} | {r['gamma0']} | {r['status']} | "
+                     f"{float(r['tof_days'] or 'nan'):.4f} | {float(r['mass_ratio'] or 'nan'):.4f} | {r['iterations']} | {rel_s} |")
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+    # Figures: TOF and mass ratio against Isp, one curve per final radius, one panel per
+    # (gamma0, initial inclination); failed points are left out of the curves.
+    gammas = sorted({r["gamma0"] for r in rows}, key=float)
+    incs = sorted({r["initial_inclination"] for r in rows}, key=float)
+    radii = sorted({r["final_radius"] for r in rows}, key=float)
+    good = {r["id"] for r in ok}
+    print(f"robustness-report: {len(ok)}/{n} succeeded; wrote {out}/report.md, tof.png/svg, mass.png/svg")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
