@@ -29,6 +29,9 @@ const char* kSweepUsage =
                            passed to the back end, checked first (repeatable)
   --presolve NAME          ceres-feasibility before each solve
   --no-verify              skip re-integration of the solutions
+  --refine TOL             refine each point's mesh until every segment's re-integration error <= TOL
+  --refine-passes N        at most N re-solves per point when refining (default 6)
+  --threads N              threads for each solve's derivative evaluations (default 1)
   --out DIR                where sweep.csv and points/<id>/ go (default: .); a rerun resumes
   --jobs N                 points solved at once, each in its own process (default: 1; not under mpirun)
 exit codes: 0 every point converged, 1 some did not (or Ctrl-C), 2 bad input (nothing solved)
@@ -42,6 +45,8 @@ int run_sweep(const std::vector<std::string>& args) {
   std::string out = ".";
   int jobs = 1;
   bool jobs_given = false;
+  RefineOptions refine;
+  refine.tolerance = 0;  // off
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -59,6 +64,9 @@ int run_sweep(const std::vector<std::string>& args) {
     else if (a == "--solver-option") base.solver_options.values.push_back(key_value(a, value()));
     else if (a == "--presolve") base.presolve = value();
     else if (a == "--no-verify") base.verify = false;
+    else if (a == "--refine") refine.tolerance = positive_number(a, value());
+    else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
+    else if (a == "--threads") base.threads = thread_count(a, value());
     else if (a == "--out") out = value();
     else if (a == "--jobs") jobs = positive_integer(a, value()), jobs_given = true;
     else if (a == "--help") {
@@ -72,7 +80,8 @@ int run_sweep(const std::vector<std::string>& args) {
   if (base.problem.empty()) throw InputError("sweep needs a problem name; 'lobatto list' shows them");
   if (out.empty()) throw InputError("--out needs a folder name");
   base.solver_options.quiet = true;  // many solves at once: progress per point, not per iteration
-  const SweepPlan plan = make_plan(base, grid, out);
+  SweepPlan plan = make_plan(base, grid, out);
+  plan.refine = refine;
   return launched_by_mpi() ? run_sweep_mpi(plan, jobs, jobs_given) : run_sweep_local(plan, jobs);
 }
 

@@ -35,6 +35,7 @@ nlohmann::json SweepPlan::identity() const {
   id["solver_options"] = options;
   id["presolve"] = base.presolve;
   id["verify"] = base.verify;
+  if (refine.tolerance > 0) id["refine"] = {{"tolerance", refine.tolerance}, {"max_passes", refine.max_passes}};
   return id;
 }
 

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "apps/sweep_grid.h"
+#include "framework/refine.h"
 #include "framework/solve.h"
 
 namespace lobatto {
 
 struct SweepPlan {
   SolveRequest base;
+  RefineOptions refine{0.0};  // tolerance 0: no refinement (solve() as is)
   std::vector<GridAxis> axes;
   std::vector<GridPoint> points;
   std::string out = ".";

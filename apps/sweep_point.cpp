@@ -75,6 +75,22 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
     InterruptScope interrupt;  // the parent's forwarded SIGINT stops the solve at its next iteration
     SolveRequest req = plan.request(i);
     req.solver_options.quiet = true;
+    // With --refine, each solve is a refinement run from the default mesh; its final pass is
+    // the point's outcome (and its mesh goes into solution.json).
+    auto solve = [&plan](const SolveRequest& r) {
+      if (plan.refine.tolerance <= 0) return lobatto::solve(r);
+      RefineResult rr = solve_refined(r, plan.refine, [](const RefinePass& p) {
+        std::fprintf(stderr, "refine pass %d: segments", p.pass);
+        for (int n : p.segments) std::fprintf(stderr, " %d", n);
+        std::fprintf(stderr, ", max segment error");
+        for (double e : p.max_error) std::fprintf(stderr, " %.2e", e);
+        std::fprintf(stderr, ", objective %.10g, %s, %d iterations, %.2f s\n", p.objective,
+                     to_string(p.status).c_str(), p.iterations, p.seconds);
+      });
+      std::fprintf(stderr, "refine: %s after %zu passes\n", rr.met ? "tolerance met" : "tolerance NOT met",
+                   rr.passes.size());
+      return std::move(rr.outcome);
+    };
     std::optional<SolveOutcome> outcome;
     std::string warm_note;
     if (neighbour) {

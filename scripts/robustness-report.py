@@ -32,11 +32,14 @@ def verification(point_dir):
     worst, where = 0.0, ""
     for phase in sol["phases"]:
         name = phase["name"]
-        err = ver.get(name, {}).get("final_abs_error", {}).get("a")
-        if err is None:
+        fe = ver.get(name, {}).get("final_abs_error")
+        if fe is None:
             return None, f"no verification of {name}"
+        err = fe.get("a")
+        if err is None:  # JSON null: the re-integration's error was not finite
+            return None, f"re-integration of {name} diverged (non-finite final error)"
         a_final = abs(phase["states"][-1][0]) if phase.get("states") else 1.0
-        rel = float("inf") if err is None or not (err == err) else err / max(a_final, 1e-12)
+        rel = err / max(a_final, 1e-12)
         if rel > worst or where == "":
             worst, where = rel, name
     return worst, where

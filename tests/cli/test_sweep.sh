@@ -102,6 +102,18 @@ done
 starts=$(column "$s/sweep.csv" start | tail -2 | grep -c "neighbour")
 [ "$starts" -eq 2 ] && pass || { fail "the later points were not warm-started:"; column "$s/sweep.csv" start; }
 
+# --- --refine: every point is a refinement run; its tolerance is part of the sweep -----------
+r=$work/refine
+check refine 0 "sweep: 2/2 done, 0 failed" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=9.81,10 --transcription trapezoid --segments 4 --refine 1e-5 --out "$r"
+for id in g=9.81 g=10; do
+  grep -q "refine: tolerance met" "$r/points/$id/solve.log" && pass || { fail "refine $id:"; cat "$r/points/$id/solve.log"; }
+  segs=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['phases'][0]['mesh']))" "$r/points/$id/solution.json" 2>&1)
+  [ "$segs" -gt 4 ] 2>/dev/null && pass || fail "refine $id: final mesh has '$segs' segments, expected more than 4"
+done
+check refine-other-tolerance 2 "holds another sweep" -- \
+  "$LOBATTO" sweep brachistochrone --grid g=9.81,10 --transcription trapezoid --segments 4 --refine 1e-6 --out "$r"
+
 # --- a rerun skips every point and rewrites the same CSV ------------------------------------
 cp "$s/sweep.csv" "$work/first.csv"
 cp "$s/points/isp=5200,final_radius=2/result.json" "$work/first-result.json"
