@@ -5,7 +5,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 JOBS ?= 2
 OUT ?= out
 
-.PHONY: all deps configure build run test test-sanitize bench clean
+.PHONY: all deps configure build run test test-sanitize bench robustness clean
 
 all: build
 
@@ -40,6 +40,16 @@ test-sanitize: deps
 
 bench: build
 	./$(BUILD)/lobatto bench --out $(OUT)/bench
+
+# The lunar robustness sweep of docs/sweeps.md: 180 points, each refined until verified, about
+# 40 minutes with 2 jobs; resumable (rerun to finish an interrupted one). Then its report and
+# figures (scripts/robustness-report.py). "-": the report is written whatever the sweep's exit code.
+ROBUSTNESS_GRID ?= --grid gamma0=1e-4,2e-4,5e-5 --grid isp=2000,3000,5000,7500,10000 \
+  --grid final_radius=1.5,2,3,5 --grid initial_inclination=0,28.5,51.6
+robustness: build
+	-./$(BUILD)/lobatto sweep lunar-transfer --case A $(ROBUSTNESS_GRID) --refine 1e-6 --refine-passes 4 \
+	  --solver-option max_cpu_time=120 --jobs $(JOBS) --out $(OUT)/robustness
+	python3 scripts/robustness-report.py $(OUT)/robustness $(OUT)/robustness/report
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(OUT)

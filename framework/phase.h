@@ -24,6 +24,10 @@ struct VariableSpec {
   double lower = -kInf;
   double upper = kInf;
   double scale = 0.0;  // 0: chosen automatically from the guess and bounds
+  // > 0: an angle-like control, the dynamics unchanged by u -> u + period. Its bounds then only
+  // choose a window of the circle, and a solution on one of them is an artefact of the window:
+  // solve() widens the bounds by a period each side and re-solves (see framework/solve.h).
+  double period = 0.0;
 };
 
 // A constraint lower <= g(...) <= upper with a name that appears in diagnostics.

@@ -1,6 +1,7 @@
 #include "framework/solve.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "framework/errors.h"
 #include "framework/scaling.h"
@@ -89,7 +90,81 @@ SolveOutcome solve(const SolveRequest& request) {
   return out;
 }
 
+namespace {
+
+// Unwraps every periodic control of `t` along its phase (successive values less than half a
+// period apart) and widens its bounds in `problem` by a period on each side when the unwrapped
+// values leave them, or, with `on_bound`, when any value sits on one. Returns what was widened
+// ("" when nothing was).
+std::string widen_periodic_bounds(Problem& problem, Trajectory& t, bool on_bound) {
+  std::string what;
+  for (int ip = 0; ip < problem.num_phases(); ++ip) {
+    Phase& phase = problem.phase(ip);
+    PhaseTrajectory* pt = nullptr;
+    for (auto& p : t.phases)
+      if (p.name == phase.name()) pt = &p;
+    if (!pt) continue;
+    std::vector<VariableSpec> specs = phase.control_specs();
+    bool changed = false;
+    for (size_t c = 0; c < specs.size(); ++c) {
+      VariableSpec& v = specs[c];
+      if (!(v.period > 0) || !std::isfinite(v.lower) || !std::isfinite(v.upper)) continue;
+      const double tol = 1e-6 * v.period;
+      bool outside = false, touching = false;
+      for (size_t k = 0; k < pt->controls.size(); ++k) {
+        double& u = pt->controls[k][c];
+        if (k > 0) u += v.period * std::round((pt->controls[k - 1][c] - u) / v.period);
+        outside = outside || u < v.lower - tol || u > v.upper + tol;
+        touching = touching || u <= v.lower + tol || u >= v.upper - tol;
+      }
+      if (outside || (on_bound && touching)) {
+        v.lower -= v.period;
+        v.upper += v.period;
+        changed = true;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%s%s of %s to [%.6g, %.6g]", what.empty() ? "" : "; ", v.name.c_str(),
+                      phase.name().c_str(), v.lower, v.upper);
+        what += buf;
+      }
+    }
+    if (changed) phase.controls(specs);
+  }
+  return what;
+}
+
+SolveOutcome solve_once(Problem problem, const SolveRequest& request);
+
+}  // namespace
+
 SolveOutcome solve(Problem problem, const SolveRequest& request) {
+  SolveRequest req = request;
+  std::string widened;
+  if (req.guess) widened = widen_periodic_bounds(problem, *req.guess, false);  // e.g. a widened neighbour
+  SolveOutcome out = solve_once(std::move(problem), req);
+  int iterations = out.result.iterations;
+  for (int round = 0; round < 2 && out.result.status != SolveStatus::interrupted; ++round) {
+    Problem wider = out.problem;
+    Trajectory start = out.trajectory;
+    const std::string what = widen_periodic_bounds(wider, start, true);
+    if (what.empty()) break;
+    if (!request.solver_options.quiet)
+      std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n", what.c_str());
+    widened += (widened.empty() ? "" : "; ") + what;
+    req.guess = start;
+    out = solve_once(std::move(wider), req);
+    iterations += out.result.iterations;
+  }
+  if (!widened.empty()) {
+    out.result.message += " (periodic control bounds widened: " + widened + ")";
+    out.result.iterations = iterations;
+  }
+  out.request = request;
+  return out;
+}
+
+namespace {
+
+SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   SolveOutcome out;
   out.request = request;
   out.problem = std::move(problem);
@@ -130,5 +205,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   if (out.problem.summary()) out.summary = out.problem.summary()(out.trajectory);
   return out;
 }
+
+}  // namespace
 
 }  // namespace lobatto

@@ -50,6 +50,11 @@ struct SolveOutcome {
 Problem build_problem(const SolveRequest& request, std::map<std::string, std::string>* effective = nullptr);
 // Checks every name and value of a request without solving; throws InputError.
 void validate(const SolveRequest& request);
+//
+// Periodic controls (VariableSpec::period): when a solution has one on a bound (or a guess has
+// one outside them, once unwrapped), that phase's bounds of it are widened by one period on each
+// side and the problem re-solved from the unwrapped solution, at most twice; the outcome's
+// message says so.
 SolveOutcome solve(const SolveRequest& request);
 // The same for a problem built in code (the request's problem/case/settings only label it).
 SolveOutcome solve(Problem problem, const SolveRequest& request);

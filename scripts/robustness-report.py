@@ -57,6 +57,9 @@ def main():
     os.makedirs(out, exist_ok=True)
     rows = list(csv.DictReader(open(csv_path)))
     keys = ["isp", "final_radius", "initial_inclination", "gamma0"]
+    # Interrupted and crashed points are redone by a rerun of the sweep: not finished, not counted.
+    unfinished = [r for r in rows if r["status"] in ("interrupted", "crashed")]
+    rows = [r for r in rows if r["status"] not in ("interrupted", "crashed")]
     ok, failures = [], []
     for r in rows:
         rel, where = verification(os.path.join(sweep, "points", r["id"]))
@@ -70,7 +73,10 @@ def main():
         else:
             ok.append(r)
     n = len(rows)
-    lines = [f"# Robustness sweep: {n} points", ""]
+    lines = [f"# Robustness sweep: {n} points finished", ""]
+    if unfinished:
+        lines.append(f"Not finished (interrupted or crashed; a rerun of the sweep redoes them, not counted below): "
+                     f"{len(unfinished)}.")
     lines.append(f"Success: **{len(ok)} of {n} ({100.0 * len(ok) / max(n, 1):.1f}%)** converged and verified "
                  f"(final a re-integrated to a relative {TOL_A:g} in every phase).")
     conv = sum(1 for r in rows if r["status"] == "optimal")
@@ -104,6 +110,46 @@ def main():
     incs = sorted({r["initial_inclination"] for r in rows}, key=float)
     radii = sorted({r["final_radius"] for r in rows}, key=float)
     good = {r["id"] for r in ok}
+    # Figures: TOF and mass ratio against Isp, one curve per final radius, one panel per
+    # (gamma0, initial inclination); failed points are left out of the curves.
+    gammas = sorted({r["gamma0"] for r in rows}, key=float)
+    incs = sorted({r["initial_inclination"] for r in rows}, key=float)
+    radii = sorted({r["final_radius"] for r in rows}, key=float)
+    good = {r["id"] for r in ok}
+    data = os.path.join(out, "points.dat")
+    curves = {}  # (gamma0, inclination, radius) -> gnuplot index, only for non-empty curves
+    with open(data, "w") as f:
+        for g in gammas:
+            for i in incs:
+                for rf in radii:
+                    sel = sorted((r for r in rows if r["gamma0"] == g and r["initial_inclination"] == i
+                                  and r["final_radius"] == rf and r["id"] in good), key=lambda r: float(r["isp"]))
+                    if not sel:
+                        continue
+                    curves[(g, i, rf)] = len(curves)
+                    for r in sel:
+                        f.write(f"{r['isp']} {r['tof_days']} {r['mass_ratio']}\n")
+                    f.write("\n\n")  # one gnuplot index per curve
+    isps = [float(r["isp"]) for r in rows] or [1.0]
+    xr = f"[{min(isps) * 0.9:g}:{max(isps) * 1.05:g}]"
+    for what, col, label in (("tof", 2, "time of flight, days"), ("mass", 3, "final / initial mass")):
+        for term, ext in (("pngcairo size 1500,1100", "png"), ("svg size 1500,1100", "svg")):
+            script = [f"set terminal {term}", f"set output '{os.path.join(out, what + '.' + ext)}'",
+                      f"set multiplot layout {max(len(gammas), 1)},{max(len(incs), 1)} title '{label} across the grid (converged and verified points)'",
+                      "set xlabel 'Isp, s'", f"set ylabel '{label}'", "set key top right", "set grid",
+                      f"set xrange {xr}"]
+            for g in gammas:
+                for i in incs:
+                    script.append(f"set title 'gamma0 {g}, initial inclination {i} deg'")
+                    plots = [f"'{data}' index {curves[(g, i, rf)]} using 1:{col} with linespoints title 'r_f {rf} R_M'"
+                             for rf in radii if (g, i, rf) in curves]
+                    if plots:
+                        script.append("plot " + ", ".join(plots))
+                    else:  # an empty panel, labelled
+                        script += ["set yrange [0:1]", "set label 1 'no finished verified point' at graph 0.3, 0.5",
+                                   "plot 2 notitle", "unset label 1", "set autoscale y"]
+            script.append("unset multiplot")
+            subprocess.run(["gnuplot"], input="\n".join(script) + "\n", text=True, check=True)
     print(f"robustness-report: {len(ok)}/{n} succeeded; wrote {out}/report.md, tof.png/svg, mass.png/svg")
     return 0
 

@@ -126,14 +126,14 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
 }
 
 // beta's range is centred on the expected direction (prograde, beta ~ 0, on departure; braking,
-// beta ~ pi, on arrival) and spans `turns` full turns. One turn is what the paper's cases need;
-// wider ranges were measured to slow case A (20 -> 32-36 iterations) and to move case D to a worse
-// local optimum, so they are not the default. Where the optimal steering sweeps through the
-// bound (the arrival at low thrust or high Isp, docs/sweeps.md), control=unit-vector has no bound
-// to meet.
+// beta ~ pi, on arrival) and spans `turns` full turns; beta is periodic, so where the optimal
+// steering sweeps through a bound (the arrival at some Isp / final radius / inclination
+// settings), solve() widens the range and re-solves (framework/solve.h). One turn is what the
+// paper's cases need; starting wider was measured to slow case A (20 -> 32-36 iterations) and to
+// move case D to a worse local optimum.
 std::vector<VariableSpec> controls(ControlKind k, double beta_centre, double turns) {
   if (k == ControlKind::angles)
-    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - turns * pi, beta_centre + turns * pi}};
+    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - turns * pi, beta_centre + turns * pi, 0.0, 2 * pi}};
   return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
 }
 
