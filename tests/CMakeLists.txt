@@ -56,4 +56,11 @@ add_test(NAME cli_doc
 
 if(LOBATTO_SANITIZE)
   set_tests_properties(cli sweep plot_compare install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
+  if(TEST sweep_mpi)
+    # Open MPI's dlopen()ed components leak at exit and cannot be symbolised (LSan shows
+    # "<unknown module>"), so no suppression can name them: leak checking is off for this test
+    # only; address and undefined-behaviour checks stay on.
+    string(REPLACE "detect_leaks=1" "detect_leaks=0" LOBATTO_SANITIZE_ENV_NO_LEAKS "${LOBATTO_SANITIZE_ENV}")
+    set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV_NO_LEAKS}")
+  endif()
 endif()
