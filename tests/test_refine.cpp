@@ -36,7 +36,7 @@ TEST(Refine, OrbitRaisingFromACoarseMesh) {
 TEST(Refine, LunarFromThePapersMesh) {
   SolveRequest r;
   r.problem = "lunar-transfer";
-  r.case_name = "A";
+  r.case_name = std::string("A");  // (a literal here trips GCC 12 -Wrestrict, GCC bug 105329)
   r.settings = {{"mesh_grading", "0"}};
   r.segments = {20, 10};
   r.verify = false;

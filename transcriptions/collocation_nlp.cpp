@@ -121,8 +121,9 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationScheme scheme)
           g_lower.push_back(0.0);
           g_upper.push_back(0.0);
           constraint_scale_hint.push_back(variable_scale_hint[pd.xvar[0] + r]);
-          con_names_.push_back(ph.name() + ": defect of " + ph.state_specs()[r].name + " in segment " +
-                               std::to_string(s) + (pd.ndef > 1 ? "." + std::to_string(j) : ""));
+          std::string name = ph.name() + ": defect of " + ph.state_specs()[r].name + " in segment " + std::to_string(s);
+          if (pd.ndef > 1) name.append(1, '.').append(std::to_string(j));  // (GCC 12's -Wrestrict misfires on "." + s)
+          con_names_.push_back(std::move(name));
         }
     pd.path_row0 = num_constraints();
     for (int k = 0; k < pd.npts; ++k)
