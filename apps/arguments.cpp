@@ -63,4 +63,21 @@ std::vector<int> parse_segments(const std::string& s) {
   return r;
 }
 
+bool apply_request_flag(const std::string& a, const std::function<std::string()>& value, SolveRequest& req,
+                        RefineOptions& refine) {
+  if (a == "--case") req.case_name = value();
+  else if (a == "--set") req.settings.push_back(key_value(a, value()));
+  else if (a == "--transcription") req.transcription = value();
+  else if (a == "--solver") req.solver = value();
+  else if (a == "--segments") req.segments = parse_segments(value());
+  else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
+  else if (a == "--presolve") req.presolve = value();
+  else if (a == "--no-verify") req.verify = false;
+  else if (a == "--refine") refine.tolerance = positive_number(a, value());
+  else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
+  else if (a == "--threads") req.threads = thread_count(a, value());
+  else return false;
+  return true;
+}
+
 }  // namespace lobatto

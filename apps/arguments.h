@@ -2,9 +2,12 @@
 // which flag, what it takes and what it got.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "framework/refine.h"
 
 namespace lobatto {
 
@@ -14,5 +17,12 @@ int positive_integer(const std::string& flag, const std::string& v);
 int thread_count(const std::string& flag, const std::string& v);  // 0: one per hardware thread
 // --segments N[,N...]: positive integers separated by commas (solve and sweep).
 std::vector<int> parse_segments(const std::string& s);
+
+// The options `solve` and `sweep` share (--case, --set, --transcription, --solver, --segments,
+// --solver-option, --presolve, --no-verify, --refine, --refine-passes, --threads): applies `flag`
+// to the request or the refinement and returns true; false for any other flag. value() yields the
+// flag's argument.
+bool apply_request_flag(const std::string& flag, const std::function<std::string()>& value, SolveRequest& req,
+                        RefineOptions& refine);
 
 }  // namespace lobatto

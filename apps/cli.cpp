@@ -155,28 +155,18 @@ int cmd_solve(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw InputError(a + " needs a value");
       return args[++i];
     };
-    if (a == "--case") req.case_name = value();
-    else if (a == "--set") req.settings.push_back(key_value(a, value()));
-    else if (a == "--transcription") req.transcription = value();
-    else if (a == "--solver") req.solver = value();
-    else if (a == "--segments") req.segments = parse_segments(value());
-    else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
-    else if (a == "--scaling") {
+    if (apply_request_flag(a, value, req, refine)) continue;
+    if (a == "--scaling") {
       const std::string v = value();
       if (v != "auto" && v != "none") throw InputError("--scaling takes auto or none, got '" + v + "'");
       req.scaling = v == "auto";
     } else if (a == "--verify") req.verify = true;
-    else if (a == "--no-verify") req.verify = false;
     else if (a == "--guess") req.guess = read_trajectory(value());
-    else if (a == "--presolve") req.presolve = value();
     else if (a == "--out") out = value();
     else if (a == "--force") force = true;
     else if (a == "--quiet") req.solver_options.quiet = true;
     else if (a == "--plot") plot = true;
-    else if (a == "--refine") refine.tolerance = positive_number(a, value());
-    else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
     else if (a == "--mesh") req.mesh = read_mesh(value());
-    else if (a == "--threads") req.threads = thread_count(a, value());
     else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty()) req.problem = a;
     else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");

@@ -55,18 +55,8 @@ int run_sweep(const std::vector<std::string>& args) {
     };
     // One flag a line, as in the other commands.
     // clang-format off
+    if (apply_request_flag(a, value, base, refine)) continue;
     if (a == "--grid") grid.push_back(value());
-    else if (a == "--case") base.case_name = value();
-    else if (a == "--set") base.settings.push_back(key_value(a, value()));
-    else if (a == "--transcription") base.transcription = value();
-    else if (a == "--solver") base.solver = value();
-    else if (a == "--segments") base.segments = parse_segments(value());
-    else if (a == "--solver-option") base.solver_options.values.push_back(key_value(a, value()));
-    else if (a == "--presolve") base.presolve = value();
-    else if (a == "--no-verify") base.verify = false;
-    else if (a == "--refine") refine.tolerance = positive_number(a, value());
-    else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
-    else if (a == "--threads") base.threads = thread_count(a, value());
     else if (a == "--out") out = value();
     else if (a == "--jobs") jobs = positive_integer(a, value()), jobs_given = true;
     else if (a == "--help") {

@@ -28,15 +28,20 @@ std::vector<Case> all_cases() {
 
 class Derivatives : public ::testing::TestWithParam<Case> {};
 
-TEST_P(Derivatives, MatchFiniteDifferences) {
-  const Case c = GetParam();
+// The case's problem (its first case, if any) with `segments` per phase, transcribed.
+std::unique_ptr<TranscribedNlp> transcribed(const Case& c, int segments) {
   SolveRequest req;
   req.problem = c.problem;
   const ProblemInfo info = find_problem(c.problem);
   if (!info.cases.empty()) req.case_name = info.cases.front().name;
   Problem problem = build_problem(req);
-  for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).segments(2);
-  auto nlp = make_transcription(c.transcription)->transcribe(problem);
+  for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).segments(segments);
+  return make_transcription(c.transcription)->transcribe(problem);
+}
+
+TEST_P(Derivatives, MatchFiniteDifferences) {
+  const Case c = GetParam();
+  auto nlp = transcribed(c, 2);
   const int n = nlp->num_variables(), m = nlp->num_constraints();
 
   // A random point near the initial guess, inside the bounds.
@@ -119,14 +124,7 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
 // Parallel evaluation changes who computes each point, not the arithmetic: values, Jacobian and
 // Hessian with 2 and 3 threads are bitwise those of 1 (the assembly is serial, in a fixed order).
 TEST_P(Derivatives, IndependentOfThreadCount) {
-  const Case c = GetParam();
-  SolveRequest req;
-  req.problem = c.problem;
-  const ProblemInfo info = find_problem(c.problem);
-  if (!info.cases.empty()) req.case_name = info.cases.front().name;
-  Problem problem = build_problem(req);
-  for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).segments(5);
-  auto nlp = make_transcription(c.transcription)->transcribe(problem);
+  auto nlp = transcribed(GetParam(), 5);
   const std::vector<double> x = nlp->initial_point();
   std::vector<double> lambda(nlp->num_constraints());
   for (size_t j = 0; j < lambda.size(); ++j) lambda[j] = std::sin(1.0 + j);
