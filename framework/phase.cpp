@@ -57,6 +57,13 @@ Phase& Phase::final_time(double lower, double upper, double guess) {
   return *this;
 }
 
+Phase& Phase::time_period(double period) {
+  if (!(period > 0) || !std::isfinite(period))
+    throw InputError("phase '" + name_ + "': a time period must be positive and finite");
+  time_period_ = period;
+  return *this;
+}
+
 namespace {
 double pick_guess(double g, const VariableSpec& v) {
   if (std::isfinite(g)) return g;

@@ -51,6 +51,12 @@ class Phase {
   Phase& time(double t0, double tf);  // both fixed
   Phase& initial_time(double lower, double upper, double guess = kFree);
   Phase& final_time(double lower, double upper, double guess = kFree);
+  // The phase is unchanged when all its times shift by `period` (its dynamics and constraints
+  // are periodic in absolute time, e.g. a moon on a closed orbit). When every phase declares
+  // one, a solution with a time on a bound is an artefact of the time window: solve() shifts
+  // it by a period into the window and re-solves (see framework/solve.h).
+  Phase& time_period(double period);
+  double time_period() const { return time_period_; }
 
   // Bounds on the endpoint states themselves (kFree leaves a state free).
   Phase& initial(const std::vector<double>& x0);
@@ -140,6 +146,7 @@ class Phase {
   VariableSpec t0_{"t0", 0.0, 0.0}, tf_{"tf", 1.0, 1.0};
   bool final_time_given_ = false;  // the initial time defaults to a fixed 0, the final has none
   double t0_guess_ = kFree, tf_guess_ = kFree;
+  double time_period_ = 0.0;
   std::vector<double> x0_lower_, x0_upper_, xf_lower_, xf_upper_;
   std::vector<Deferred> path_, boundary_;
   FunctionFactory integrand_;

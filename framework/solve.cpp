@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "framework/errors.h"
 #include "framework/scaling.h"
@@ -132,6 +133,55 @@ std::string widen_periodic_bounds(Problem& problem, Trajectory& t, bool on_bound
   return what;
 }
 
+// With every phase time-periodic, shifts `t` by one period (each phase's own) away from a time
+// window bound that a phase's initial or final time sits on, when the shifted times fit all the
+// windows. Returns what was shifted ("" when nothing was).
+std::string shift_periodic_times(const Problem& problem, Trajectory& t) {
+  if (problem.num_phases() == 0) return "";
+  std::vector<PhaseTrajectory*> pts;
+  for (int ip = 0; ip < problem.num_phases(); ++ip) {
+    const Phase& phase = problem.phase(ip);
+    if (!(phase.time_period() > 0)) return "";
+    PhaseTrajectory* pt = nullptr;
+    for (auto& p : t.phases)
+      if (p.name == phase.name()) pt = &p;
+    if (!pt || pt->time.empty()) return "";
+    pts.push_back(pt);
+  }
+  int direction = 0;
+  std::string where;
+  for (int ip = 0; ip < problem.num_phases(); ++ip) {
+    const Phase& phase = problem.phase(ip);
+    const double tol = 1e-6 * phase.time_period();
+    for (auto [spec, value, end] : {std::tuple{phase.t0(), pts[ip]->time.front(), "initial"},
+                                    std::tuple{phase.tf(), pts[ip]->time.back(), "final"}}) {
+      if (!(spec.lower < spec.upper)) continue;  // a fixed time is no window
+      int d = 0;
+      if (value <= spec.lower + tol) d = +1;
+      if (value >= spec.upper - tol) d = -1;
+      if (d == 0) continue;
+      if (direction != 0 && d != direction) return "";  // squeezed from both sides
+      direction = d;
+      if (where.empty()) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the %s time of %s on its %s bound %.6g", end, phase.name().c_str(),
+                      d > 0 ? "lower" : "upper", d > 0 ? spec.lower : spec.upper);
+        where = buf;
+      }
+    }
+  }
+  if (direction == 0) return "";
+  for (int ip = 0; ip < problem.num_phases(); ++ip) {
+    const Phase& phase = problem.phase(ip);
+    const double shift = direction * phase.time_period();
+    const double t0 = pts[ip]->time.front() + shift, tf = pts[ip]->time.back() + shift;
+    if (t0 < phase.t0().lower || t0 > phase.t0().upper || tf < phase.tf().lower || tf > phase.tf().upper) return "";
+  }
+  for (int ip = 0; ip < problem.num_phases(); ++ip)
+    for (double& v : pts[ip]->time) v += direction * problem.phase(ip).time_period();
+  return where + (direction > 0 ? ": shifted a period later" : ": shifted a period earlier");
+}
+
 SolveOutcome solve_once(Problem problem, const SolveRequest& request);
 
 }  // namespace
@@ -142,22 +192,27 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   if (req.guess) widened = widen_periodic_bounds(problem, *req.guess, false);  // e.g. a widened neighbour
   SolveOutcome out = solve_once(std::move(problem), req);
   int iterations = out.result.iterations;
-  for (int round = 0; round < 2 && out.result.status != SolveStatus::interrupted; ++round) {
-    Problem wider = out.problem;
+  std::string shifted;
+  for (int round = 0; round < 3 && out.result.status != SolveStatus::interrupted; ++round) {
+    Problem next = out.problem;
     Trajectory start = out.trajectory;
-    const std::string what = widen_periodic_bounds(wider, start, true);
-    if (what.empty()) break;
-    if (!request.solver_options.quiet)
-      std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n", what.c_str());
-    widened += (widened.empty() ? "" : "; ") + what;
+    const std::string what = widen_periodic_bounds(next, start, true);
+    const std::string moved = shift_periodic_times(next, start);
+    if (what.empty() && moved.empty()) break;
+    if (!request.solver_options.quiet) {
+      if (!what.empty())
+        std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n", what.c_str());
+      if (!moved.empty()) std::fprintf(stderr, "lobatto: periodic time: %s; re-solving\n", moved.c_str());
+    }
+    if (!what.empty()) widened += (widened.empty() ? "" : "; ") + what;
+    if (!moved.empty()) shifted += (shifted.empty() ? "" : "; ") + moved;
     req.guess = start;
-    out = solve_once(std::move(wider), req);
+    out = solve_once(std::move(next), req);
     iterations += out.result.iterations;
   }
-  if (!widened.empty()) {
-    out.result.message += " (periodic control bounds widened: " + widened + ")";
-    out.result.iterations = iterations;
-  }
+  if (!widened.empty()) out.result.message += " (periodic control bounds widened: " + widened + ")";
+  if (!shifted.empty()) out.result.message += " (periodic time: " + shifted + ")";
+  if (!widened.empty() || !shifted.empty()) out.result.iterations = iterations;
   out.request = request;
   return out;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "framework/errors.h"
 #include "framework/solve.h"
 
 using namespace lobatto;
@@ -55,6 +56,61 @@ TEST(PeriodicControls, WithoutAPeriodTheBoundsStand) {
   const SolveOutcome o = solve(heading_problem(0.0), request());
   EXPECT_FALSE(o.converged());
   EXPECT_EQ(o.result.message.find("widened"), std::string::npos);
+}
+
+// Periodic time (Phase::time_period): a unit-length phase whose gain dx/dt = sin(pi (t + 1.1))
+// repeats every 2 time units; the final x is smallest for t0 = -0.1 (mod 2). From t0 = 0.2 the
+// descent runs into the window's lower bound 0; with the period declared, solve() must shift
+// the solution by one period and reach the interior minimum t0 = 1.9 (x(tf) = -2/pi).
+Problem timing_problem(double period, double t0 = 0.2) {
+  using std::numbers::pi;
+  Phase ph("wait", [](const auto* x, const auto* u, const auto& t, auto* dx) {
+    (void)x;
+    dx[0] = sin(pi * (t + 1.1)) + 0.0 * u[0];
+  });
+  ph.states({{"x", -3, 3}})
+      .controls({{"u", -1, 1}})
+      .initial_time(0.0, 2.5, t0)
+      .final_time(0.0, 4.0, t0 + 1.0)
+      .initial({0.0})
+      .boundary("unit length", [](const auto*, const auto& t0, const auto*, const auto& tf, const auto*) { return tf - t0; }, 1.0, 1.0)
+      .integral_cost([](const auto*, const auto* u, const auto&) { return 1e-3 * u[0] * u[0]; })
+      .segments(20);
+  PhaseTrajectory guess;  // the exact state for the initial window
+  for (int k = 0; k <= 20; ++k) {
+    const double t = t0 + k / 20.0;
+    guess.time.push_back(t);
+    guess.states.push_back({(cos(pi * (t0 + 1.1)) - cos(pi * (t + 1.1))) / pi});
+    guess.controls.push_back({0.0});
+  }
+  ph.guess(guess);
+  if (period > 0) ph.time_period(period);
+  Problem p;
+  p.add(ph);
+  p.minimize(final_value("wait", "x"));
+  return p;
+}
+
+TEST(PeriodicTime, ASolutionOnATimeBoundIsShiftedByAPeriod) {
+  const SolveOutcome o = solve(timing_problem(2.0), request());
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  EXPECT_NEAR(o.trajectory.phases[0].time.front(), 1.9, 1e-5);
+  EXPECT_NEAR(o.objective, -2.0 / std::numbers::pi, 1e-6);
+  EXPECT_NE(o.result.message.find("periodic time: the initial time of wait on its lower bound 0"), std::string::npos)
+      << o.result.message;
+}
+
+TEST(PeriodicTime, WithoutAPeriodTheWindowStands) {
+  const SolveOutcome o = solve(timing_problem(0.0), request());
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  EXPECT_NEAR(o.trajectory.phases[0].time.front(), 0.0, 1e-6);  // the local minimum on the bound
+  EXPECT_EQ(o.result.message.find("periodic time"), std::string::npos);
+}
+
+TEST(PeriodicTime, APeriodMustBePositive) {
+  Phase ph("p", [](const auto* x, const auto*, const auto&, auto* dx) { dx[0] = 0.0 * x[0] + 1.0; });
+  EXPECT_THROW(ph.time_period(0.0), InputError);
+  EXPECT_THROW(ph.time_period(-1.0), InputError);
 }
 
 }  // namespace
