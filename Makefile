@@ -44,8 +44,10 @@ bench: build
 # The lunar robustness sweep of docs/sweeps.md: 180 points, each refined until verified, about
 # 40 minutes with 2 jobs; resumable (rerun to finish an interrupted one). Then its report and
 # figures (scripts/robustness-report.py). "-": the report is written whatever the sweep's exit code.
-ROBUSTNESS_GRID ?= --grid gamma0=1e-4,2e-4,5e-5 --grid isp=2000,3000,5000,7500,10000 \
-  --grid final_radius=1.5,2,3,5 --grid initial_inclination=0,28.5,51.6
+# gamma0 last: ties between equally near warm starts go to the earlier point in grid order, so
+# a point continues from a neighbour of the same thrust level (a small change) when it can.
+ROBUSTNESS_GRID ?= --grid isp=2000,3000,5000,7500,10000 --grid final_radius=1.5,2,3,5 \
+  --grid initial_inclination=0,28.5,51.6 --grid gamma0=5e-5,1e-4,2e-4
 robustness: build
 	-./$(BUILD)/lobatto sweep lunar-transfer --case A $(ROBUSTNESS_GRID) --refine 1e-6 --refine-passes 4 \
 	  --solver-option max_cpu_time=120 --jobs $(JOBS) --out $(OUT)/robustness
