@@ -153,31 +153,12 @@ std::function<double(double)> spiral_grading(double a0, double a1, double w) {
   };
 }
 
-// The default departure date (days after perigee) puts the moon where the paper's case A guess
-// has it when the departure spiral ends: its mean anomaly leads the spacecraft's mean longitude
-// by kGuessLead (measured on that guess: departure 5.3 days, 23.16 days of spiral). Settings
-// that lengthen or shorten the spiral (thrust, Isp) keep that geometry at the switch instead of
-// the date; with Gamma0 = 5e-5 a fixed 5.3 days ran the departure into its window's edge. The
-// date is taken in [2, 2 + lunar period) days: near the paper's dates, a little clear of the
-// window's lower edge.
-constexpr double kGuessLead = 1.46799;  // rad
-
-double auto_departure_guess(const PhaseTrajectory& spiral, double moon_mean_motion) {
-  const double duration = spiral.time.back() - spiral.time.front();  // Earth TU
-  const double period = 2 * pi / moon_mean_motion;
-  double t0 = (kGuessLead + spiral.states.back()[1]) / moon_mean_motion - duration;
-  const double lowest = 2.0 * kDay / kTuEarth;
-  t0 = lowest + std::fmod(std::fmod(t0 - lowest, period) + period, period);
-  return t0 * kTuEarth / kDay;
-}
-
 Problem make_lunar_transfer(const Settings& s) {
   const double isp = s.number("isp"), rf = s.number("final_radius"), incf = s.number("final_inclination");
   const double r0 = s.number("initial_radius"), inc0 = s.number("initial_inclination");
   const double gamma0 = s.number("gamma0"), inc_moon = s.number("moon_inclination");
   const double switch_radius = s.number("switch_radius");
-  const bool auto_departure = s.text("departure_guess") == "auto";
-  const double departure_setting = auto_departure ? 0.0 : s.number("departure_guess");
+  const double departure_guess = s.number("departure_guess");
   if (!(isp > 0)) throw InputError("setting 'isp' must be positive (seconds), got " + s.text("isp"));
   if (!(rf > 1)) throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " + s.text("final_radius"));
   if (!(r0 > 1)) throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " + s.text("initial_radius"));
@@ -250,12 +231,11 @@ Problem make_lunar_transfer(const Settings& s) {
     PropagateOptions po;
     po.samples = 400;
     po.relative_tolerance = 1e-9;
-    // Without the third body the guess is time-invariant: propagate it from t = 0, then shift
-    // it to the departure guess.
+    // Without the third body the guess is time-invariant: propagated from t = 0, then shifted.
     auto ge = propagate(g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, 0.0, 120 * days_e,
                         [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, 0.0); },
                         [](double, const std::vector<double>& x) { return x[0] - 60.0; }, po);
-    const double t0 = (auto_departure ? auto_departure_guess(ge, model->moon.n) : departure_setting) * days_e;
+    const double t0 = departure_guess * days_e;
     for (double& t : ge.time) t += t0;
     const double gamma_f = ge.states.back()[6] * (kAccEarth / kAccMoon) * 1.03;
     auto gm = propagate(g, 1, {}, {rf, 0.0, 0.0, 0.0, 0.0, q2_f, gamma_f}, 0.0, -60 * days_m,
@@ -378,7 +358,7 @@ ProblemInfo info() {
                 {"moon_inclination", "25", "inclination of the moon's orbit, deg"},
                 {"switch_radius", "25", "distance from the moon where the phases switch, R_M"},
                 {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)"},
-                {"departure_guess", "auto", "departure guess, days after lunar perigee; auto: the moon placed at the end of the departure guess as in case A's (5.3 days there)"},
+                {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
                 {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
                 {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
   const std::string table = "Herman & Conway (1998), Table 1";
