@@ -152,7 +152,9 @@ std::string shift_periodic_times(const Problem& problem, Trajectory& t) {
   std::string where;
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
     const Phase& phase = problem.phase(ip);
-    const double tol = 1e-6 * phase.time_period();
+    // Generous: a shift is always harmless (the same problem), and a solve stalled against the
+    // window's edge ends near it, not on it (a minute from it, for a 27-day period).
+    const double tol = 1e-3 * phase.time_period();
     for (auto [spec, value, end] : {std::tuple{phase.t0(), pts[ip]->time.front(), "initial"},
                                     std::tuple{phase.tf(), pts[ip]->time.back(), "final"}}) {
       if (!(spec.lower < spec.upper)) continue;  // a fixed time is no window

@@ -54,10 +54,10 @@ void validate(const SolveRequest& request);
 // Periodic controls (VariableSpec::period): when a solution has one on a bound (or a guess has
 // one outside them, once unwrapped), that phase's bounds of it are widened by one period on each
 // side and the problem re-solved from the unwrapped solution. Periodic time (Phase::time_period,
-// declared by every phase): when a solution has a phase's initial or final time on a bound, all
-// its times are shifted by one period (each phase's own) away from that bound, if the shifted
-// times fit every window, and the problem re-solved from there. At most three re-solves in all;
-// the outcome's message says what was done.
+// declared by every phase): when a solution has a phase's initial or final time on a bound of its
+// window (within a thousandth of the period), all its times are shifted by one period (each
+// phase's own) away from that bound, if the shifted times fit every window, and the problem
+// re-solved from there. At most three re-solves in all; the outcome's message says what was done.
 SolveOutcome solve(const SolveRequest& request);
 // The same for a problem built in code (the request's problem/case/settings only label it).
 SolveOutcome solve(Problem problem, const SolveRequest& request);
