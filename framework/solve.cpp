@@ -97,7 +97,31 @@ namespace {
 // period apart) and widens its bounds in `problem` by a period on each side when the unwrapped
 // values leave them, or, with `on_bound`, when any value sits on one. Returns what was widened
 // ("" when nothing was).
+// The NLP sees a periodic control only at its points, where u and u + period are the same: a
+// solution may jump by whole periods between neighbouring points (more so in a widened window),
+// which the continuous control between them, interpolated for re-integration and refinement,
+// would follow through every other direction. Unwrapping takes each point's value nearest its
+// predecessor's: the same NLP solution, and the control it means.
+void unwrap_periodic_controls(const Problem& problem, Trajectory& t) {
+  for (int ip = 0; ip < problem.num_phases(); ++ip) {
+    const Phase& phase = problem.phase(ip);
+    for (auto& pt : t.phases) {
+      if (pt.name != phase.name()) continue;
+      const auto& specs = phase.control_specs();
+      for (size_t c = 0; c < specs.size(); ++c) {
+        const double period = specs[c].period;
+        if (!(period > 0)) continue;
+        for (size_t k = 1; k < pt.controls.size(); ++k) {
+          double& u = pt.controls[k][c];
+          u += period * std::round((pt.controls[k - 1][c] - u) / period);
+        }
+      }
+    }
+  }
+}
+
 std::string widen_periodic_bounds(Problem& problem, Trajectory& t, bool on_bound) {
+  unwrap_periodic_controls(problem, t);
   std::string what;
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
     Phase& phase = problem.phase(ip);
@@ -113,8 +137,7 @@ std::string widen_periodic_bounds(Problem& problem, Trajectory& t, bool on_bound
       const double tol = 1e-6 * v.period;
       bool outside = false, touching = false;
       for (size_t k = 0; k < pt->controls.size(); ++k) {
-        double& u = pt->controls[k][c];
-        if (k > 0) u += v.period * std::round((pt->controls[k - 1][c] - u) / v.period);
+        const double u = pt->controls[k][c];
         outside = outside || u < v.lower - tol || u > v.upper + tol;
         touching = touching || u <= v.lower + tol || u >= v.upper - tol;
       }
@@ -258,6 +281,7 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   out.result.objective = out.objective;
   out.worst = largest_violations(*nlp, out.result.x, 5);
   out.trajectory = nlp->trajectory(out.result.x.data());
+  unwrap_periodic_controls(out.problem, out.trajectory);
   if (request.verify) out.verification = verify(out.problem, out.trajectory);
   if (out.problem.summary()) out.summary = out.problem.summary()(out.trajectory);
   return out;

@@ -58,6 +58,44 @@ TEST(PeriodicControls, WithoutAPeriodTheBoundsStand) {
   EXPECT_EQ(o.result.message.find("widened"), std::string::npos);
 }
 
+// A periodic control whose values jump by whole periods between neighbouring points is the same
+// NLP solution as the unwrapped one, but its interpolant spins through every direction: the
+// returned trajectory must be unwrapped, so that re-integration reproduces the final state.
+TEST(PeriodicControls, TheSolutionIsUnwrappedAlongThePhase) {
+  using std::numbers::pi;
+  Phase ph("go", [](const auto* x, const auto* u, const auto&, auto* dx) {
+    (void)x;
+    dx[0] = cos(u[0]);
+    dx[1] = sin(u[0]);
+  });
+  ph.states({{"x", -3, 3}, {"y", -3, 3}})
+      .controls({{"u", -2 * pi, 3 * pi, 0.0, 2 * pi}})
+      .initial_time(0.0, 0.0)
+      .final_time(0.1, 10.0, 1.0)
+      .initial({0.0, 0.0})
+      .final({0.0, -1.0})
+      .segments(8);
+  PhaseTrajectory guess;  // the optimum, with u alternating between -pi/2 and 3 pi/2
+  for (int k = 0; k <= 16; ++k) {
+    guess.time.push_back(k / 16.0);
+    guess.states.push_back({0.0, -k / 16.0});
+    guess.controls.push_back({k % 2 ? 1.5 * pi : -0.5 * pi});
+  }
+  ph.guess(guess);
+  Problem p;
+  p.add(ph);
+  p.minimize(final_time("go"));
+  SolveRequest r = request();
+  r.verify = true;
+  const SolveOutcome o = solve(p, r);
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  EXPECT_NEAR(o.objective, 1.0, 1e-6);
+  const auto& u = o.trajectory.phases[0].controls;
+  for (size_t k = 1; k < u.size(); ++k) EXPECT_LT(std::abs(u[k][0] - u[k - 1][0]), pi) << "point " << k;
+  ASSERT_EQ(o.verification.size(), 1u);
+  EXPECT_LT(o.verification[0].final_error[1], 1e-6);
+}
+
 // Periodic time (Phase::time_period): a unit-length phase whose gain dx/dt = sin(pi (t + 1.1))
 // repeats every 2 time units; the final x is smallest for t0 = -0.1 (mod 2). From t0 = 0.2 the
 // descent runs into the window's lower bound 0; with the period declared, solve() must shift
