@@ -93,10 +93,12 @@ SolveOutcome solve(const SolveRequest& request) {
 
 namespace {
 
-// Unwraps every periodic control of `t` along its phase (successive values less than half a
-// period apart) and widens its bounds in `problem` by a period on each side when the unwrapped
-// values leave them, or, with `on_bound`, when any value sits on one. Returns what was widened
-// ("" when nothing was).
+PhaseTrajectory* find_phase(Trajectory& t, const std::string& name) {
+  for (auto& p : t.phases)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
 // The NLP sees a periodic control only at its points, where u and u + period are the same: a
 // solution may jump by whole periods between neighbouring points (more so in a widened window),
 // which the continuous control between them, interpolated for re-integration and refinement,
@@ -105,29 +107,29 @@ namespace {
 void unwrap_periodic_controls(const Problem& problem, Trajectory& t) {
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
     const Phase& phase = problem.phase(ip);
-    for (auto& pt : t.phases) {
-      if (pt.name != phase.name()) continue;
-      const auto& specs = phase.control_specs();
-      for (size_t c = 0; c < specs.size(); ++c) {
-        const double period = specs[c].period;
-        if (!(period > 0)) continue;
-        for (size_t k = 1; k < pt.controls.size(); ++k) {
-          double& u = pt.controls[k][c];
-          u += period * std::round((pt.controls[k - 1][c] - u) / period);
-        }
+    PhaseTrajectory* pt = find_phase(t, phase.name());
+    if (!pt) continue;
+    const auto& specs = phase.control_specs();
+    for (size_t c = 0; c < specs.size(); ++c) {
+      const double period = specs[c].period;
+      if (!(period > 0)) continue;
+      for (size_t k = 1; k < pt->controls.size(); ++k) {
+        double& u = pt->controls[k][c];
+        u += period * std::round((pt->controls[k - 1][c] - u) / period);
       }
     }
   }
 }
 
+// Unwraps every periodic control of `t` and widens its bounds in `problem` by a period on each
+// side when the unwrapped values leave them, or, with `on_bound`, when any value sits on one.
+// Returns what was widened ("" when nothing was).
 std::string widen_periodic_bounds(Problem& problem, Trajectory& t, bool on_bound) {
   unwrap_periodic_controls(problem, t);
   std::string what;
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
     Phase& phase = problem.phase(ip);
-    PhaseTrajectory* pt = nullptr;
-    for (auto& p : t.phases)
-      if (p.name == phase.name()) pt = &p;
+    PhaseTrajectory* pt = find_phase(t, phase.name());
     if (!pt) continue;
     std::vector<VariableSpec> specs = phase.control_specs();
     bool changed = false;
@@ -165,9 +167,7 @@ std::string shift_periodic_times(const Problem& problem, Trajectory& t) {
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
     const Phase& phase = problem.phase(ip);
     if (!(phase.time_period() > 0)) return "";
-    PhaseTrajectory* pt = nullptr;
-    for (auto& p : t.phases)
-      if (p.name == phase.name()) pt = &p;
+    PhaseTrajectory* pt = find_phase(t, phase.name());
     if (!pt || pt->time.empty()) return "";
     pts.push_back(pt);
   }

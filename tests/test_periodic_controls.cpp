@@ -14,20 +14,24 @@ using namespace lobatto;
 
 namespace {
 
-Problem heading_problem(double period) {
-  using std::numbers::pi;
+Phase heading_phase(double lower, double upper, double period, double tf_guess) {
   Phase ph("go", [](const auto* x, const auto* u, const auto&, auto* dx) {
     (void)x;
     dx[0] = cos(u[0]);
     dx[1] = sin(u[0]);
   });
   ph.states({{"x", -3, 3}, {"y", -3, 3}})
-      .controls({{"u", 0.0, pi, 0.0, period}})
+      .controls({{"u", lower, upper, 0.0, period}})
       .initial_time(0.0, 0.0)
-      .final_time(0.1, 10.0, 2.0)
+      .final_time(0.1, 10.0, tf_guess)
       .initial({0.0, 0.0})
       .final({0.0, -1.0})
       .segments(8);
+  return ph;
+}
+
+Problem heading_problem(double period) {
+  Phase ph = heading_phase(0.0, std::numbers::pi, period, 2.0);
   Problem p;
   p.add(ph);
   p.minimize(final_time("go"));
@@ -63,18 +67,7 @@ TEST(PeriodicControls, WithoutAPeriodTheBoundsStand) {
 // returned trajectory must be unwrapped, so that re-integration reproduces the final state.
 TEST(PeriodicControls, TheSolutionIsUnwrappedAlongThePhase) {
   using std::numbers::pi;
-  Phase ph("go", [](const auto* x, const auto* u, const auto&, auto* dx) {
-    (void)x;
-    dx[0] = cos(u[0]);
-    dx[1] = sin(u[0]);
-  });
-  ph.states({{"x", -3, 3}, {"y", -3, 3}})
-      .controls({{"u", -2 * pi, 3 * pi, 0.0, 2 * pi}})
-      .initial_time(0.0, 0.0)
-      .final_time(0.1, 10.0, 1.0)
-      .initial({0.0, 0.0})
-      .final({0.0, -1.0})
-      .segments(8);
+  Phase ph = heading_phase(-2 * pi, 3 * pi, 2 * pi, 1.0);
   PhaseTrajectory guess;  // the optimum, with u alternating between -pi/2 and 3 pi/2
   for (int k = 0; k <= 16; ++k) {
     guess.time.push_back(k / 16.0);

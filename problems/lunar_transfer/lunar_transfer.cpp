@@ -157,8 +157,7 @@ Problem make_lunar_transfer(const Settings& s) {
   const double isp = s.number("isp"), rf = s.number("final_radius"), incf = s.number("final_inclination");
   const double r0 = s.number("initial_radius"), inc0 = s.number("initial_inclination");
   const double gamma0 = s.number("gamma0"), inc_moon = s.number("moon_inclination");
-  const double switch_radius = s.number("switch_radius");
-  const double departure_guess = s.number("departure_guess");
+  const double switch_radius = s.number("switch_radius"), departure_guess = s.number("departure_guess");
   if (!(isp > 0)) throw InputError("setting 'isp' must be positive (seconds), got " + s.text("isp"));
   if (!(rf > 1)) throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " + s.text("final_radius"));
   if (!(r0 > 1)) throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " + s.text("initial_radius"));
@@ -231,12 +230,10 @@ Problem make_lunar_transfer(const Settings& s) {
     PropagateOptions po;
     po.samples = 400;
     po.relative_tolerance = 1e-9;
-    // Without the third body the guess is time-invariant: propagated from t = 0, then shifted.
-    auto ge = propagate(g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, 0.0, 120 * days_e,
+    const double t0 = departure_guess * days_e;
+    auto ge = propagate(g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, t0, t0 + 120 * days_e,
                         [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, 0.0); },
                         [](double, const std::vector<double>& x) { return x[0] - 60.0; }, po);
-    const double t0 = departure_guess * days_e;
-    for (double& t : ge.time) t += t0;
     const double gamma_f = ge.states.back()[6] * (kAccEarth / kAccMoon) * 1.03;
     auto gm = propagate(g, 1, {}, {rf, 0.0, 0.0, 0.0, 0.0, q2_f, gamma_f}, 0.0, -60 * days_m,
                         [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, pi); },
