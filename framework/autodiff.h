@@ -1,8 +1,12 @@
-// Forward-mode automatic differentiation on ceres::Jet: first derivatives with Jet<double, N>,
-// second derivatives with the nested Jet<Jet<double, N>, N>.
+// Forward-mode automatic differentiation: first derivatives with ceres::Jet<double, N>, second
+// derivatives with SecondOrderJet<N> (framework/second_order_jet.h). The nested
+// Jet<Jet<double, N>, N> (Jet2 below) computes the same second derivatives at about twice the
+// cost; it stays supported so that a problem's functor is checked against it in the tests.
 #pragma once
 
 #include <ceres/jet.h>
+
+#include "framework/second_order_jet.h"
 
 #include <type_traits>
 
@@ -56,7 +60,7 @@ using Jet1 = ceres::Jet<double, N>;
 template <int N>
 using Jet2 = ceres::Jet<ceres::Jet<double, N>, N>;
 
-// A constant of scalar type T (double, Jet1 or Jet2). Needed because Jet's constructor from a
+// A constant of scalar type T (double, Jet1, Jet2 or SecondOrderJet). Needed because Jet's constructor from a
 // number is explicit, and a nested Jet has no constructor from double at all.
 template <class T>
 T constant(double c) {

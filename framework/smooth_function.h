@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "framework/autodiff.h"
+#include "framework/second_order_jet.h"
 
 namespace lobatto {
 
@@ -53,7 +54,8 @@ void with_width(int n, Visitor&& visit) {
 }
 }  // namespace detail
 
-// F: callable as f(const T* z, T* out) for T = double, Jet1<N>, Jet2<N>.
+// F: callable as f(const T* z, T* out) for T = double, Jet1<N> (first derivatives) and
+// SecondOrderJet<N> (second derivatives).
 template <class F>
 class AutoDiffFunction final : public SmoothFunction {
  public:
@@ -67,7 +69,10 @@ class AutoDiffFunction final : public SmoothFunction {
   void jacobian(const double* z, double* out, double* J) const override {
     const int n = inputs(), m = outputs();
     detail::with_width(n, [&]<int N>() {
-      std::vector<Jet1<N>> zj(n), oj(m);
+      // Reused per thread: these run once per collocation point and NLP evaluation.
+      thread_local std::vector<Jet1<N>> zj, oj;
+      zj.resize(n);
+      oj.resize(m);
       for (int a = 0; a < n; ++a) {
         zj[a].a = z[a];
         zj[a].v.setZero();
@@ -85,22 +90,18 @@ class AutoDiffFunction final : public SmoothFunction {
   void hessians(const double* z, double* out, double* J, double* H) const override {
     const int n = inputs(), m = outputs();
     detail::with_width(n, [&]<int N>() {
-      using Inner = Jet1<N>;
-      std::vector<Jet2<N>> zj(n), oj(m);
-      for (int a = 0; a < n; ++a) {
-        Inner value(z[a]);
-        value.v[a] = 1.0;
-        zj[a].a = value;
-        for (int b = 0; b < N; ++b) zj[a].v[b] = Inner(0.0);
-        zj[a].v[a] = Inner(1.0);
-      }
-      for (auto& o : oj) o = constant<Jet2<N>>(0.0);
+      using S = SecondOrderJet<N>;
+      thread_local std::vector<S> zj, oj;
+      zj.resize(n);
+      oj.assign(m, S(0.0));
+      for (int a = 0; a < n; ++a) zj[a] = S::variable(z[a], a);
       f_(zj.data(), oj.data());
       for (int k = 0; k < m; ++k) {
-        out[k] = oj[k].a.a;
+        out[k] = oj[k].a;
+        double* Hk = H + k * n * n;
         for (int a = 0; a < n; ++a) {
-          J[k * n + a] = oj[k].v[a].a;
-          for (int b = 0; b < n; ++b) H[(k * n + a) * n + b] = oj[k].v[a].v[b];
+          J[k * n + a] = oj[k].v[a];
+          for (int b = 0; b <= a; ++b) Hk[a * n + b] = Hk[b * n + a] = oj[k].h[S::packed(a, b)];
         }
       }
     });

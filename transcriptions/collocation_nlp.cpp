@@ -72,9 +72,12 @@ static void eval_point(const std::vector<SmoothFunctionPtr>& pieces,
                        int m, int nq, const double* z, int level, PointEval& e) {
   e.q.resize(nq);
   if (level >= 1) e.G.resize(nq, m);
-  if (level >= 2) e.H.assign(nq, Eigen::MatrixXd(m, m));
+  if (level >= 2) {
+    e.H.resize(nq);
+    for (auto& Hq : e.H) Hq.resize(m, m);
+  }
   int row = 0;
-  std::vector<double> J, H;
+  thread_local std::vector<double> J, H;
   for (const auto& fn : pieces) {
     const int k = fn->outputs();
     if (level == 0) {
@@ -472,7 +475,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // The per-point evaluations (all the AD work) are independent given the node values, so they
   // run in two parallel sweeps, nodes then collocation points; the assembly below is serial.
   // Node points, once each (adjacent segments share their end nodes).
-  std::vector<PointEval> node(pd.npts);
+  // (Kept between calls, per thread and phase, so that their matrices are not reallocated.)
+  thread_local std::vector<std::vector<PointEval>> node_cache, col_cache;
+  if (static_cast<int>(node_cache.size()) <= ip) node_cache.resize(ip + 1), col_cache.resize(ip + 1);
+  std::vector<PointEval>& node = node_cache[ip];
+  node.resize(pd.npts);
   parallel_for(pd.npts, threads, [&](int k) {
     if (pd.xvar[k] < 0) return;
     std::vector<double> z(m);
@@ -480,7 +487,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     eval_point(pieces, m, pd.nq, z.data(), level, node[k]);
   });
   // Collocation points of every segment: state from the Hermite interpolant.
-  std::vector<PointEval> col_all(static_cast<size_t>(pd.S) * pd.nc);
+  std::vector<PointEval>& col_all = col_cache[ip];
+  col_all.resize(static_cast<size_t>(pd.S) * pd.nc);
   parallel_for(pd.S * pd.nc, threads, [&](int idx) {
     const int s = idx / pd.nc, ci = idx % pd.nc;
     const int base = s * (pd.P - 1);
@@ -525,8 +533,13 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
   }
 
-  std::vector<Eigen::MatrixXd> Zp(pd.P);  // d z_j / d v for every point of the segment
+  // Per segment: Zp[j] = d z_j / d v (segment-local variables v) and GZ[j] = G_j Zp[j], the
+  // derivative of point j's outputs, formed once per point and reused by every defect, path
+  // constraint and Hessian term. A node's Zp is a selection, so its GZ is a scatter of G's
+  // columns; only the collocation points (interpolated states) need matrix products.
+  std::vector<Eigen::MatrixXd> Zp(pd.P), GZ(pd.P);
   Eigen::RowVectorXd dh = Eigen::RowVectorXd::Zero(nv);
+  Eigen::MatrixXd Jd, Hs, Hz;
   for (int s = 0; s < pd.S; ++s) {
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
@@ -560,12 +573,30 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     if (obj && pd.integrand) *obj += sign * h * Lsum;
     if (level == 0) continue;
 
-    // d z_j / d v: selection for nodes; for collocation points the interpolated state's
-    // dependence on the node states, node values f_i and the segment length h.
     dh.setZero();
     dh[pd.lt0()] = -sigma_s;
     dh[pd.ltf()] = sigma_s;
-    for (int j = 0; j < pd.P; ++j) {
+    // Column of v that input a of point j's z selects, with its weight (time: two columns).
+    auto targets = [&](int j, int node_index, int a, int* c, double* w) {
+      if (a < nx) return c[0] = pd.lx(node_index, a), w[0] = 1.0, 1;
+      if (a < nx + nu) return c[0] = pd.lu(j, a - nx), w[0] = 1.0, 1;
+      if (a < nx + nu + np) return c[0] = pd.lp(a - nx - nu), w[0] = 1.0, 1;
+      const double tk = pd.tau[base + j];
+      c[0] = pd.lt0(), w[0] = 1 - tk, c[1] = pd.ltf(), w[1] = tk;
+      return 2;
+    };
+    for (int i = 0; i < pd.nn; ++i) {
+      const int j = sc.nodes[i];
+      GZ[j].setZero(pd.nq, nv);
+      for (int a = 0; a < m; ++a) {
+        int c[2];
+        double w[2];
+        const int nt = targets(j, i, a, c, w);
+        for (int t = 0; t < nt; ++t) GZ[j].col(c[t]) += w[t] * pe[j]->G.col(a);
+      }
+    }
+    for (int ci = 0; ci < pd.nc; ++ci) {
+      const int j = sc.colloc[ci];
       Eigen::MatrixXd& Z = Zp[j];
       Z.setZero(m, nv);
       const double tk = pd.tau[base + j];
@@ -573,34 +604,28 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int q = 0; q < np; ++q) Z(nx + nu + q, pd.lp(q)) = 1;
       Z(m - 1, pd.lt0()) = 1 - tk;
       Z(m - 1, pd.ltf()) = tk;
-      if (sc.is_node[j]) {
-        const int i = static_cast<int>(std::find(sc.nodes.begin(), sc.nodes.end(), j) - sc.nodes.begin());
-        for (int r = 0; r < nx; ++r) Z(r, pd.lx(i, r)) = 1;
-      }
-    }
-    for (int ci = 0; ci < pd.nc; ++ci) {
-      Eigen::MatrixXd& Z = Zp[sc.colloc[ci]];
       Eigen::VectorXd BF = Eigen::VectorXd::Zero(nx);
       for (int i = 0; i < pd.nn; ++i) {
-        const int j = sc.nodes[i];
+        const int jn = sc.nodes[i];
         for (int r = 0; r < nx; ++r) Z(r, pd.lx(i, r)) += sc.A(ci, i);
-        Z.topRows(nx) += (h * sc.B(ci, i)) * (pe[j]->G.topRows(nx) * Zp[j]);
-        BF += sc.B(ci, i) * pe[j]->q.head(nx);
+        Z.topRows(nx) += (h * sc.B(ci, i)) * GZ[jn].topRows(nx);
+        BF += sc.B(ci, i) * pe[jn]->q.head(nx);
       }
       Z.topRows(nx) += BF * dh;
+      GZ[j].noalias() = col[ci].G * Z;
     }
 
     if (level == 1) {
       const auto& sv = pd.seg_vars[s];
       if (jac) {
         for (int jd = 0; jd < pd.ndef; ++jd) {
-          Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(nx, nv);
+          Jd.setZero(nx, nv);
           Eigen::VectorXd EF = Eigen::VectorXd::Zero(nx);
           for (int i = 0; i < pd.nn; ++i)
             for (int r = 0; r < nx; ++r) Jd(r, pd.lx(i, r)) += sc.D(jd, i);
           for (int j = 0; j < pd.P; ++j) {
             if (sc.E(jd, j) == 0.0) continue;
-            Jd += (h * sc.E(jd, j)) * (pe[j]->G.topRows(nx) * Zp[j]);
+            Jd += (h * sc.E(jd, j)) * GZ[j].topRows(nx);
             EF += sc.E(jd, j) * pe[j]->q.head(nx);
           }
           Jd += EF * dh;
@@ -612,17 +637,17 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         }
         for (int ci = 0; ci < pd.nc; ++ci) {
           if (pd.npath == 0) break;
-          const Eigen::MatrixXd Jp = col[ci].G.middleRows(nx, pd.npath) * Zp[sc.colloc[ci]];
+          const Eigen::MatrixXd& GZc = GZ[sc.colloc[ci]];
           for (int i = 0; i < pd.npath; ++i)
             for (int a = 0; a < nv; ++a) {
               const int idx = pd.cpath_jidx[s][(ci * pd.npath + i) * nv + a];
-              if (idx >= 0) jac[idx] += Jp(i, a);
+              if (idx >= 0) jac[idx] += GZc(nx + i, a);
             }
         }
       }
       if (obj_grad && pd.integrand) {
         Eigen::RowVectorXd gL = Lsum * dh;
-        for (int j = 0; j < pd.P; ++j) gL += (h * sc.quadrature[j]) * (pe[j]->G.row(Lrow) * Zp[j]);
+        for (int j = 0; j < pd.P; ++j) gL += (h * sc.quadrature[j]) * GZ[j].row(Lrow);
         for (int a = 0; a < nv; ++a) obj_grad[sv[a]] += sign * gL[a];
       }
       continue;
@@ -637,7 +662,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
                                                   lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
       if (pd.integrand) alpha[j][Lrow] = sigma * sign * sc.quadrature[j];
     }
-    Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(nv, nv);
+    Hs.setZero(nv, nv);
     std::vector<Eigen::VectorXd> wc(pd.nc);
     for (int ci = 0; ci < pd.nc; ++ci) {
       const int j = sc.colloc[ci];
@@ -645,43 +670,35 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int i = 0; i < pd.npath; ++i)
         omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
       wc[ci] = (omega.transpose() * col[ci].G).head(nx).transpose();
-      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
+      Hz.setZero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * col[ci].H[q];
-      Hs += Zp[j].transpose() * Hz * Zp[j];
-      const Eigen::RowVectorXd rr = alpha[j].transpose() * col[ci].G * Zp[j];
-      Hs += dh.transpose() * rr + rr.transpose() * dh;
+      Hs.noalias() += Zp[j].transpose() * (Hz * Zp[j]);
+      const Eigen::RowVectorXd rr = alpha[j].transpose() * GZ[j];
+      Hs.noalias() += dh.transpose() * rr + rr.transpose() * dh;
     }
     for (int i = 0; i < pd.nn; ++i) {
       const int j = sc.nodes[i];
       Eigen::VectorXd eta = alpha[j];
       for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
       const Eigen::VectorXd omega = h * eta;
-      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
+      Hz.setZero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * pe[j]->H[q];
       // Zp of a node is a selection (plus the two time columns): scatter instead of multiplying.
-      const double tk = pd.tau[base + j];
-      auto targets = [&](int a, int* col, double* coef) {
-        if (a < nx) return col[0] = pd.lx(i, a), coef[0] = 1.0, 1;
-        if (a < nx + nu) return col[0] = pd.lu(j, a - nx), coef[0] = 1.0, 1;
-        if (a < nx + nu + np) return col[0] = pd.lp(a - nx - nu), coef[0] = 1.0, 1;
-        col[0] = pd.lt0(), coef[0] = 1 - tk, col[1] = pd.ltf(), coef[1] = tk;
-        return 2;
-      };
       for (int a = 0; a < m; ++a) {
         int ca[2], cb[2];
         double wa[2], wb[2];
-        const int na = targets(a, ca, wa);
+        const int na = targets(j, i, a, ca, wa);
         for (int b = 0; b < m; ++b) {
           if (Hz(a, b) == 0.0) continue;
-          const int nb = targets(b, cb, wb);
+          const int nb = targets(j, i, b, cb, wb);
           for (int p = 0; p < na; ++p)
             for (int q = 0; q < nb; ++q) Hs(ca[p], cb[q]) += wa[p] * wb[q] * Hz(a, b);
         }
       }
-      const Eigen::RowVectorXd rr = eta.transpose() * pe[j]->G * Zp[j];
-      Hs += dh.transpose() * rr + rr.transpose() * dh;
+      const Eigen::RowVectorXd rr = eta.transpose() * GZ[j];
+      Hs.noalias() += dh.transpose() * rr + rr.transpose() * dh;
     }
     for (int a = 0; a < nv; ++a)
       for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += Hs(a, b);

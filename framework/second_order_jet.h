@@ -1,0 +1,226 @@
+// Forward-mode second derivatives: a number carrying its value, its gradient and its Hessian with
+// respect to N inputs, the Hessian stored once (packed lower triangle), not twice.
+//
+// It computes what the nested ceres::Jet<ceres::Jet<double, N>, N> computes, which it replaced in
+// SmoothFunction::hessians: the nested Jet carries (N + 1)^2 numbers (121 for the lunar problem's
+// ten inputs) and forms every second derivative twice through nested temporaries, this one carries
+// 1 + N + N (N + 1) / 2 (66) and each operation is one pass of plain loops the compiler vectorises.
+// bench/ reports the Hessian cost per segment; tests/test_second_order_jet.cpp checks every
+// operation against the nested Jet.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+
+namespace lobatto {
+
+template <int N>
+struct SecondOrderJet {
+  static constexpr int kPacked = N * (N + 1) / 2;
+  // d2/dz_i dz_j (j <= i) is h[packed(i, j)].
+  static constexpr int packed(int i, int j) { return i * (i + 1) / 2 + j; }
+
+  double a = 0.0;
+  double v[N] = {};
+  double h[kPacked] = {};
+
+  SecondOrderJet() = default;
+  explicit SecondOrderJet(double value) : a(value) {}
+  // The input number k: value x, gradient e_k, Hessian zero.
+  static SecondOrderJet variable(double x, int k) {
+    SecondOrderJet r(x);
+    r.v[k] = 1.0;
+    return r;
+  }
+
+  SecondOrderJet& operator+=(const SecondOrderJet& y) { return *this = *this + y; }
+  SecondOrderJet& operator-=(const SecondOrderJet& y) { return *this = *this - y; }
+  SecondOrderJet& operator*=(const SecondOrderJet& y) { return *this = *this * y; }
+  SecondOrderJet& operator/=(const SecondOrderJet& y) { return *this = *this / y; }
+  SecondOrderJet& operator+=(double c) {
+    a += c;
+    return *this;
+  }
+  SecondOrderJet& operator-=(double c) {
+    a -= c;
+    return *this;
+  }
+  SecondOrderJet& operator*=(double c) { return *this = *this * c; }
+  SecondOrderJet& operator/=(double c) { return *this = *this * (1.0 / c); }
+
+  friend SecondOrderJet operator+(const SecondOrderJet& x) { return x; }
+  friend SecondOrderJet operator-(const SecondOrderJet& x) { return x * -1.0; }
+
+  friend SecondOrderJet operator+(const SecondOrderJet& x, const SecondOrderJet& y) {
+    SecondOrderJet r(x.a + y.a);
+    for (int i = 0; i < N; ++i) r.v[i] = x.v[i] + y.v[i];
+    for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] + y.h[k];
+    return r;
+  }
+  friend SecondOrderJet operator-(const SecondOrderJet& x, const SecondOrderJet& y) {
+    SecondOrderJet r(x.a - y.a);
+    for (int i = 0; i < N; ++i) r.v[i] = x.v[i] - y.v[i];
+    for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] - y.h[k];
+    return r;
+  }
+  // (x y)'' = x y'' + y x'' + x' y'^T + y' x'^T
+  friend SecondOrderJet operator*(const SecondOrderJet& x, const SecondOrderJet& y) {
+    SecondOrderJet r(x.a * y.a);
+    for (int i = 0; i < N; ++i) r.v[i] = x.a * y.v[i] + y.a * x.v[i];
+    for (int i = 0, k = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k)
+        r.h[k] = x.a * y.h[k] + y.a * x.h[k] + x.v[i] * y.v[j] + y.v[i] * x.v[j];
+    return r;
+  }
+  // q = x / y from x = q y: q' = (x' - q y') / y, q'' = (x'' - q y'' - q' y'^T - y' q'^T) / y
+  friend SecondOrderJet operator/(const SecondOrderJet& x, const SecondOrderJet& y) {
+    const double inv = 1.0 / y.a;
+    SecondOrderJet r(x.a * inv);
+    for (int i = 0; i < N; ++i) r.v[i] = (x.v[i] - r.a * y.v[i]) * inv;
+    for (int i = 0, k = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k)
+        r.h[k] = (x.h[k] - r.a * y.h[k] - r.v[i] * y.v[j] - y.v[i] * r.v[j]) * inv;
+    return r;
+  }
+
+  friend SecondOrderJet operator+(const SecondOrderJet& x, double c) {
+    SecondOrderJet r = x;
+    r.a += c;
+    return r;
+  }
+  friend SecondOrderJet operator+(double c, const SecondOrderJet& x) { return x + c; }
+  friend SecondOrderJet operator-(const SecondOrderJet& x, double c) { return x + (-c); }
+  friend SecondOrderJet operator-(double c, const SecondOrderJet& x) { return (x * -1.0) + c; }
+  friend SecondOrderJet operator*(const SecondOrderJet& x, double c) {
+    SecondOrderJet r(x.a * c);
+    for (int i = 0; i < N; ++i) r.v[i] = x.v[i] * c;
+    for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] * c;
+    return r;
+  }
+  friend SecondOrderJet operator*(double c, const SecondOrderJet& x) { return x * c; }
+  friend SecondOrderJet operator/(const SecondOrderJet& x, double c) { return x * (1.0 / c); }
+  friend SecondOrderJet operator/(double c, const SecondOrderJet& x) {
+    const double inv = 1.0 / x.a;
+    return chain(x, c * inv, -c * inv * inv, 2.0 * c * inv * inv * inv);
+  }
+
+  // f(x) with f(x.a) = f0, f'(x.a) = f1, f''(x.a) = f2: (f o x)'' = f1 x'' + f2 x' x'^T
+  friend SecondOrderJet chain(const SecondOrderJet& x, double f0, double f1, double f2) {
+    SecondOrderJet r(f0);
+    for (int i = 0; i < N; ++i) r.v[i] = f1 * x.v[i];
+    for (int i = 0, k = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k) r.h[k] = f1 * x.h[k] + f2 * x.v[i] * x.v[j];
+    return r;
+  }
+  // f(x, y) with its partial derivatives at (x.a, y.a).
+  friend SecondOrderJet chain(const SecondOrderJet& x, const SecondOrderJet& y, double f0, double fx,
+                              double fy, double fxx, double fxy, double fyy) {
+    SecondOrderJet r(f0);
+    for (int i = 0; i < N; ++i) r.v[i] = fx * x.v[i] + fy * y.v[i];
+    for (int i = 0, k = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k)
+        r.h[k] = fx * x.h[k] + fy * y.h[k] + fxx * x.v[i] * x.v[j] +
+                 fxy * (x.v[i] * y.v[j] + y.v[i] * x.v[j]) + fyy * y.v[i] * y.v[j];
+    return r;
+  }
+
+  friend bool operator<(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a < y.a; }
+  friend bool operator>(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a > y.a; }
+  friend bool operator<=(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a <= y.a; }
+  friend bool operator>=(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a >= y.a; }
+  friend bool operator==(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a == y.a; }
+  friend bool operator!=(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a != y.a; }
+  friend bool operator<(const SecondOrderJet& x, double c) { return x.a < c; }
+  friend bool operator>(const SecondOrderJet& x, double c) { return x.a > c; }
+  friend bool operator<=(const SecondOrderJet& x, double c) { return x.a <= c; }
+  friend bool operator>=(const SecondOrderJet& x, double c) { return x.a >= c; }
+  friend bool operator<(double c, const SecondOrderJet& x) { return c < x.a; }
+  friend bool operator>(double c, const SecondOrderJet& x) { return c > x.a; }
+  friend bool operator<=(double c, const SecondOrderJet& x) { return c <= x.a; }
+  friend bool operator>=(double c, const SecondOrderJet& x) { return c >= x.a; }
+
+  // The elementary functions, found by argument-dependent lookup after `using std::sin;` etc.
+  friend SecondOrderJet sqrt(const SecondOrderJet& x) {
+    const double s = std::sqrt(x.a), d = 0.5 / s;
+    return chain(x, s, d, -0.5 * d / x.a);
+  }
+  friend SecondOrderJet cbrt(const SecondOrderJet& x) {
+    const double c = std::cbrt(x.a), d = c / (3.0 * x.a);
+    return chain(x, c, d, -2.0 * d / (3.0 * x.a));
+  }
+  friend SecondOrderJet sin(const SecondOrderJet& x) {
+    const double s = std::sin(x.a), c = std::cos(x.a);
+    return chain(x, s, c, -s);
+  }
+  friend SecondOrderJet cos(const SecondOrderJet& x) {
+    const double s = std::sin(x.a), c = std::cos(x.a);
+    return chain(x, c, -s, -c);
+  }
+  friend SecondOrderJet tan(const SecondOrderJet& x) {
+    const double t = std::tan(x.a), d = 1.0 + t * t;
+    return chain(x, t, d, 2.0 * t * d);
+  }
+  friend SecondOrderJet asin(const SecondOrderJet& x) {
+    const double w = 1.0 / (1.0 - x.a * x.a), d = std::sqrt(w);
+    return chain(x, std::asin(x.a), d, x.a * d * w);
+  }
+  friend SecondOrderJet acos(const SecondOrderJet& x) {
+    const double w = 1.0 / (1.0 - x.a * x.a), d = std::sqrt(w);
+    return chain(x, std::acos(x.a), -d, -x.a * d * w);
+  }
+  friend SecondOrderJet atan(const SecondOrderJet& x) {
+    const double d = 1.0 / (1.0 + x.a * x.a);
+    return chain(x, std::atan(x.a), d, -2.0 * x.a * d * d);
+  }
+  friend SecondOrderJet sinh(const SecondOrderJet& x) {
+    const double s = std::sinh(x.a), c = std::cosh(x.a);
+    return chain(x, s, c, s);
+  }
+  friend SecondOrderJet cosh(const SecondOrderJet& x) {
+    const double s = std::sinh(x.a), c = std::cosh(x.a);
+    return chain(x, c, s, c);
+  }
+  friend SecondOrderJet tanh(const SecondOrderJet& x) {
+    const double t = std::tanh(x.a), d = 1.0 - t * t;
+    return chain(x, t, d, -2.0 * t * d);
+  }
+  friend SecondOrderJet exp(const SecondOrderJet& x) {
+    const double e = std::exp(x.a);
+    return chain(x, e, e, e);
+  }
+  friend SecondOrderJet log(const SecondOrderJet& x) {
+    const double inv = 1.0 / x.a;
+    return chain(x, std::log(x.a), inv, -inv * inv);
+  }
+  friend SecondOrderJet abs(const SecondOrderJet& x) { return x.a < 0.0 ? -x : x; }
+  friend SecondOrderJet fabs(const SecondOrderJet& x) { return abs(x); }
+  friend SecondOrderJet pow(const SecondOrderJet& x, double p) {
+    if (p == 0.0) return SecondOrderJet(1.0);
+    const double f = std::pow(x.a, p), f1 = p * std::pow(x.a, p - 1.0);
+    return chain(x, f, f1, (p - 1.0) * p * std::pow(x.a, p - 2.0));
+  }
+  friend SecondOrderJet pow(double c, const SecondOrderJet& y) {
+    const double f = std::pow(c, y.a), lc = std::log(c);
+    return chain(y, f, f * lc, f * lc * lc);
+  }
+  friend SecondOrderJet pow(const SecondOrderJet& x, const SecondOrderJet& y) { return exp(y * log(x)); }
+  friend SecondOrderJet atan2(const SecondOrderJet& y, const SecondOrderJet& x) {
+    // d atan2 = (x dy - y dx) / r2
+    const double r2 = x.a * x.a + y.a * y.a, inv = 1.0 / r2, inv2 = inv * inv;
+    return chain(y, x, std::atan2(y.a, x.a), x.a * inv, -y.a * inv, -2.0 * x.a * y.a * inv2,
+                 (y.a * y.a - x.a * x.a) * inv2, 2.0 * x.a * y.a * inv2);
+  }
+  friend SecondOrderJet hypot(const SecondOrderJet& x, const SecondOrderJet& y) {
+    const double r = std::hypot(x.a, y.a), inv = 1.0 / r, inv3 = inv * inv * inv;
+    return chain(x, y, r, x.a * inv, y.a * inv, y.a * y.a * inv3, -x.a * y.a * inv3, x.a * x.a * inv3);
+  }
+  friend bool isfinite(const SecondOrderJet& x) { return std::isfinite(x.a); }
+  friend bool isnan(const SecondOrderJet& x) { return std::isnan(x.a); }
+};
+
+template <int N>
+double value_of(const SecondOrderJet<N>& x) {
+  return x.a;
+}
+
+}  // namespace lobatto
