@@ -19,6 +19,23 @@ include(cmake/Sanitizers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# The derivative types (framework/second_order_jet.h, ceres::Jet) are loops over small fixed
+# arrays that the compiler vectorises with the machine's widest registers: on this project's
+# 2-core AVX-512 machine the lunar Hessian costs half as much with -march=native (docs/solvers.md).
+# Turn it off for a binary that must run on another CPU.
+option(LOBATTO_NATIVE "Compile for the CPU of the build machine (-march=native)" ON)
+if(LOBATTO_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native LOBATTO_HAS_MARCH_NATIVE)
+  if(LOBATTO_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+    # GCC 12 reports a false "may be used uninitialized" inside its own AVX-512 intrinsics when
+    # it inlines Eigen's matrix-product packing (gemm_pack_lhs) here.
+    set_source_files_properties(transcriptions/collocation_nlp.cpp PROPERTIES COMPILE_OPTIONS
+                                -Wno-maybe-uninitialized)
+  endif()
+endif()
+
 # One shared library: problems, transcriptions and solvers register themselves from static
 # initialisers, which a shared library runs on load (a static archive would drop them).
 add_library(lobatto SHARED

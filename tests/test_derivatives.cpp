@@ -122,7 +122,8 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
 }
 
 // Parallel evaluation changes who computes each point, not the arithmetic: values, Jacobian and
-// Hessian with 2 and 3 threads are bitwise those of 1 (the assembly is serial, in a fixed order).
+// Hessian with 2 and 3 threads are bitwise those of 1 (segments run in parallel, but what they
+// share is added in segment order).
 TEST_P(Derivatives, IndependentOfThreadCount) {
   auto nlp = transcribed(GetParam(), 5);
   const std::vector<double> x = nlp->initial_point();

@@ -473,7 +473,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   };
 
   // The per-point evaluations (all the AD work) are independent given the node values, so they
-  // run in two parallel sweeps, nodes then collocation points; the assembly below is serial.
+  // run in two parallel sweeps, nodes then collocation points, before the segments (below).
   // Node points, once each (adjacent segments share their end nodes).
   // (Kept between calls, per thread and phase, so that their matrices are not reallocated.)
   thread_local std::vector<std::vector<PointEval>> node_cache, col_cache;
@@ -537,10 +537,38 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // derivative of point j's outputs, formed once per point and reused by every defect, path
   // constraint and Hessian term. A node's Zp is a selection, so its GZ is a scatter of G's
   // columns; only the collocation points (interpolated states) need matrix products.
-  std::vector<Eigen::MatrixXd> Zp(pd.P), GZ(pd.P);
-  Eigen::RowVectorXd dh = Eigen::RowVectorXd::Zero(nv);
-  Eigen::MatrixXd Jd, Hs, Hz;
-  for (int s = 0; s < pd.S; ++s) {
+  // Segments run in parallel like the points: each writes its own constraint rows and Jacobian
+  // entries, and leaves what it shares with others (objective, its gradient, Hessian entries) in
+  // its own slot, summed below in segment order, so every thread count gives the same bits.
+  thread_local std::vector<std::vector<double>> seg_obj_cache;
+  thread_local std::vector<std::vector<Eigen::RowVectorXd>> seg_grad_cache;
+  thread_local std::vector<std::vector<Eigen::MatrixXd>> seg_hess_cache;
+  if (static_cast<int>(seg_obj_cache.size()) <= ip)
+    seg_obj_cache.resize(ip + 1), seg_grad_cache.resize(ip + 1), seg_hess_cache.resize(ip + 1);
+  std::vector<double>& seg_obj = seg_obj_cache[ip];
+  std::vector<Eigen::RowVectorXd>& seg_grad = seg_grad_cache[ip];
+  std::vector<Eigen::MatrixXd>& seg_hess = seg_hess_cache[ip];
+  // With one thread a segment adds its share at once instead (the same sums in the same order).
+  const bool direct = std::min(resolve_threads(threads), pd.S) <= 1;
+  seg_obj.assign(pd.S, 0.0);
+  if (level == 1 && obj_grad && pd.integrand) seg_grad.resize(direct ? 1 : pd.S);
+  if (level == 2) seg_hess.resize(direct ? 1 : pd.S);
+  auto add_shared = [&](int s, int slot) {
+    if (obj && pd.integrand) *obj += seg_obj[s];
+    if (level == 1 && obj_grad && pd.integrand)
+      for (int a = 0; a < nv; ++a) obj_grad[pd.seg_vars[s][a]] += sign * seg_grad[slot][a];
+    if (level == 2)
+      for (int a = 0; a < nv; ++a)
+        for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += seg_hess[slot](a, b);
+  };
+  parallel_for(pd.S, threads, [&](int s) {
+    const int slot = direct ? 0 : s;
+    thread_local std::vector<Eigen::MatrixXd> Zp, GZ;
+    thread_local Eigen::RowVectorXd dh;
+    thread_local Eigen::MatrixXd Jd, Hz;
+    Zp.resize(pd.P);
+    GZ.resize(pd.P);
+    dh.setZero(nv);
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
     const double h = sigma_s * (tf - t0);
@@ -570,8 +598,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     double Lsum = 0;
     if (pd.integrand)
       for (int j = 0; j < pd.P; ++j) Lsum += sc.quadrature[j] * pe[j]->q[Lrow];
-    if (obj && pd.integrand) *obj += sign * h * Lsum;
-    if (level == 0) continue;
+    seg_obj[s] = sign * h * Lsum;
+    if (level == 0) {
+      if (direct) add_shared(s, slot);
+      return;
+    }
 
     dh.setZero();
     dh[pd.lt0()] = -sigma_s;
@@ -616,7 +647,6 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
 
     if (level == 1) {
-      const auto& sv = pd.seg_vars[s];
       if (jac) {
         for (int jd = 0; jd < pd.ndef; ++jd) {
           Jd.setZero(nx, nv);
@@ -646,11 +676,12 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         }
       }
       if (obj_grad && pd.integrand) {
-        Eigen::RowVectorXd gL = Lsum * dh;
+        Eigen::RowVectorXd& gL = seg_grad[slot];
+        gL = Lsum * dh;
         for (int j = 0; j < pd.P; ++j) gL += (h * sc.quadrature[j]) * GZ[j].row(Lrow);
-        for (int a = 0; a < nv; ++a) obj_grad[sv[a]] += sign * gL[a];
       }
-      continue;
+      if (direct) add_shared(s, slot);
+      return;
     }
 
     // level 2: Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) + sigma * integral.
@@ -662,6 +693,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
                                                   lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
       if (pd.integrand) alpha[j][Lrow] = sigma * sign * sc.quadrature[j];
     }
+    Eigen::MatrixXd& Hs = seg_hess[slot];
     Hs.setZero(nv, nv);
     std::vector<Eigen::VectorXd> wc(pd.nc);
     for (int ci = 0; ci < pd.nc; ++ci) {
@@ -700,9 +732,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       const Eigen::RowVectorXd rr = eta.transpose() * GZ[j];
       Hs.noalias() += dh.transpose() * rr + rr.transpose() * dh;
     }
-    for (int a = 0; a < nv; ++a)
-      for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += Hs(a, b);
-  }
+    if (direct) add_shared(s, slot);
+  });
+  if (!direct)
+    for (int s = 0; s < pd.S; ++s) add_shared(s, s);
 }
 
 void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac,
