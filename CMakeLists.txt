@@ -29,10 +29,12 @@ if(LOBATTO_NATIVE)
   check_cxx_compiler_flag(-march=native LOBATTO_HAS_MARCH_NATIVE)
   if(LOBATTO_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
-    # GCC 12 reports a false "may be used uninitialized" inside its own AVX-512 intrinsics when
-    # it inlines Eigen's matrix-product packing (gemm_pack_lhs) here.
-    set_source_files_properties(transcriptions/collocation_nlp.cpp PROPERTIES COMPILE_OPTIONS
-                                -Wno-maybe-uninitialized)
+    # GCC 12 reports a false "may be used uninitialized" inside its own AVX-512 intrinsics
+    # wherever it inlines Eigen's matrix-product packing (gemm_pack_lhs); -Wuninitialized (the
+    # certain cases) stays on.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      add_compile_options(-Wno-maybe-uninitialized)
+    endif()
   endif()
 endif()
 

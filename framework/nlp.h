@@ -23,6 +23,10 @@ class Nlp {
   virtual void jacobian(const double* x, double* values) = 0;           // at jac_rows/cols
   virtual void hessian(const double* x, double sigma, const double* lambda,
                        double* values) = 0;                               // lower triangle
+  // A back end that asks for the Hessian at every point where it asks for the Jacobian (Ipopt
+  // with exact Hessians) says so; the NLP may then evaluate both orders of derivatives in one
+  // pass at the Jacobian's point and keep them for the Hessian. Values are unchanged.
+  virtual void expect_hessian_with_jacobian(bool) {}
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
 

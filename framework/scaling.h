@@ -28,6 +28,7 @@ class ScaledNlp : public Nlp {
   void constraints(const double* y, double* g) override;
   void jacobian(const double* y, double* values) override;
   void hessian(const double* y, double sigma, const double* lambda, double* values) override;
+  void expect_hessian_with_jacobian(bool yes) override { inner_.expect_hessian_with_jacobian(yes); }
   std::string variable_name(int i) const override { return inner_.variable_name(i); }
   std::string constraint_name(int j) const override { return inner_.constraint_name(j); }
 

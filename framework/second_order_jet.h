@@ -20,12 +20,12 @@ struct SecondOrderJet {
   // d2/dz_i dz_j (j <= i) is h[packed(i, j)].
   static constexpr int packed(int i, int j) { return i * (i + 1) / 2 + j; }
 
-  double a = 0.0;
-  double v[N] = {};
-  double h[kPacked] = {};
+  double a;
+  double v[N];
+  double h[kPacked];
 
-  SecondOrderJet() = default;
-  explicit SecondOrderJet(double value) : a(value) {}
+  SecondOrderJet() : a(0.0), v{}, h{} {}
+  explicit SecondOrderJet(double value) : a(value), v{}, h{} {}
   // The input number k: value x, gradient e_k, Hessian zero.
   static SecondOrderJet variable(double x, int k) {
     SecondOrderJet r(x);
@@ -46,40 +46,38 @@ struct SecondOrderJet {
     return *this;
   }
   SecondOrderJet& operator*=(double c) { return *this = *this * c; }
-  SecondOrderJet& operator/=(double c) { return *this = *this * (1.0 / c); }
+  SecondOrderJet& operator/=(double c) { return *this = *this / c; }
 
   friend SecondOrderJet operator+(const SecondOrderJet& x) { return x; }
   friend SecondOrderJet operator-(const SecondOrderJet& x) { return x * -1.0; }
 
   friend SecondOrderJet operator+(const SecondOrderJet& x, const SecondOrderJet& y) {
-    SecondOrderJet r(x.a + y.a);
+    SecondOrderJet r(x.a + y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] + y.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] + y.h[k];
     return r;
   }
   friend SecondOrderJet operator-(const SecondOrderJet& x, const SecondOrderJet& y) {
-    SecondOrderJet r(x.a - y.a);
+    SecondOrderJet r(x.a - y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] - y.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] - y.h[k];
     return r;
   }
   // (x y)'' = x y'' + y x'' + x' y'^T + y' x'^T
   friend SecondOrderJet operator*(const SecondOrderJet& x, const SecondOrderJet& y) {
-    SecondOrderJet r(x.a * y.a);
+    SecondOrderJet r(x.a * y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.a * y.v[i] + y.a * x.v[i];
-    for (int i = 0, k = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j, ++k)
-        r.h[k] = x.a * y.h[k] + y.a * x.h[k] + x.v[i] * y.v[j] + y.v[i] * x.v[j];
+    for (int k = 0; k < kPacked; ++k) r.h[k] = x.a * y.h[k] + y.a * x.h[k];
+    r.add_symmetric_outer(x.v, y.v, 1.0);
     return r;
   }
   // q = x / y from x = q y: q' = (x' - q y') / y, q'' = (x'' - q y'' - q' y'^T - y' q'^T) / y
   friend SecondOrderJet operator/(const SecondOrderJet& x, const SecondOrderJet& y) {
     const double inv = 1.0 / y.a;
-    SecondOrderJet r(x.a * inv);
+    SecondOrderJet r(x.a * inv, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = (x.v[i] - r.a * y.v[i]) * inv;
-    for (int i = 0, k = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j, ++k)
-        r.h[k] = (x.h[k] - r.a * y.h[k] - r.v[i] * y.v[j] - y.v[i] * r.v[j]) * inv;
+    for (int k = 0; k < kPacked; ++k) r.h[k] = (x.h[k] - r.a * y.h[k]) * inv;
+    r.add_symmetric_outer(r.v, y.v, -inv);
     return r;
   }
 
@@ -92,13 +90,17 @@ struct SecondOrderJet {
   friend SecondOrderJet operator-(const SecondOrderJet& x, double c) { return x + (-c); }
   friend SecondOrderJet operator-(double c, const SecondOrderJet& x) { return (x * -1.0) + c; }
   friend SecondOrderJet operator*(const SecondOrderJet& x, double c) {
-    SecondOrderJet r(x.a * c);
+    SecondOrderJet r(x.a * c, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] * c;
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] * c;
     return r;
   }
   friend SecondOrderJet operator*(double c, const SecondOrderJet& x) { return x * c; }
-  friend SecondOrderJet operator/(const SecondOrderJet& x, double c) { return x * (1.0 / c); }
+  friend SecondOrderJet operator/(const SecondOrderJet& x, double c) {
+    SecondOrderJet r = x * (1.0 / c);
+    r.a = x.a / c;  // the value exactly as in double arithmetic
+    return r;
+  }
   friend SecondOrderJet operator/(double c, const SecondOrderJet& x) {
     const double inv = 1.0 / x.a;
     return chain(x, c * inv, -c * inv * inv, 2.0 * c * inv * inv * inv);
@@ -106,21 +108,21 @@ struct SecondOrderJet {
 
   // f(x) with f(x.a) = f0, f'(x.a) = f1, f''(x.a) = f2: (f o x)'' = f1 x'' + f2 x' x'^T
   friend SecondOrderJet chain(const SecondOrderJet& x, double f0, double f1, double f2) {
-    SecondOrderJet r(f0);
+    SecondOrderJet r(f0, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = f1 * x.v[i];
-    for (int i = 0, k = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j, ++k) r.h[k] = f1 * x.h[k] + f2 * x.v[i] * x.v[j];
+    for (int k = 0; k < kPacked; ++k) r.h[k] = f1 * x.h[k];
+    r.add_outer(x.v, f2);
     return r;
   }
   // f(x, y) with its partial derivatives at (x.a, y.a).
   friend SecondOrderJet chain(const SecondOrderJet& x, const SecondOrderJet& y, double f0, double fx,
                               double fy, double fxx, double fxy, double fyy) {
-    SecondOrderJet r(f0);
+    SecondOrderJet r(f0, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = fx * x.v[i] + fy * y.v[i];
-    for (int i = 0, k = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j, ++k)
-        r.h[k] = fx * x.h[k] + fy * y.h[k] + fxx * x.v[i] * x.v[j] +
-                 fxy * (x.v[i] * y.v[j] + y.v[i] * x.v[j]) + fyy * y.v[i] * y.v[j];
+    for (int k = 0; k < kPacked; ++k) r.h[k] = fx * x.h[k] + fy * y.h[k];
+    r.add_outer(x.v, fxx);
+    r.add_symmetric_outer(x.v, y.v, fxy);
+    r.add_outer(y.v, fyy);
     return r;
   }
 
@@ -216,6 +218,29 @@ struct SecondOrderJet {
   }
   friend bool isfinite(const SecondOrderJet& x) { return std::isfinite(x.a); }
   friend bool isnan(const SecondOrderJet& x) { return std::isnan(x.a); }
+
+ private:
+  // Results of the operations above write every entry, so they skip the zero-fill.
+  struct NoInit {};
+  static constexpr NoInit kNoInit{};
+  SecondOrderJet(double value, NoInit) : a(value) {}
+
+  // h += c (u w^T + w u^T), one row of the triangle at a time.
+  void add_symmetric_outer(const double* u, const double* w, double c) {
+    for (int i = 0; i < N; ++i) {
+      const double cu = c * u[i], cw = c * w[i];
+      double* row = h + packed(i, 0);
+      for (int j = 0; j <= i; ++j) row[j] += cu * w[j] + cw * u[j];
+    }
+  }
+  // h += c u u^T
+  void add_outer(const double* u, double c) {
+    for (int i = 0; i < N; ++i) {
+      const double cu = c * u[i];
+      double* row = h + packed(i, 0);
+      for (int j = 0; j <= i; ++j) row[j] += cu * u[j];
+    }
+  }
 };
 
 template <int N>

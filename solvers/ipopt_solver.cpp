@@ -221,6 +221,15 @@ NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     return result;
   }
   InterruptScope interrupt;
+  // With exact Hessians Ipopt asks for the Hessian at each iterate right after the Jacobian.
+  bool exact = true;
+  for (const auto& [k, v] : options.values)
+    if (k == "hessian") exact = v == "exact";
+  struct HessianHint {
+    Nlp& nlp;
+    ~HessianHint() { nlp.expect_hessian_with_jacobian(false); }
+  } hint{nlp};
+  nlp.expect_hessian_with_jacobian(exact);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, x0, options.quiet, result);
   const auto status = app->OptimizeTNLP(tnlp);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -18,7 +18,6 @@ struct Case {
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.problem << "/" << c.transcription; }
 
-
 std::vector<Case> all_cases() {
   std::vector<Case> r;
   for (const auto* p : problem_registry().list())
@@ -70,7 +69,8 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
     nlp->jacobian(xx.data(), jj.data());
     nlp->objective_gradient(xx.data(), gg.data());
     for (int i = 0; i < n; ++i) gg[i] *= sigma;
-    for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+    for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
+      gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
     return gg;
   };
   std::vector<double> hv(nlp->hessian_nonzeros());
@@ -114,8 +114,8 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
       hscale = std::max(hscale, std::abs(fd));
     }
   }
-  std::printf("%s/%s: n=%d m=%d  |dJ|=%.1e of %.1e  |dgrad|=%.1e of %.1e  |dH|=%.1e of %.1e\n", c.problem.c_str(),
-              c.transcription.c_str(), n, m, jerr, jscale, gerr, gscale, herr, hscale);
+  std::printf("%s/%s: n=%d m=%d  |dJ|=%.1e of %.1e  |dgrad|=%.1e of %.1e  |dH|=%.1e of %.1e\n",
+              c.problem.c_str(), c.transcription.c_str(), n, m, jerr, jscale, gerr, gscale, herr, hscale);
   EXPECT_LE(jerr, 1e-6 * std::max(1.0, jscale));
   EXPECT_LE(gerr, 1e-6 * std::max(1.0, gscale));
   EXPECT_LE(herr, 1e-5 * std::max(1.0, hscale));
@@ -148,6 +148,42 @@ TEST_P(Derivatives, IndependentOfThreadCount) {
   EXPECT_EQ(evaluate(3), serial);
 }
 
+// With the hint Ipopt gives (a Hessian follows every Jacobian), the Jacobian's pass computes the
+// points' second derivatives and the Hessian's reuses them: the Hessian is bitwise the one computed
+// on its own, the Jacobian agrees with the first-order one to rounding, and a Hessian asked at
+// another point than the last Jacobian is evaluated there, not taken from the cache.
+TEST_P(Derivatives, HessianAfterJacobianReusesThePointsExactly) {
+  auto nlp = transcribed(GetParam(), 5);
+  auto reference = transcribed(GetParam(), 5);
+  const std::vector<double> x = nlp->initial_point();
+  std::vector<double> x2 = x;
+  for (size_t i = 0; i < x2.size(); ++i) x2[i] += 1e-6 * std::cos(0.3 * i) * std::max(1.0, std::abs(x2[i]));
+  std::vector<double> lambda(nlp->num_constraints());
+  for (size_t j = 0; j < lambda.size(); ++j) lambda[j] = std::sin(1.0 + j);
+  const int nj = nlp->jacobian_nonzeros(), nh = nlp->hessian_nonzeros();
+  auto hessian = [&](TranscribedNlp& n, const std::vector<double>& at) {
+    std::vector<double> h(nh);
+    n.hessian(at.data(), 0.7, lambda.data(), h.data());
+    return h;
+  };
+  auto jacobian = [&](TranscribedNlp& n, const std::vector<double>& at) {
+    std::vector<double> j(nj);
+    n.jacobian(at.data(), j.data());
+    return j;
+  };
+  nlp->expect_hessian_with_jacobian(true);
+  const auto j_shared = jacobian(*nlp, x);
+  EXPECT_EQ(hessian(*nlp, x), hessian(*reference, x));
+  const auto j_first = jacobian(*reference, x);
+  double scale = 1.0;
+  for (double v : j_first) scale = std::max(scale, std::abs(v));
+  for (int k = 0; k < nj; ++k) EXPECT_NEAR(j_shared[k], j_first[k], 1e-13 * scale) << k;
+  jacobian(*nlp, x);
+  const auto h2 = hessian(*nlp, x2), h2_reference = hessian(*reference, x2);
+  for (int k = 0; k < nh; ++k) ASSERT_TRUE(std::isfinite(h2_reference[k])) << k;
+  EXPECT_EQ(h2, h2_reference);
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::ValuesIn(all_cases()),
                          [](const auto& info) {
                            std::string s = info.param.problem + "_" + info.param.transcription;
@@ -171,13 +207,17 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
         .controls({{"u", -3, 3}})
         .time(0.0, 1.5)
         .initial({0.1, 0.2})
-        .path("mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9, 9)
-        .final("end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
+        .path(
+            "mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9,
+            9)
+        .final(
+            "end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
         .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
         .segments(2);
     Problem pr;
     pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
-    pr.minimize(endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
+    pr.minimize(
+        endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
     auto nlp = make_transcription(tname)->transcribe(pr);
     const int n = nlp->num_variables(), m = nlp->num_constraints();
     std::vector<double> x = nlp->initial_point();
@@ -200,7 +240,8 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
       nlp->jacobian(xx.data(), jj.data());
       nlp->objective_gradient(xx.data(), gg.data());
       for (double& v : gg) v *= 0.9;
-      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
+        gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
       return gg;
     };
     double worst = 0;
@@ -212,7 +253,8 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
       nlp->constraints(xp.data(), gp.data());
       nlp->constraints(xm.data(), gm.data());
       for (int j = 0; j < m; ++j) worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
-      worst = std::max(worst, std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
+      worst = std::max(worst,
+                       std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
       const auto a = lgrad(xp), b = lgrad(xm);
       for (int k = 0; k < n; ++k) worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
     }

@@ -18,6 +18,15 @@ struct CollocationNlp::Block {
   std::vector<int> hidx;  // [a * inputs + b], a >= b -> Hessian entry
 };
 
+namespace {
+// The stacked per-point function q = [f, path..., L] at one point, with its derivatives.
+struct PointEval {
+  Eigen::VectorXd q;
+  Eigen::MatrixXd G;               // nq x m
+  std::vector<Eigen::MatrixXd> H;  // nq of m x m
+};
+}  // namespace
+
 struct CollocationNlp::PhaseData {
   int nx = 0, nu = 0, np = 0, m = 0;  // m = width of z = [x, u, p, t]
   int S = 0, P = 0, npts = 0, nn = 0, nc = 0, ndef = 0;
@@ -29,11 +38,17 @@ struct CollocationNlp::PhaseData {
   std::vector<Phase::PointPiece> path;
   int npath = 0, nq = 0;
   int defect_row0 = 0, path_row0 = 0;
-  int nv = 0;                             // segment-local variables
+  int nv = 0;                              // segment-local variables
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
   std::vector<std::vector<int>> defect_jidx, cpath_jidx, seg_hidx;
   std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
   std::vector<Block> boundary;
+  // The last point evaluations (nodes by point, collocation points by segment), the x they are
+  // at and the derivative order they hold (-1: none): reused by the next call at the same x that
+  // needs the same order (the Hessian after a Jacobian that computed second derivatives).
+  std::vector<PointEval> node_eval, col_eval;
+  std::vector<double> eval_x;
+  int eval_level = -1;
   // segment-local offsets
   int lx(int node, int r) const { return node * nx + r; }
   int lu(int point, int r) const { return nn * nx + point * nu + r; }
@@ -43,12 +58,6 @@ struct CollocationNlp::PhaseData {
 };
 
 namespace {
-
-struct PointEval {
-  Eigen::VectorXd q;
-  Eigen::MatrixXd G;               // nq x m
-  std::vector<Eigen::MatrixXd> H;  // nq of m x m
-};
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -68,8 +77,8 @@ double magnitude_floor(double m, double lo, double hi) {
 }  // namespace
 
 // Evaluates the stacked per-point function q = [f, path..., L] at z.
-static void eval_point(const std::vector<SmoothFunctionPtr>& pieces,
-                       int m, int nq, const double* z, int level, PointEval& e) {
+static void eval_point(const std::vector<SmoothFunctionPtr>& pieces, int m, int nq, const double* z,
+                       int level, PointEval& e) {
   e.q.resize(nq);
   if (level >= 1) e.G.resize(nq, m);
   if (level >= 2) {
@@ -110,7 +119,8 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationScheme scheme)
     x_lower.push_back(par.lower);
     x_upper.push_back(par.upper);
     x0_.push_back(clip(par.guess, par.lower, par.upper));
-    variable_scale_hint.push_back(par.scale > 0 ? par.scale : magnitude_floor(std::abs(par.guess), par.lower, par.upper));
+    variable_scale_hint.push_back(par.scale > 0 ? par.scale
+                                                : magnitude_floor(std::abs(par.guess), par.lower, par.upper));
     var_names_.push_back("parameter " + par.name);
   }
   // Per-phase constraint rows, then endpoint blocks.
@@ -124,8 +134,10 @@ CollocationNlp::CollocationNlp(const Problem& problem, CollocationScheme scheme)
           g_lower.push_back(0.0);
           g_upper.push_back(0.0);
           constraint_scale_hint.push_back(variable_scale_hint[pd.xvar[0] + r]);
-          std::string name = ph.name() + ": defect of " + ph.state_specs()[r].name + " in segment " + std::to_string(s);
-          if (pd.ndef > 1) name.append(1, '.').append(std::to_string(j));  // (GCC 12's -Wrestrict misfires on "." + s)
+          std::string name =
+              ph.name() + ": defect of " + ph.state_specs()[r].name + " in segment " + std::to_string(s);
+          if (pd.ndef > 1)
+            name.append(1, '.').append(std::to_string(j));  // (GCC 12's -Wrestrict misfires on "." + s)
           con_names_.push_back(std::move(name));
         }
     pd.path_row0 = num_constraints();
@@ -154,7 +166,8 @@ void CollocationNlp::build_phase(int ip) {
   pd.m = pd.nx + pd.nu + np + 1;
   if (pd.nx == 0) throw InputError("phase '" + ph.name() + "' has no states");
   if (!ph.final_time_given())
-    throw InputError("phase '" + ph.name() + "' has no final time: call time(t0, tf) for fixed times, or "
+    throw InputError("phase '" + ph.name() +
+                     "' has no final time: call time(t0, tf) for fixed times, or "
                      "final_time(lower, upper[, guess]) (and initial_time(...) if it is not a fixed 0)");
   if (pd.m > 24)
     throw InputError("phase '" + ph.name() + "': states + controls + parameters + 1 = " +
@@ -270,9 +283,9 @@ void CollocationNlp::build_phase(int ip) {
     const double sc = us[r].scale > 0 ? us[r].scale : magnitude_floor(mx, us[r].lower, us[r].upper);
     for (int k = 0; k < pd.npts; ++k) variable_scale_hint[pd.uvar[k] + r] = sc;
   }
-  const double ts = magnitude_floor(std::max({std::abs(x0_[pd.t0v]), std::abs(x0_[pd.tfv]),
-                                              std::abs(x0_[pd.tfv] - x0_[pd.t0v])}),
-                                    0.0, 0.0);
+  const double ts = magnitude_floor(
+      std::max({std::abs(x0_[pd.t0v]), std::abs(x0_[pd.tfv]), std::abs(x0_[pd.tfv] - x0_[pd.t0v])}), 0.0,
+      0.0);
   variable_scale_hint[pd.t0v] = variable_scale_hint[pd.tfv] = ts;
 
   // Segment-local variable maps.
@@ -427,7 +440,8 @@ void CollocationNlp::finish_structure() {
       const int w = static_cast<int>(pv.size());
       pd.npath_jidx[k].resize(pd.npath * w);
       for (int i = 0; i < pd.npath; ++i)
-        for (int a = 0; a < w; ++a) pd.npath_jidx[k][i * w + a] = jac_index(pd.path_row0 + k * pd.npath + i, pv[a]);
+        for (int a = 0; a < w; ++a)
+          pd.npath_jidx[k][i * w + a] = jac_index(pd.path_row0 + k * pd.npath + i, pv[a]);
       pd.point_hidx[k].assign(w * w, -1);
       for (int a = 0; a < w; ++a)
         for (int b = 0; b <= a; ++b) pd.point_hidx[k][a * w + b] = hess_index(pv[a], pv[b]);
@@ -452,10 +466,9 @@ void CollocationNlp::finish_structure() {
 // ---------------------------------------------------------------------------------------------
 // Evaluation
 
-void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, double* jac,
-                                double* obj_grad, double* obj, double sigma, const double* lambda,
-                                double* hess) {
-  const PhaseData& pd = phases_[ip];
+void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, double* jac, double* obj_grad,
+                                double* obj, double sigma, const double* lambda, double* hess) {
+  PhaseData& pd = phases_[ip];
   const CollocationScheme& sc = scheme_;
   const int nx = pd.nx, nu = pd.nu, np = pd.np, m = pd.m, nv = pd.nv;
   const double sign = problem_.objective_sign();
@@ -475,34 +488,44 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // The per-point evaluations (all the AD work) are independent given the node values, so they
   // run in two parallel sweeps, nodes then collocation points, before the segments (below).
   // Node points, once each (adjacent segments share their end nodes).
-  // (Kept between calls, per thread and phase, so that their matrices are not reallocated.)
-  thread_local std::vector<std::vector<PointEval>> node_cache, col_cache;
-  if (static_cast<int>(node_cache.size()) <= ip) node_cache.resize(ip + 1), col_cache.resize(ip + 1);
-  std::vector<PointEval>& node = node_cache[ip];
-  node.resize(pd.npts);
-  parallel_for(pd.npts, threads, [&](int k) {
-    if (pd.xvar[k] < 0) return;
-    std::vector<double> z(m);
-    fill_z(x + pd.xvar[k], k, z.data());
-    eval_point(pieces, m, pd.nq, z.data(), level, node[k]);
-  });
-  // Collocation points of every segment: state from the Hermite interpolant.
-  std::vector<PointEval>& col_all = col_cache[ip];
-  col_all.resize(static_cast<size_t>(pd.S) * pd.nc);
-  parallel_for(pd.S * pd.nc, threads, [&](int idx) {
-    const int s = idx / pd.nc, ci = idx % pd.nc;
-    const int base = s * (pd.P - 1);
-    const double h = pd.seg_len[s] * (tf - t0);
-    const int j = sc.colloc[ci];
-    Eigen::VectorXd xc = Eigen::VectorXd::Zero(nx);
-    for (int i = 0; i < pd.nn; ++i) {
-      const int k = base + sc.nodes[i];
-      xc += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) + h * sc.B(ci, i) * node[k].q.head(nx);
-    }
-    std::vector<double> z(m);
-    fill_z(xc.data(), base + j, z.data());
-    eval_point(pieces, m, pd.nq, z.data(), level, col_all[idx]);
-  });
+  std::vector<PointEval>& node = pd.node_eval;
+  std::vector<PointEval>& col_all = pd.col_eval;
+  // With a back end that asks for the Hessian right after the Jacobian, the Jacobian's pass
+  // computes the points' second derivatives too, so that the Hessian's pass reuses them.
+  const int point_level = (level == 1 && hessian_with_jacobian_) ? 2 : level;
+  // (The same order only: a value or first derivative from a higher-order pass may differ from
+  // the plain evaluation in the last bit, and results must not depend on the order of calls.)
+  const bool reuse = pd.eval_level == point_level && static_cast<int>(pd.eval_x.size()) == num_variables() &&
+                     std::equal(pd.eval_x.begin(), pd.eval_x.end(), x);
+  if (!reuse) {
+    pd.eval_level = -1;  // until both sweeps below have finished
+    node.resize(pd.npts);
+    parallel_for(pd.npts, threads, [&](int k) {
+      if (pd.xvar[k] < 0) return;
+      std::vector<double> z(m);
+      fill_z(x + pd.xvar[k], k, z.data());
+      eval_point(pieces, m, pd.nq, z.data(), point_level, node[k]);
+    });
+    // Collocation points of every segment: state from the Hermite interpolant.
+    col_all.resize(static_cast<size_t>(pd.S) * pd.nc);
+    parallel_for(pd.S * pd.nc, threads, [&](int idx) {
+      const int s = idx / pd.nc, ci = idx % pd.nc;
+      const int base = s * (pd.P - 1);
+      const double h = pd.seg_len[s] * (tf - t0);
+      const int j = sc.colloc[ci];
+      Eigen::VectorXd xc = Eigen::VectorXd::Zero(nx);
+      for (int i = 0; i < pd.nn; ++i) {
+        const int k = base + sc.nodes[i];
+        xc += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) +
+              h * sc.B(ci, i) * node[k].q.head(nx);
+      }
+      std::vector<double> z(m);
+      fill_z(xc.data(), base + j, z.data());
+      eval_point(pieces, m, pd.nq, z.data(), point_level, col_all[idx]);
+    });
+    pd.eval_x.assign(x, x + num_variables());
+    pd.eval_level = point_level;
+  }
 
   for (int k = 0; k < pd.npts; ++k) {
     if (pd.xvar[k] < 0) continue;
@@ -514,7 +537,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         for (int a = 0; a < nx + nu; ++a) jac[pd.npath_jidx[k][i * w + a]] += node[k].G(nx + i, a);
         jac[pd.npath_jidx[k][i * w + nx + nu]] += node[k].G(nx + i, m - 1) * (1 - pd.tau[k]);
         jac[pd.npath_jidx[k][i * w + nx + nu + 1]] += node[k].G(nx + i, m - 1) * pd.tau[k];
-        for (int q = 0; q < np; ++q) jac[pd.npath_jidx[k][i * w + nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q);
+        for (int q = 0; q < np; ++q)
+          jac[pd.npath_jidx[k][i * w + nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q);
       }
     }
     if (level >= 2 && pd.npath > 0) {
@@ -607,6 +631,13 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     dh.setZero();
     dh[pd.lt0()] = -sigma_s;
     dh[pd.ltf()] = sigma_s;
+    // Hs += dh^T r + r^T dh, touching the two time rows and columns only.
+    auto add_dh_outer = [&](Eigen::MatrixXd& H, const Eigen::RowVectorXd& r) {
+      for (const int c : {pd.lt0(), pd.ltf()}) {
+        H.row(c) += dh[c] * r;
+        H.col(c) += dh[c] * r.transpose();
+      }
+    };
     // Column of v that input a of point j's z selects, with its weight (time: two columns).
     auto targets = [&](int j, int node_index, int a, int* c, double* w) {
       if (a < nx) return c[0] = pd.lx(node_index, a), w[0] = 1.0, 1;
@@ -642,7 +673,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         Z.topRows(nx) += (h * sc.B(ci, i)) * GZ[jn].topRows(nx);
         BF += sc.B(ci, i) * pe[jn]->q.head(nx);
       }
-      Z.topRows(nx) += BF * dh;
+      Z.col(pd.lt0()).head(nx) -= sigma_s * BF;  // Z.topRows(nx) += BF * dh
+      Z.col(pd.ltf()).head(nx) += sigma_s * BF;
       GZ[j].noalias() = col[ci].G * Z;
     }
 
@@ -658,7 +690,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
             Jd += (h * sc.E(jd, j)) * GZ[j].topRows(nx);
             EF += sc.E(jd, j) * pe[j]->q.head(nx);
           }
-          Jd += EF * dh;
+          Jd.col(pd.lt0()) -= sigma_s * EF;
+          Jd.col(pd.ltf()) += sigma_s * EF;
           for (int r = 0; r < nx; ++r)
             for (int a = 0; a < nv; ++a) {
               const int idx = pd.defect_jidx[s][(jd * nx + r) * nv + a];
@@ -690,7 +723,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int jd = 0; jd < pd.ndef; ++jd)
         if (sc.E(jd, j) != 0.0)
           alpha[j].head(nx) += sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(
-                                                  lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
+                                                 lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
       if (pd.integrand) alpha[j][Lrow] = sigma * sign * sc.quadrature[j];
     }
     Eigen::MatrixXd& Hs = seg_hess[slot];
@@ -699,15 +732,14 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     for (int ci = 0; ci < pd.nc; ++ci) {
       const int j = sc.colloc[ci];
       Eigen::VectorXd omega = h * alpha[j];
-      for (int i = 0; i < pd.npath; ++i)
-        omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
+      for (int i = 0; i < pd.npath; ++i) omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
       wc[ci] = (omega.transpose() * col[ci].G).head(nx).transpose();
       Hz.setZero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * col[ci].H[q];
       Hs.noalias() += Zp[j].transpose() * (Hz * Zp[j]);
       const Eigen::RowVectorXd rr = alpha[j].transpose() * GZ[j];
-      Hs.noalias() += dh.transpose() * rr + rr.transpose() * dh;
+      add_dh_outer(Hs, rr);
     }
     for (int i = 0; i < pd.nn; ++i) {
       const int j = sc.nodes[i];
@@ -730,7 +762,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         }
       }
       const Eigen::RowVectorXd rr = eta.transpose() * GZ[j];
-      Hs.noalias() += dh.transpose() * rr + rr.transpose() * dh;
+      add_dh_outer(Hs, rr);
     }
     if (direct) add_shared(s, slot);
   });
@@ -738,9 +770,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     for (int s = 0; s < pd.S; ++s) add_shared(s, s);
 }
 
-void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac,
-                                    double* obj_grad, double* obj, double sigma,
-                                    const double* lambda, double* hess) {
+void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad,
+                                    double* obj, double sigma, const double* lambda, double* hess) {
   std::vector<double> z, out, J, H;
   for (int bi = 0; bi < static_cast<int>(endpoint_blocks_.size()); ++bi) {
     const Block& b = endpoint_blocks_[bi];
@@ -903,10 +934,12 @@ void CollocationNlp::set_initial_point(const Trajectory& guess) {
       const double t = t0 + pd.tau[k] * (tf - t0);
       if (pd.xvar[k] >= 0) {
         const auto xs = gp.state_at(t);
-        for (int r = 0; r < pd.nx; ++r) x0_[pd.xvar[k] + r] = clip(xs[r], x_lower[pd.xvar[k] + r], x_upper[pd.xvar[k] + r]);
+        for (int r = 0; r < pd.nx; ++r)
+          x0_[pd.xvar[k] + r] = clip(xs[r], x_lower[pd.xvar[k] + r], x_upper[pd.xvar[k] + r]);
       }
       const auto us = gp.control_at(t);
-      for (int r = 0; r < pd.nu; ++r) x0_[pd.uvar[k] + r] = clip(us[r], x_lower[pd.uvar[k] + r], x_upper[pd.uvar[k] + r]);
+      for (int r = 0; r < pd.nu; ++r)
+        x0_[pd.uvar[k] + r] = clip(us[r], x_lower[pd.uvar[k] + r], x_upper[pd.uvar[k] + r]);
     }
   }
   for (size_t q = 0; q < param_var_.size() && q < guess.parameters.size(); ++q)

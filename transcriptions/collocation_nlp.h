@@ -30,6 +30,7 @@ class CollocationNlp : public TranscribedNlp {
   void constraints(const double* x, double* g) override;
   void jacobian(const double* x, double* values) override;
   void hessian(const double* x, double sigma, const double* lambda, double* values) override;
+  void expect_hessian_with_jacobian(bool yes) override { hessian_with_jacobian_ = yes; }
   std::string variable_name(int i) const override { return var_names_[i]; }
   std::string constraint_name(int j) const override { return con_names_[j]; }
 
@@ -65,6 +66,7 @@ class CollocationNlp : public TranscribedNlp {
   std::vector<int> param_var_;
   std::vector<double> x0_;
   std::vector<std::string> var_names_, con_names_;
+  bool hessian_with_jacobian_ = false;
 
   // structure construction
   struct PairHash {
