@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 #include <type_traits>
 
 namespace lobatto {
@@ -194,6 +195,12 @@ struct SecondOrderJet {
     const double inv = 1.0 / x.a;
     return chain(x, std::log(x.a), inv, -inv * inv);
   }
+  friend SecondOrderJet log10(const SecondOrderJet& x) {
+    const double inv = 1.0 / (x.a * std::numbers::ln10);
+    return chain(x, std::log10(x.a), inv, -inv / x.a);
+  }
+  friend SecondOrderJet fmax(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a < y.a ? y : x; }
+  friend SecondOrderJet fmin(const SecondOrderJet& x, const SecondOrderJet& y) { return y.a < x.a ? y : x; }
   friend SecondOrderJet abs(const SecondOrderJet& x) { return x.a < 0.0 ? -x : x; }
   friend SecondOrderJet fabs(const SecondOrderJet& x) { return abs(x); }
   friend SecondOrderJet pow(const SecondOrderJet& x, double p) {

@@ -63,6 +63,8 @@ std::vector<Case> cases() {
       LOBATTO_CASE("atan", 0.3, -1.2, 2.0, atan(z[0] * z[1] + z[2])),
       LOBATTO_CASE("atan2", 0.3, -1.2, 2.0, atan2(z[0] + z[2], z[1] * z[2])),
       LOBATTO_CASE("exp log", 0.3, 1.2, 2.0, exp(z[0] * z[1]) * log(z[2] + z[0])),
+      LOBATTO_CASE("log10", 0.3, 1.2, 2.0, log10(z[0] * z[1] + z[2])),
+      LOBATTO_CASE("fmax fmin", 0.3, 1.2, 2.0, fmax(z[0] * z[2], z[1]) * fmin(z[1] * z[2], z[0])),
       LOBATTO_CASE("pow", 0.3, 1.2, 2.0, pow(z[1] * z[2], 2.5) + pow(z[2], z[0] * z[1])),
       LOBATTO_CASE("hyperbolic", 0.3, -1.2, 0.7, sinh(z[0] * z[1]) + cosh(z[2]) * tanh(z[1])),
       LOBATTO_CASE("compound", 0.3, -1.2, 2.0,
