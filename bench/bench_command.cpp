@@ -45,6 +45,56 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Median over `repeat` batches of the time of one call of f, in µs; a batch lasts about 20 ms.
+template <class F>
+double microseconds_per_call(F&& f, int repeat) {
+  int calls = 1;
+  for (;;) {  // size the batch
+    const auto t = Clock::now();
+    for (int i = 0; i < calls; ++i) f();
+    if (std::chrono::duration<double>(Clock::now() - t).count() > 0.02 || calls > (1 << 24)) break;
+    calls *= 2;
+  }
+  std::vector<double> us;
+  for (int r = 0; r < std::max(repeat, 3); ++r) {
+    const auto t = Clock::now();
+    for (int i = 0; i < calls; ++i) f();
+    us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - t).count() / calls);
+  }
+  return median(us);
+}
+
+// One phase's dynamics at the middle point of the guess: the cost of a value, a Jacobian and
+// all second derivatives (what a transcription asks for at every point).
+struct PointCost {
+  std::string phase;
+  int inputs = 0, outputs = 0;
+  double value_us = 0, jacobian_us = 0, hessians_us = 0;
+};
+
+std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, int repeat) {
+  std::vector<PointCost> r;
+  const int np = static_cast<int>(pr.parameters().size());
+  for (int ip = 0; ip < pr.num_phases(); ++ip) {
+    const auto fn = pr.phase(ip).dynamics(np);
+    const PhaseTrajectory& pt = guess.phases[ip];
+    const int k = static_cast<int>(pt.time.size()) / 2;
+    std::vector<double> z = pt.states[k].empty() ? pt.states[0] : pt.states[k];
+    z.insert(z.end(), pt.controls[k].begin(), pt.controls[k].end());
+    for (int q = 0; q < np; ++q) z.push_back(q < static_cast<int>(guess.parameters.size()) ? guess.parameters[q] : 0.0);
+    z.push_back(pt.time[k]);
+    const int n = fn->inputs(), m = fn->outputs();
+    if (static_cast<int>(z.size()) != n) continue;
+    std::vector<double> out(m), J(m * n), H(m * n * n);
+    PointCost c{pr.phase(ip).name(), n, m};
+    c.value_us = microseconds_per_call([&] { fn->value(z.data(), out.data()); }, repeat);
+    c.jacobian_us = microseconds_per_call([&] { fn->jacobian(z.data(), out.data(), J.data()); }, repeat);
+    c.hessians_us = microseconds_per_call([&] { fn->hessians(z.data(), out.data(), J.data(), H.data()); }, repeat);
+    r.push_back(c);
+  }
+  return r;
+}
+
 const char* kBenchUsage = R"(usage: lobatto bench [options]
   --problems a,b           problems (default: orbit-raising)
   --transcriptions a,b     transcriptions (default: all)
@@ -54,7 +104,9 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
   --segments N             segments per phase (default: the problem's default mesh)
   --repeat N               repetitions of each measurement (default: 5)
   --threads N              threads for the per-point evaluations (default 1; 0: all)
-  --out DIR                write bench.csv and bench.md there
+  --out DIR                write bench.csv, points.csv and bench.md there
+The second table is each phase's dynamics at one point of the guess: a value, a Jacobian and
+all second derivatives (µs per call), the work a transcription does at every point.
 )";
 
 }  // namespace
@@ -97,6 +149,10 @@ int run_bench(const std::vector<std::string>& args) {
   md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian µs/seg | "
         "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
         "eval share | derivative share | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream points_csv, points_md;
+  points_csv << "problem,case,phase,inputs,outputs,value_us,jacobian_us,hessians_us\n";
+  points_md << "| problem | phase | inputs → outputs | value µs | Jacobian µs (× value) | second derivatives µs "
+               "(× value) |\n|---|---|---|---|---|---|\n";
   for (const auto& problem : problems)
     for (const auto& tname : transcriptions) {
       SolveRequest req;
@@ -114,6 +170,18 @@ int run_bench(const std::vector<std::string>& args) {
       std::string mesh;
       for (int s : nlp->segments()) total_segments += s, mesh += (mesh.empty() ? "" : "+") + std::to_string(s);
       const auto x0 = nlp->initial_point();
+      if (tname == transcriptions.front())
+        for (const PointCost& c : point_costs(pr, nlp->trajectory(x0.data()), repeat)) {
+          char line[512];
+          std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", problem.c_str(), case_name.c_str(),
+                        c.phase.c_str(), c.inputs, c.outputs, c.value_us, c.jacobian_us, c.hessians_us);
+          points_csv << line;
+          std::snprintf(line, sizeof line, "| %s%s | %s | %d → %d | %.3f | %.2f (%.0f) | %.2f (%.0f) |\n",
+                        problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), c.phase.c_str(),
+                        c.inputs, c.outputs, c.value_us, c.jacobian_us, c.jacobian_us / c.value_us, c.hessians_us,
+                        c.hessians_us / c.value_us);
+          points_md << line;
+        }
       std::vector<double> jac(nlp->jacobian_nonzeros()), hess(nlp->hessian_nonzeros()),
           lambda(nlp->num_constraints(), 1.0);
       std::vector<double> tj, th;
@@ -190,11 +258,16 @@ int run_bench(const std::vector<std::string>& args) {
       }
     }
   std::fputs(md.str().c_str(), stdout);
+  std::fputs(("\n" + points_md.str()).c_str(), stdout);
   if (!out.empty()) {
     std::filesystem::create_directories(out);
     write_file_atomically(out + "/bench.csv", csv.str());
+    write_file_atomically(out + "/points.csv", points_csv.str());
     write_file_atomically(out + "/bench.md", "Medians over " + std::to_string(repeat) + " runs, " +
-                                                  std::to_string(resolve_threads(threads)) + " evaluation thread(s).\n\n" + md.str());
+                                                  std::to_string(resolve_threads(threads)) +
+                                                  " evaluation thread(s).\n\n" + md.str() +
+                                                  "\nPer point (each phase's dynamics at the middle of the guess, one "
+                                                  "thread):\n\n" + points_md.str());
   }
   return 0;
 }

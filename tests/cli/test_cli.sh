@@ -105,5 +105,17 @@ grep -q "Herman & Conway (1998), Table 1" "$work/out" && grep -q "tof_days" "$wo
 check lunar-bad-isp 2 "setting 'isp' must be positive" -- "$LOBATTO" solve lunar-transfer --set isp=-1 --out "$work/x"
 nothing_written "$work/x" "lunar bad input"
 
+# lobatto bench writes its tables: one solve row per combination, one per-point row per phase.
+bench=$work/bench
+check bench 0 "done" -- "$LOBATTO" bench --problems brachistochrone --transcriptions trapezoid --segments 5 \
+  --repeat 1 --out "$bench"
+if [ "$(grep -c '^brachistochrone,,trapezoid,ipopt' "$bench/bench.csv")" -eq 1 ] &&
+  [ "$(grep -c '^brachistochrone,,' "$bench/points.csv")" -eq 1 ] && grep -q "second derivatives µs" "$bench/bench.md"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL bench tables:"; cat "$bench/bench.csv" "$bench/points.csv"; failures=$((failures + 1))
+fi
+check bench-bad-repeat 2 "--repeat" -- "$LOBATTO" bench --repeat 0
+
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
