@@ -33,8 +33,10 @@ test: build
 ASAN_BUILD ?= build-asan
 SANITIZE_EXCLUDE ?= install_and_example|SwitchRadius|Table1|TranscriptionsAgree|Refine.Lunar|Solvers
 
+# Built for generic x86-64: GCC 12's AddressSanitizer build with -march=native (AVX-512) crashes
+# in plain test code (a std::vector built from a braced list of doubles in test_fuzz_inputs).
 test-sanitize: deps
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBATTO_SANITIZE=ON
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOBATTO_SANITIZE=ON -DLOBATTO_NATIVE=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
 

@@ -1,7 +1,7 @@
 // Forward-mode automatic differentiation: first derivatives with ceres::Jet<double, N>, second
 // derivatives with SecondOrderJet<N> (framework/second_order_jet.h). The nested
-// Jet<Jet<double, N>, N> (Jet2 below) computes the same second derivatives at about twice the
-// cost; it stays supported so that a problem's functor is checked against it in the tests.
+// Jet<Jet<double, N>, N> (Jet2 below) computes the same second derivatives at about three times
+// the cost; it stays supported so that a problem's functor is checked against it in the tests.
 #pragma once
 
 #include <ceres/jet.h>
