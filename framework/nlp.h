@@ -25,7 +25,8 @@ class Nlp {
                        double* values) = 0;                               // lower triangle
   // A back end that asks for the Hessian at every point where it asks for the Jacobian (Ipopt
   // with exact Hessians) says so; the NLP may then evaluate both orders of derivatives in one
-  // pass at the Jacobian's point and keep them for the Hessian. Values are unchanged.
+  // pass at the Jacobian's point and keep them for the Hessian (the Jacobian then agrees with
+  // a first-order pass to rounding, the Hessian is the same bits).
   virtual void expect_hessian_with_jacobian(bool) {}
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
