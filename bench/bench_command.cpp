@@ -79,7 +79,7 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
     const auto fn = pr.phase(ip).dynamics(np);
     const PhaseTrajectory& pt = guess.phases[ip];
     const int k = static_cast<int>(pt.time.size()) / 2;
-    std::vector<double> z = pt.states[k].empty() ? pt.states[0] : pt.states[k];
+    std::vector<double> z = pt.states[k];
     z.insert(z.end(), pt.controls[k].begin(), pt.controls[k].end());
     for (int q = 0; q < np; ++q) z.push_back(q < static_cast<int>(guess.parameters.size()) ? guess.parameters[q] : 0.0);
     z.push_back(pt.time[k]);

@@ -49,6 +49,11 @@ struct CollocationNlp::PhaseData {
   std::vector<PointEval> node_eval, col_eval;
   std::vector<double> eval_x;
   int eval_level = -1;
+  // Per segment (per thread with one), what eval_phase's segments share: objective, its gradient
+  // and the Hessian block, added in segment order after the parallel sweep.
+  std::vector<double> seg_obj;
+  std::vector<Eigen::RowVectorXd> seg_grad;
+  std::vector<Eigen::MatrixXd> seg_hess;
   // segment-local offsets
   int lx(int node, int r) const { return node * nx + r; }
   int lu(int point, int r) const { return nn * nx + point * nu + r; }
@@ -564,14 +569,9 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // Segments run in parallel like the points: each writes its own constraint rows and Jacobian
   // entries, and leaves what it shares with others (objective, its gradient, Hessian entries) in
   // its own slot, summed below in segment order, so every thread count gives the same bits.
-  thread_local std::vector<std::vector<double>> seg_obj_cache;
-  thread_local std::vector<std::vector<Eigen::RowVectorXd>> seg_grad_cache;
-  thread_local std::vector<std::vector<Eigen::MatrixXd>> seg_hess_cache;
-  if (static_cast<int>(seg_obj_cache.size()) <= ip)
-    seg_obj_cache.resize(ip + 1), seg_grad_cache.resize(ip + 1), seg_hess_cache.resize(ip + 1);
-  std::vector<double>& seg_obj = seg_obj_cache[ip];
-  std::vector<Eigen::RowVectorXd>& seg_grad = seg_grad_cache[ip];
-  std::vector<Eigen::MatrixXd>& seg_hess = seg_hess_cache[ip];
+  std::vector<double>& seg_obj = pd.seg_obj;
+  std::vector<Eigen::RowVectorXd>& seg_grad = pd.seg_grad;
+  std::vector<Eigen::MatrixXd>& seg_hess = pd.seg_hess;
   // With one thread a segment adds its share at once instead (the same sums in the same order).
   const bool direct = std::min(resolve_threads(threads), pd.S) <= 1;
   seg_obj.assign(pd.S, 0.0);
@@ -592,7 +592,6 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     thread_local Eigen::MatrixXd Jd, Hz;
     Zp.resize(pd.P);
     GZ.resize(pd.P);
-    dh.setZero(nv);
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
     const double h = sigma_s * (tf - t0);
@@ -628,7 +627,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       return;
     }
 
-    dh.setZero();
+    dh.setZero(nv);  // d h / d v
     dh[pd.lt0()] = -sigma_s;
     dh[pd.ltf()] = sigma_s;
     // Hs += dh^T r + r^T dh, touching the two time rows and columns only.
