@@ -172,18 +172,23 @@ void rotation_R(const T& Q1, const T& Q2, T R[9]) {
   R[8] = (1.0 - q11 - q22) * s;
 }
 
+// Eq. (24) alone, with the Geometry and R (Eq. 25) already computed for x: the dynamics need the
+// position, not the velocity, and share R with to_local.
+template <class T>
+void position(const Geometry<T>& g, const T R[9], T r[3]) {
+  const T X = g.r * g.cosL, Y = g.r * g.sinL;
+  for (int i = 0; i < 3; ++i) r[i] = R[3 * i] * X + R[3 * i + 1] * Y;
+}
+
 // Eqs. (24) and (33), with the Geometry already computed for x.
 template <class T>
 void position_velocity(const Geometry<T>& g, const T* x, double mu, T r[3], T v[3]) {
   T R[9];
   rotation_R(x[4], x[5], R);
-  const T X = g.r * g.cosL, Y = g.r * g.sinL;
+  position(g, R, r);
   const T muh = mu / g.h;
   const T VX = -muh * (x[2] + g.sinL), VY = muh * (x[3] + g.cosL);
-  for (int i = 0; i < 3; ++i) {
-    r[i] = R[3 * i] * X + R[3 * i + 1] * Y;
-    v[i] = R[3 * i] * VX + R[3 * i + 1] * VY;
-  }
+  for (int i = 0; i < 3; ++i) v[i] = R[3 * i] * VX + R[3 * i + 1] * VY;
 }
 
 template <class T>
@@ -230,17 +235,22 @@ void gauss_rates(const T* x, double mu, const T& AR, const T& AT, const T& AN, T
 
 // Eqs. (29), (30): f_local = T^T R^T f, (3,3) entry of T corrected to 1. Result is
 // (radial, transverse, normal). f is on the basis of the elements x (ECI for geocentric elements,
-// MCNR for selenocentric ones).
+// MCNR for selenocentric ones); R is Eq. (25) for x.
 template <class T>
-void to_local(const Geometry<T>& g, const T* x, const T f_inertial[3], T f_local[3]) {
-  T R[9];
-  rotation_R(x[4], x[5], R);
+void to_local_with_R(const Geometry<T>& g, const T R[9], const T f_inertial[3], T f_local[3]) {
   T e[3];  // R^T f: components along the equinoctial frame (f, g, w)
   for (int j = 0; j < 3; ++j)
     e[j] = R[j] * f_inertial[0] + R[3 + j] * f_inertial[1] + R[6 + j] * f_inertial[2];
   f_local[0] = g.cosL * e[0] + g.sinL * e[1];
   f_local[1] = -g.sinL * e[0] + g.cosL * e[1];
   f_local[2] = e[2];
+}
+
+template <class T>
+void to_local(const Geometry<T>& g, const T* x, const T f_inertial[3], T f_local[3]) {
+  T R[9];
+  rotation_R(x[4], x[5], R);
+  to_local_with_R(g, R, f_inertial, f_local);
 }
 
 template <class T>
@@ -296,23 +306,36 @@ inline void moon_plane_matrix(const MoonOrbit& m, double S[9]) {
   S[8] = ci;
 }
 
-// Moon position and velocity relative to Earth on the MCNR (perifocal) basis, Eqs. (26a), (34)
-// without S. t in Earth TU since lunar perigee (M_M = n t).
+// Moon position relative to Earth on the MCNR (perifocal) basis, Eq. (26a) without S, from its
+// eccentric anomaly E; t in Earth TU since lunar perigee (M_M = n t).
+template <class T>
+void moon_position_mcnr(const MoonOrbit& m, const T& sE, const T& cE, T r[3]) {
+  r[0] = m.a * (cE - m.e);
+  r[1] = (m.a * std::sqrt(1.0 - m.e * m.e)) * sE;
+  r[2] = lobatto::constant<T>(0.0);
+}
+
+template <class T>
+void moon_position_mcnr(const MoonOrbit& m, const T& t, T r[3]) {
+  using std::cos;
+  using std::sin;
+  const T E = eccentric_anomaly(m.n * t, m.e);
+  moon_position_mcnr(m, sin(E), cos(E), r);
+}
+
+// Moon position and velocity relative to Earth on the MCNR basis, Eqs. (26a), (34) without S.
 template <class T>
 void moon_state_mcnr(const MoonOrbit& m, const T& t, T r[3], T v[3]) {
   using std::cos;
   using std::sin;
-  using std::sqrt;
   const double e = m.e;
   const double se = std::sqrt(1.0 - e * e);
   const T E = eccentric_anomaly(m.n * t, e);
   const T sE = sin(E), cE = cos(E);
+  moon_position_mcnr(m, sE, cE, r);
   const double hM = std::sqrt(m.mu_orbit * m.a * (1.0 - e * e));
   const double muh = m.mu_orbit / hM;
   const T den = 1.0 - e * cE;
-  r[0] = m.a * (cE - e);
-  r[1] = (m.a * se) * sE;
-  r[2] = lobatto::constant<T>(0.0);
   v[0] = (-muh * se) * sE / den;
   v[1] = (muh * (1.0 - e * e)) * cE / den;
   v[2] = lobatto::constant<T>(0.0);
@@ -330,6 +353,14 @@ void moon_state(const MoonOrbit& m, const T& t, T r[3], T v[3]) {
     r[i] = S[3 * i] * rp[0] + S[3 * i + 1] * rp[1];
     v[i] = S[3 * i] * vp[0] + S[3 * i + 1] * vp[1];
   }
+}
+
+// The position alone, on the ECI basis (Eqs. 26, 27), with S from moon_plane_matrix.
+template <class T>
+void moon_position(const MoonOrbit& m, const double S[9], const T& t, T r[3]) {
+  T rp[3];
+  moon_position_mcnr(m, t, rp);
+  for (int i = 0; i < 3; ++i) r[i] = S[3 * i] * rp[0] + S[3 * i + 1] * rp[1];
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -41,8 +41,9 @@ struct Model {
 template <class T>
 void thrust_direction(const Model& m, const T* u, T d[3]) {
   if (m.control == ControlKind::angles) {
-    d[0] = cos(u[0]) * sin(u[1]);
-    d[1] = cos(u[0]) * cos(u[1]);
+    const T ca = cos(u[0]);
+    d[0] = ca * sin(u[1]);
+    d[1] = ca * cos(u[1]);
     d[2] = sin(u[0]);
   } else {
     d[0] = u[0];
@@ -69,11 +70,12 @@ struct EarthDeparture {
     const auto g = lunar::geometry(x, 1.0);  // one Kepler solve per evaluation
     T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
     if (m->third_body) {
-      T r[3], v[3], rm[3], vm[3], acc[3];
-      lunar::position_velocity(g, x, 1.0, r, v);
-      lunar::moon_state(m->moon, t, rm, vm);
+      T R[9], r[3], rm[3], acc[3];
+      lunar::rotation_R(x[4], x[5], R);
+      lunar::position(g, R, r);
+      lunar::moon_position(m->moon, m->S, t, rm);
       lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
-      lunar::to_local(g, x, acc, third);
+      lunar::to_local_with_R(g, R, acc, third);
     }
     equations_of_motion(*m, g, x, u, third, m->exhaust_earth, dx);
   }
@@ -87,12 +89,13 @@ struct LunarArrival {
     const auto g = lunar::geometry(x, 1.0);
     T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
     if (m->third_body) {
-      T r[3], v[3], rm[3], vm[3], acc[3];
-      lunar::position_velocity(g, x, 1.0, r, v);
-      lunar::moon_state_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm, vm);  // Eq. (26a)
+      T R[9], r[3], rm[3], acc[3];
+      lunar::rotation_R(x[4], x[5], R);
+      lunar::position(g, R, r);
+      lunar::moon_position_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm);  // Eq. (26a)
       for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
       lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
-      lunar::to_local(g, x, acc, third);
+      lunar::to_local_with_R(g, R, acc, third);
     }
     equations_of_motion(*m, g, x, u, third, m->exhaust_moon, dx);
   }
