@@ -487,6 +487,16 @@ void CeresLeastSquares::set_state(const std::vector<double>& z) {
   d.have_vals = false;
 }
 
+void CeresLeastSquares::bounds(std::vector<double>& lower, std::vector<double>& upper) const {
+  const Impl& d = *impl_;
+  lower.resize(d.z.size());
+  upper.resize(d.z.size());
+  for (size_t idx = 0; idx < d.z.size(); ++idx) {
+    lower[idx] = d.lower(static_cast<int>(idx));
+    upper[idx] = d.upper(static_cast<int>(idx));
+  }
+}
+
 double CeresLeastSquares::objective() {
   impl_->refresh(false);
   return impl_->bad ? INFINITY : impl_->f;

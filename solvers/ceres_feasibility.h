@@ -76,6 +76,7 @@ class CeresLeastSquares {
   std::vector<double> x() const;  // current variables (the slacks stay inside)
   std::vector<double> state() const;  // variables and slacks
   void set_state(const std::vector<double>& z);  // clamped to the bounds
+  void bounds(std::vector<double>& lower, std::vector<double>& upper) const;  // of state()
   double objective();              // f at the current point
   std::vector<double> residual();  // c = g - t at the current point
   double penalty();                // lambda^T c + (rho/2) |c|^2 at the current point

@@ -9,7 +9,9 @@
 // to a projected-gradient tolerance omega_k (0.1, 0.01, ... down to dual_tol/10), then sets
 // lambda <- lambda + rho c (safeguarded to |lambda| <= 1e12) and rho <- 10 rho when max|c| did not
 // fall by a factor 4. It stops, "optimal", when max|c| <= constraint_tol and the projected
-// gradient of the Lagrangian f + lambda^T c is <= dual_tol. Multipliers: the final lambda.
+// gradient of the Lagrangian f + lambda^T c is <= dual_tol. Multipliers: the final lambda; the
+// first are the least-squares estimate at the starting point (min |grad f + C^T lambda| over the
+// free variables), so that a start at or near a KKT point is not pulled away by weak penalties.
 // Ceres minimises (1/2) sum r_i^2, so the constraint part is the residuals
 // r_j = sqrt(rho) (c_j + lambda_j/rho). How the objective enters, option objective=:
 //
@@ -204,6 +206,39 @@ class ModelBuilder {
     return true;
   }
 
+  // First-order multiplier estimate at z: the lambda minimising |grad f + C_F^T lambda| over the
+  // free entries F of z (strictly inside their bounds), from (C_F C_F^T + eps I) lambda = -C_F g_F.
+  // Starting the outer loop from zero multipliers instead makes the first subproblems trade
+  // feasibility for objective (rho small), even from a feasible optimum.
+  std::vector<double> least_squares_multipliers(const std::vector<double>& z, const std::vector<double>& lower,
+                                                const std::vector<double>& upper) {
+    std::vector<double> jv(nlp_.jacobian_nonzeros()), g(n_);
+    try {
+      nlp_.jacobian(z.data(), jv.data());
+      nlp_.objective_gradient(z.data(), g.data());
+    } catch (const std::exception&) {
+      return {};
+    }
+    auto free_entry = [&](int i) { return lower[i] < upper[i] && z[i] > lower[i] && z[i] < upper[i]; };
+    using Sparse = Eigen::SparseMatrix<double>;
+    std::vector<Eigen::Triplet<double>> tr;
+    for (size_t k = 0; k < jv.size(); ++k)
+      if (free_entry(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
+    for (int j = 0; j < m_; ++j)
+      if (slack_of_[j] >= 0 && free_entry(slack_of_[j])) tr.emplace_back(j, slack_of_[j], -1.0);
+    Sparse C(m_, nz_), I(m_, m_);
+    C.setFromTriplets(tr.begin(), tr.end());
+    I.setIdentity();
+    Eigen::VectorXd gz = Eigen::VectorXd::Zero(nz_);
+    for (int i = 0; i < n_; ++i)
+      if (free_entry(i)) gz[i] = g[i];
+    Eigen::SimplicialLDLT<Sparse> ldlt(Sparse(C * C.transpose() + 1e-10 * I));
+    if (ldlt.info() != Eigen::Success) return {};
+    const Eigen::VectorXd lambda = ldlt.solve(-(C * gz));
+    if (!lambda.allFinite()) return {};
+    return std::vector<double>(lambda.data(), lambda.data() + m_);
+  }
+
   // Second-order correction: the least-norm dz with C dz = -e, C = dc/dz at the last model's
   // centre and e the part of c at the trial point that its linearisation misses. A step along
   // curved constraints violates them to second order, which the quadratic model cannot see
@@ -242,6 +277,12 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
   ls.rho = cfg.penalty0;
   ls.lambda.assign(m, 0.0);
+  {
+    std::vector<double> lo(ls.state().size()), hi(lo.size());
+    ls.bounds(lo, hi);
+    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi);
+    for (size_t j = 0; j < estimate.size(); ++j) ls.lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+  }
   double v_prev = inf_norm(ls.residual());
   double v = v_prev, dual = INFINITY;
   double delta = 1e-4;  // model mode: the Levenberg-Marquardt weight on |d|^2, adapted by the step ratio

@@ -184,3 +184,24 @@ TEST(SolverPresolve, UnknownPresolveIsRefusedWithTheValidOnes) {
 }
 
 }  // namespace
+
+// The ceres back end starts from least-squares multipliers (min |grad f + C^T lambda| over the
+// free variables). Started at Ipopt's optimum of the lunar transfer (case A, 10 + 5 segments) it
+// must stay there: with zero multipliers its first, weakly penalised subproblems left that point
+// for an infeasible 0.8-day transfer.
+TEST(SolverStatus, CeresStartedAtAnOptimumStaysThere) {
+  SolveRequest r;
+  r.problem = "lunar-transfer";
+  r.case_name = "A";
+  r.segments = {10, 5};
+  r.verify = false;
+  r.solver_options.quiet = true;
+  const auto ipopt = solve(r);
+  ASSERT_EQ(ipopt.result.status, SolveStatus::optimal) << ipopt.result.message;
+  r.solver = "ceres";
+  r.guess = ipopt.trajectory;
+  const auto ceres = solve(r);
+  EXPECT_EQ(ceres.result.status, SolveStatus::optimal) << ceres.result.message;
+  EXPECT_NEAR(ceres.objective, ipopt.objective, 1e-7 * ipopt.objective);
+  EXPECT_LE(ceres.result.iterations, 5) << ceres.result.message;
+}
