@@ -42,6 +42,7 @@ endif()
 # initialisers, which a shared library runs on load (a static archive would drop them).
 add_library(lobatto SHARED
   framework/nlp.cpp
+  framework/parallel_for.cpp
   framework/phase.cpp
   framework/problem.cpp
   framework/interrupt.cpp

@@ -1,15 +1,18 @@
-// Runs body(i) for i in [0, n) on up to `threads` threads (the caller's included). Threads are
-// started per call: the NLP evaluations that use this take milliseconds, thread start-up tens of
-// microseconds, and no pool outlives a solve. The first exception thrown by any body is
-// rethrown in the caller after all threads have joined.
+// Runs body(i) for i in [0, n) on up to `threads` threads (the caller's included), on a pool of
+// worker threads that lives for the process: starting threads per call cost tens of
+// microseconds each time and, worse, threw away their thread_local buffers (the per-point
+// derivative workspaces), which were then allocated and faulted in again on every NLP call.
+// Idle workers block on a condition variable. A call made from inside a body, or while another
+// thread is using the pool, runs serially. The first exception thrown by any body is rethrown in
+// the caller after every worker has finished the call.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
-#include <vector>
 
 namespace lobatto {
 
@@ -19,17 +22,21 @@ inline int resolve_threads(int threads) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+// Runs task() on `workers` pool threads and on the caller, returning when all have returned.
+// False (nothing run) when the pool is busy or the caller is one of its workers.
+bool run_on_pool(int workers, const std::function<void()>& task);
+
 template <class Body>
 void parallel_for(int n, int threads, Body&& body) {
   const int t = std::min(resolve_threads(threads), n);
-  if (t <= 1) {
+  auto serial = [&] {
     for (int i = 0; i < n; ++i) body(i);
-    return;
-  }
+  };
+  if (t <= 1) return serial();
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
-  auto work = [&] {
+  const std::function<void()> work = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
         body(i);
@@ -40,11 +47,7 @@ void parallel_for(int n, int threads, Body&& body) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  pool.reserve(t - 1);
-  for (int k = 1; k < t; ++k) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
+  if (!run_on_pool(t - 1, work)) return serial();
   if (error) std::rethrow_exception(error);
 }
 

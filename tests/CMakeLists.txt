@@ -11,6 +11,7 @@ add_executable(lobatto_tests
   test_fuzz_inputs.cpp
   test_periodic_controls.cpp
   test_second_order_jet.cpp
+  test_parallel_for.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)

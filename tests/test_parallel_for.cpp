@@ -1,0 +1,64 @@
+// parallel_for on the process-wide worker pool: every index exactly once whatever the thread
+// count (the pool grows and is reused), exceptions reach the caller and leave the pool usable,
+// and calls from inside a body or from a second thread at the same time run serially.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "framework/parallel_for.h"
+
+using namespace lobatto;
+
+namespace {
+
+std::vector<int> hits(int n, int threads) {
+  std::vector<std::atomic<int>> count(n);
+  parallel_for(n, threads, [&](int i) { ++count[i]; });
+  std::vector<int> out(n);
+  for (int i = 0; i < n; ++i) out[i] = count[i];
+  return out;
+}
+
+}  // namespace
+
+TEST(ParallelFor, EveryIndexExactlyOnceForAnyThreadCount) {
+  for (int round = 0; round < 50; ++round)
+    for (int threads : {1, 2, 3, 8, 0})
+      for (int n : {0, 1, 2, 7, 100}) EXPECT_EQ(hits(n, threads), std::vector<int>(n, 1)) << threads << " " << n;
+}
+
+TEST(ParallelFor, UsesTheWorkersItWasGiven) {
+  // Items that wait for each other can only all finish if two threads run them at once.
+  std::atomic<int> arrived{0};
+  parallel_for(2, 2, [&](int) {
+    ++arrived;
+    for (int spin = 0; arrived < 2 && spin < 200000000; ++spin) std::this_thread::yield();
+  });
+  EXPECT_EQ(arrived, 2);
+}
+
+TEST(ParallelFor, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
+  EXPECT_THROW(parallel_for(100, 2,
+                            [](int i) {
+                              if (i == 37) throw std::runtime_error("item 37");
+                            }),
+               std::runtime_error);
+  EXPECT_EQ(hits(64, 2), std::vector<int>(64, 1));
+}
+
+TEST(ParallelFor, NestedAndConcurrentCallsComplete) {
+  std::vector<std::atomic<int>> count(20 * 30);
+  parallel_for(20, 2, [&](int i) { parallel_for(30, 2, [&](int j) { ++count[i * 30 + j]; }); });
+  for (auto& c : count) EXPECT_EQ(c, 1);
+  std::vector<int> a, b;
+  std::thread other([&] {
+    for (int k = 0; k < 200; ++k) a = hits(50, 2);
+  });
+  for (int k = 0; k < 200; ++k) b = hits(50, 2);
+  other.join();
+  EXPECT_EQ(a, std::vector<int>(50, 1));
+  EXPECT_EQ(b, std::vector<int>(50, 1));
+}
