@@ -1,5 +1,7 @@
 #include "framework/parallel_for.h"
 
+#include <pthread.h>
+
 #include <condition_variable>
 #include <vector>
 
@@ -13,15 +15,6 @@ thread_local bool inside_pool = false;
 
 class WorkerPool {
  public:
-  ~WorkerPool() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (auto& t : threads_) t.join();
-  }
-
   bool run(int workers, const std::function<void()>& task) {
     if (inside_pool) return false;
     std::unique_lock<std::mutex> busy(caller_, std::try_to_lock);
@@ -53,8 +46,7 @@ class WorkerPool {
       {
         std::unique_lock<std::mutex> lock(m_);
         // A worker takes part in a call only while that call still wants workers.
-        wake_.wait(lock, [&] { return stop_ || (generation_ != seen && unclaimed_ > 0); });
-        if (stop_) return;
+        wake_.wait(lock, [&] { return generation_ != seen && unclaimed_ > 0; });
         seen = generation_;
         --unclaimed_;
         task = task_;
@@ -72,14 +64,25 @@ class WorkerPool {
   const std::function<void()>* task_ = nullptr;
   long generation_ = 0;
   int unclaimed_ = 0, running_ = 0;
-  bool stop_ = false;
 };
+
+// The pool is never destroyed: its idle workers end with the process. A fork()ed child (the
+// sweep's and compare's point processes) has none of the parent's threads, so it gets a fresh
+// pool; the parent's is left untouched in the child's copy of memory.
+std::atomic<WorkerPool*> current_pool{nullptr};
+
+WorkerPool& pool() {
+  static const bool created = [] {
+    current_pool.store(new WorkerPool);
+    pthread_atfork(nullptr, nullptr, [] { current_pool.store(new WorkerPool); });
+    return true;
+  }();
+  (void)created;
+  return *current_pool.load();
+}
 
 }  // namespace
 
-bool run_on_pool(int workers, const std::function<void()>& task) {
-  static WorkerPool pool;
-  return pool.run(workers, task);
-}
+bool run_on_pool(int workers, const std::function<void()>& task) { return pool().run(workers, task); }
 
 }  // namespace lobatto

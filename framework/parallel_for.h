@@ -2,8 +2,8 @@
 // worker threads that lives for the process: starting threads per call cost tens of
 // microseconds each time and, worse, threw away their thread_local buffers (the per-point
 // derivative workspaces), which were then allocated and faulted in again on every NLP call.
-// Idle workers block on a condition variable. A call made from inside a body, or while another
-// thread is using the pool, runs serially. The first exception thrown by any body is rethrown in
+// Idle workers block on a condition variable; a fork()ed child starts a pool of its own. A call
+// made from inside a body, or while another thread is using the pool, runs serially. The first exception thrown by any body is rethrown in
 // the caller after every worker has finished the call.
 #pragma once
 
@@ -22,8 +22,8 @@ inline int resolve_threads(int threads) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-// Runs task() on `workers` pool threads and on the caller, returning when all have returned.
-// False (nothing run) when the pool is busy or the caller is one of its workers.
+// Runs task() (which must not throw) on `workers` pool threads and on the caller, returning
+// when all have returned. False (nothing run) when the pool is busy or the caller is inside it.
 bool run_on_pool(int workers, const std::function<void()>& task);
 
 template <class Body>

@@ -2,6 +2,8 @@
 // count (the pool grows and is reused), exceptions reach the caller and leave the pool usable,
 // and calls from inside a body or from a second thread at the same time run serially.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <stdexcept>
@@ -61,4 +63,21 @@ TEST(ParallelFor, NestedAndConcurrentCallsComplete) {
   other.join();
   EXPECT_EQ(a, std::vector<int>(50, 1));
   EXPECT_EQ(b, std::vector<int>(50, 1));
+}
+
+TEST(ParallelFor, AForkedChildGetsAPoolOfItsOwn) {
+  // The sweep and compare commands solve each point in a fork()ed child, which has none of the
+  // parent's worker threads: with the parent's pool it would wait for them forever.
+  EXPECT_EQ(hits(16, 2), std::vector<int>(16, 1));  // the parent's pool has a worker now
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    alarm(20);  // a hang ends the child with SIGALRM
+    const bool ok = hits(1000, 2) == std::vector<int>(1000, 1) && hits(10, 3) == std::vector<int>(10, 1);
+    _exit(ok ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status)) << "child ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0);
 }
