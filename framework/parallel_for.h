@@ -3,8 +3,8 @@
 // microseconds each time and, worse, threw away their thread_local buffers (the per-point
 // derivative workspaces), which were then allocated and faulted in again on every NLP call.
 // Idle workers block on a condition variable; a fork()ed child starts a pool of its own. A call
-// made from inside a body, or while another thread is using the pool, runs serially. The first exception thrown by any body is rethrown in
-// the caller after every worker has finished the call.
+// made from inside a body, or while another thread is using the pool, runs serially. The first
+// exception thrown by any body is rethrown in the caller after every worker has finished the call.
 #pragma once
 
 #include <algorithm>

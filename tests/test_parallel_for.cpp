@@ -29,7 +29,8 @@ std::vector<int> hits(int n, int threads) {
 TEST(ParallelFor, EveryIndexExactlyOnceForAnyThreadCount) {
   for (int round = 0; round < 50; ++round)
     for (int threads : {1, 2, 3, 8, 0})
-      for (int n : {0, 1, 2, 7, 100}) EXPECT_EQ(hits(n, threads), std::vector<int>(n, 1)) << threads << " " << n;
+      for (int n : {0, 1, 2, 7, 100})
+        EXPECT_EQ(hits(n, threads), std::vector<int>(n, 1)) << threads << " " << n;
 }
 
 TEST(ParallelFor, UsesTheWorkersItWasGiven) {

@@ -173,7 +173,7 @@ void rotation_R(const T& Q1, const T& Q2, T R[9]) {
 }
 
 // Eq. (24) alone, with the Geometry and R (Eq. 25) already computed for x: the dynamics need the
-// position, not the velocity, and share R with to_local.
+// position, not the velocity, and share R with to_local_with_R.
 template <class T>
 void position(const Geometry<T>& g, const T R[9], T r[3]) {
   const T X = g.r * g.cosL, Y = g.r * g.sinL;
