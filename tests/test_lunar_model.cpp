@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "framework/second_order_jet.h"
 #include "problems/lunar_transfer/lunar_model.h"
 
 using namespace lobatto;
@@ -160,6 +161,21 @@ std::array<std::array<double, N>, N> fd_hessian(F grad, const std::array<double,
     for (int i = 0; i < N; ++i) H[i][j] = (gp[i] - gm[i]) / (2.0 * h);
   }
   return H;
+}
+
+// Kepler's equation through the same implicit-function step, against its closed-form
+// derivatives: dE/dM = 1 / (1 - e cos E), d2E/dM2 = -e sin E / (1 - e cos E)^3, for mean
+// anomalies on many branches (the moon's M = n t grows through the transfer).
+TEST(AugmentedKepler, EccentricAnomalySecondDerivativesAreExact) {
+  using S = SecondOrderJet<1>;
+  for (double e : {0.0, 0.0549, 0.5, 0.9})
+    for (double M : {-20.0, -3.0, 0.0, 0.4, 2.9, 31.4, 250.0}) {
+      const S E = eccentric_anomaly(S::variable(M, 0), e);
+      const double E0 = solve_kepler(M, e), den = 1.0 - e * std::cos(E0);
+      EXPECT_NEAR(E.a, E0, 1e-15 * std::max(1.0, std::abs(M)));
+      EXPECT_NEAR(E.v[0], 1.0 / den, 1e-13) << e << " " << M;
+      EXPECT_NEAR(E.h[0], -e * std::sin(E0) / (den * den * den), 1e-11) << e << " " << M;
+    }
 }
 
 TEST(AugmentedKepler, NestedJetSecondDerivativesMatchFiniteDifferences) {

@@ -69,45 +69,37 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
   return offset + K;
 }
 
-// Eccentric longitude with exact derivatives (any T). The root K0 is found in double; then two
-// Newton steps K <- K - F(K)/F'(K) are taken in T arithmetic, starting from the constant K0.
-// This is the implicit-function theorem, not differentiation through the solver's iterations:
-// at the root F(K0) = 0, so the value is unchanged, and one step gives
-//   dK/dp = -F_p / F_K                       (exact first derivatives);
-// the error of the T-valued iterate as a function of the inputs is O(dp) before the first step,
-// O(dp^2) after it and O(dp^4) after the second, so the second step makes the second (and
-// third) derivatives exact as well, which nested Jets need.
+// Eccentric longitude with exact derivatives (any T), by the implicit-function theorem, not by
+// differentiating the solver's iterations. The root K0 is found in double; with F(K, p) =
+// K + P1 cos K - P2 sin K - l and its K-derivatives F', F'' taken at the constant K0 (each a
+// function of p = (l, P1, P2) alone, F vanishing at the solved p), F(K0 + d, p) = 0 to second
+// order is  d = -q - F'' q^2 / (2 F'),  q = F / F':  one Halley step from the root. Its error is
+// O(|dp|^3), so values, first and second derivatives are exact (what Jets and SecondOrderJet
+// carry), and sin, cos are taken of the number K0 only: no sine of a derivative type.
 template <class T>
 T eccentric_longitude(const T& l, const T& P1, const T& P2) {
-  using std::cos;
-  using std::sin;
-  T K = lobatto::constant<T>(
-      solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2)));
-  for (int step = 0; step < 2; ++step) {
-    const T sK = sin(K), cK = cos(K);
-    const T F = K + P1 * cK - P2 * sK - l;
-    const T Fp = 1.0 - P1 * sK - P2 * cK;
-    K = K - F / Fp;
-  }
-  return K;
+  const double K0 = solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2));
+  const double s = std::sin(K0), c = std::cos(K0);
+  const T F = (K0 - l) + P1 * c - P2 * s;
+  const T F1 = 1.0 - P1 * s - P2 * c;
+  const T F2 = P2 * s - P1 * c;
+  const T q = F / F1;
+  return K0 - q - 0.5 * F2 * q * q / F1;
 }
 
 // Kepler's equation (28), M = E - e sin E, robust for any M and 0 <= e < 1. It is Eq. (5) with
 // P1 = 0, P2 = e; E is on the same branch as M (|E - M| <= e).
 inline double solve_kepler(double M, double e) { return solve_eccentric_longitude(M, 0.0, e); }
 
-// Eccentric anomaly with exact derivatives wrt M (same two-Newton-step construction).
+// Eccentric anomaly with exact derivatives wrt M (the same Halley step from the root; F' and F''
+// are numbers here, so this costs a few operations of T).
 template <class T>
 T eccentric_anomaly(const T& M, double e) {
-  using std::cos;
-  using std::sin;
-  T E = lobatto::constant<T>(solve_kepler(lobatto::value_of(M), e));
-  for (int step = 0; step < 2; ++step) {
-    const T F = E - e * sin(E) - M;
-    const T Fp = 1.0 - e * cos(E);
-    E = E - F / Fp;
-  }
-  return E;
+  const double E0 = solve_kepler(lobatto::value_of(M), e);
+  const double s = std::sin(E0), c = std::cos(E0);
+  const double F1 = 1.0 - e * c, F2 = e * s;
+  const T q = ((E0 - e * s) - M) / F1;
+  return E0 - q - (0.5 * F2 / F1) * q * q;
 }
 
 // ---------------------------------------------------------------------------------------------
