@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -34,13 +35,16 @@ TEST(ParallelFor, EveryIndexExactlyOnceForAnyThreadCount) {
 }
 
 TEST(ParallelFor, UsesTheWorkersItWasGiven) {
-  // Items that wait for each other can only all finish if two threads run them at once.
-  std::atomic<int> arrived{0};
+  // Two items that wait (up to 10 s) for each other: both see the other only if two threads run
+  // them at once; run one after the other, the first gives up.
+  std::atomic<int> arrived{0}, met{0};
   parallel_for(2, 2, [&](int) {
     ++arrived;
-    for (int spin = 0; arrived < 2 && spin < 200000000; ++spin) std::this_thread::yield();
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (arrived < 2 && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+    if (arrived == 2) ++met;
   });
-  EXPECT_EQ(arrived, 2);
+  EXPECT_EQ(met, 2);
 }
 
 TEST(ParallelFor, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
