@@ -217,7 +217,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
   if (req.guess) widened = widen_periodic_bounds(problem, *req.guess, false);  // e.g. a widened neighbour
   SolveOutcome out = solve_once(std::move(problem), req);
   int iterations = out.result.iterations;
-  std::string shifted;
+  std::string shifted, kept;
   for (int round = 0; round < 3 && out.result.status != SolveStatus::interrupted; ++round) {
     Problem next = out.problem;
     Trajectory start = out.trajectory;
@@ -229,15 +229,24 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
         std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n", what.c_str());
       if (!moved.empty()) std::fprintf(stderr, "lobatto: periodic time: %s; re-solving\n", moved.c_str());
     }
+    req.guess = start;
+    SolveOutcome again = solve_once(std::move(next), req);
+    iterations += again.result.iterations;
+    if (out.converged() && !again.converged()) {
+      // A converged solution (its control on a bound of its window, or its times a period off)
+      // is a result; a re-solve that fails from it does not replace it.
+      kept = " (a re-solve with " + (what.empty() ? moved : "widened " + what + (moved.empty() ? "" : "; " + moved)) +
+             " ended " + to_string(again.result.status) + "; kept the converged solution before it)";
+      break;
+    }
     if (!what.empty()) widened += (widened.empty() ? "" : "; ") + what;
     if (!moved.empty()) shifted += (shifted.empty() ? "" : "; ") + moved;
-    req.guess = start;
-    out = solve_once(std::move(next), req);
-    iterations += out.result.iterations;
+    out = std::move(again);
   }
   if (!widened.empty()) out.result.message += " (periodic control bounds widened: " + widened + ")";
   if (!shifted.empty()) out.result.message += " (periodic time: " + shifted + ")";
-  if (!widened.empty() || !shifted.empty()) out.result.iterations = iterations;
+  out.result.message += kept;
+  if (!widened.empty() || !shifted.empty() || !kept.empty()) out.result.iterations = iterations;
   out.request = request;
   return out;
 }

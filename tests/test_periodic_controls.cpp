@@ -145,3 +145,33 @@ TEST(PeriodicTime, APeriodMustBePositive) {
 }
 
 }  // namespace
+
+// A converged solution whose periodic control sits on its bound is a result: when the re-solve
+// in the widened window fails, solve() keeps the converged one and says so. The running cost
+// (u + 0.3)^2 pulls u below the window [0, pi], and the dynamics cannot be evaluated below
+// u = -0.1 (a square root of a negative number), so the re-solve cannot converge.
+TEST(PeriodicControls, AFailedReSolveDoesNotReplaceAConvergedSolution) {
+  Phase ph("go", [](const auto* x, const auto* u, const auto&, auto* dx) {
+    (void)x;
+    using std::sqrt;
+    dx[0] = cos(u[0]) + 0.0 * sqrt(u[0] + 0.1);
+    dx[1] = sin(u[0]);
+  });
+  ph.states({{"x", -3, 3}, {"y", -3, 3}})
+      .controls({{"u", 0.0, std::numbers::pi, 0.5, 2 * std::numbers::pi}})
+      .initial_time(0.0, 0.0)
+      .final_time(1.0, 1.0, 1.0)
+      .initial({0.0, 0.0})
+      .integral_cost([](auto, auto u, auto) { return (u[0] + 0.3) * (u[0] + 0.3); })
+      .segments(8);
+  Problem p;
+  p.add(ph);
+  p.minimize(integral_costs_only());
+  SolveRequest r = request();
+  r.solver_options.values = {{"max_iter", "300"}};
+  const SolveOutcome o = solve(p, r);
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  EXPECT_NEAR(o.objective, 0.09, 1e-6);  // u = 0, on the window's lower bound
+  EXPECT_NE(o.result.message.find("kept the converged solution before it"), std::string::npos) << o.result.message;
+  for (const auto& u : o.trajectory.phases[0].controls) EXPECT_NEAR(u[0], 0.0, 1e-6);
+}
