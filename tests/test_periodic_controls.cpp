@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "framework/errors.h"
@@ -170,6 +171,7 @@ TEST(PeriodicControls, AFailedReSolveDoesNotReplaceAConvergedSolution) {
   SolveRequest r = request();
   r.solver_options.values = {{"max_iter", "300"}};
   const SolveOutcome o = solve(p, r);
+  std::printf("%s\n", o.result.message.c_str());
   ASSERT_TRUE(o.converged()) << o.result.message;
   EXPECT_NEAR(o.objective, 0.09, 1e-6);  // u = 0, on the window's lower bound
   EXPECT_NE(o.result.message.find("kept the converged solution before it"), std::string::npos) << o.result.message;
