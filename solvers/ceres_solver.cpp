@@ -162,16 +162,11 @@ class ModelBuilder {
     }
     for (int i = 0; i < n_; ++i)
       if (fixed(i)) tr.emplace_back(i, i, 1.0);
-    Sparse H(nz_, nz_), C(m_, nz_), I(nz_, nz_);
+    Sparse H(nz_, nz_), I(nz_, nz_);
     H.setFromTriplets(tr.begin(), tr.end());
-    tr.clear();
-    for (size_t k = 0; k < jv.size(); ++k) {
-      if (!std::isfinite(jv[k])) return false;
-      if (!fixed(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
-    }
-    for (int j = 0; j < m_; ++j)
-      if (slack_of_[j] >= 0) tr.emplace_back(j, slack_of_[j], -1.0);
-    C.setFromTriplets(tr.begin(), tr.end());
+    for (double v : jv)
+      if (!std::isfinite(v)) return false;
+    const Sparse C = constraint_jacobian(jv, [&](int i) { return !fixed(i); });
     C_ = C;
     I.setIdentity();
     const Sparse CtC = Sparse(C.transpose() * C).triangularView<Eigen::Lower>();
@@ -211,23 +206,22 @@ class ModelBuilder {
   // Starting the outer loop from zero multipliers instead makes the first subproblems trade
   // feasibility for objective (rho small), even from a feasible optimum.
   std::vector<double> least_squares_multipliers(const std::vector<double>& z, const std::vector<double>& lower,
-                                                const std::vector<double>& upper) {
+                                                const std::vector<double>& upper, NlpResult& timing) {
     std::vector<double> jv(nlp_.jacobian_nonzeros()), g(n_);
+    const auto t = Clock::now();
     try {
       nlp_.jacobian(z.data(), jv.data());
       nlp_.objective_gradient(z.data(), g.data());
     } catch (const std::exception&) {
       return {};
     }
+    const double dt = std::chrono::duration<double>(Clock::now() - t).count();
+    timing.eval_seconds += dt;
+    timing.derivative_seconds += dt;
     auto free_entry = [&](int i) { return lower[i] < upper[i] && z[i] > lower[i] && z[i] < upper[i]; };
     using Sparse = Eigen::SparseMatrix<double>;
-    std::vector<Eigen::Triplet<double>> tr;
-    for (size_t k = 0; k < jv.size(); ++k)
-      if (free_entry(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
-    for (int j = 0; j < m_; ++j)
-      if (slack_of_[j] >= 0 && free_entry(slack_of_[j])) tr.emplace_back(j, slack_of_[j], -1.0);
-    Sparse C(m_, nz_), I(m_, m_);
-    C.setFromTriplets(tr.begin(), tr.end());
+    const Sparse C = constraint_jacobian(jv, free_entry);
+    Sparse I(m_, m_);
     I.setIdentity();
     Eigen::VectorXd gz = Eigen::VectorXd::Zero(nz_);
     for (int i = 0; i < n_; ++i)
@@ -257,6 +251,20 @@ class ModelBuilder {
   }
 
  private:
+  // C = dc/dz (m rows, variables then slacks, -1 for each row's slack) over the columns `keep`
+  // accepts; the others are left out (zero).
+  template <class Keep>
+  Eigen::SparseMatrix<double> constraint_jacobian(const std::vector<double>& jv, Keep keep) const {
+    std::vector<Eigen::Triplet<double>> tr;
+    for (size_t k = 0; k < jv.size(); ++k)
+      if (keep(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
+    for (int j = 0; j < m_; ++j)
+      if (slack_of_[j] >= 0 && keep(slack_of_[j])) tr.emplace_back(j, slack_of_[j], -1.0);
+    Eigen::SparseMatrix<double> C(m_, nz_);
+    C.setFromTriplets(tr.begin(), tr.end());
+    return C;
+  }
+
   Nlp& nlp_;
   int n_, m_, nz_;
   std::vector<int> slack_of_;
@@ -280,7 +288,7 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   {
     std::vector<double> lo(ls.state().size()), hi(lo.size());
     ls.bounds(lo, hi);
-    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi);
+    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
     for (size_t j = 0; j < estimate.size(); ++j) ls.lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
   }
   double v_prev = inf_norm(ls.residual());
