@@ -507,7 +507,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     node.resize(pd.npts);
     parallel_for(pd.npts, threads, [&](int k) {
       if (pd.xvar[k] < 0) return;
-      std::vector<double> z(m);
+      thread_local std::vector<double> z;  // per thread, not an allocation per point
+      z.resize(m);
       fill_z(x + pd.xvar[k], k, z.data());
       eval_point(pieces, m, pd.nq, z.data(), point_level, node[k]);
     });
@@ -524,7 +525,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         xc += sc.A(ci, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[k], nx) +
               h * sc.B(ci, i) * node[k].q.head(nx);
       }
-      std::vector<double> z(m);
+      thread_local std::vector<double> z;
+      z.resize(m);
       fill_z(xc.data(), base + j, z.data());
       eval_point(pieces, m, pd.nq, z.data(), point_level, col_all[idx]);
     });
