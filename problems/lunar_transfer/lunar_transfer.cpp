@@ -31,7 +31,7 @@ enum class ControlKind { angles, unit_vector };
 
 struct Model {
   lunar::MoonOrbit moon;
-  double S[9];                      // moon-plane (MCNR) basis -> ECI
+  double S[9];  // moon-plane (MCNR) basis -> ECI
   bool third_body = true;
   double exhaust_earth = 0, exhaust_moon = 0;  // c = g0 Isp in each phase's units
   ControlKind control = ControlKind::angles;
@@ -58,7 +58,8 @@ void equations_of_motion(const Model& m, const lunar::Geometry<T>& g, const T* x
   T d[3];
   thrust_direction(m, u, d);
   const T& gamma = x[6];
-  lunar::gauss_rates(g, x, 1.0, gamma * d[0] + third[0], gamma * d[1] + third[1], gamma * d[2] + third[2], dx);
+  lunar::gauss_rates(g, x, 1.0, gamma * d[0] + third[0], gamma * d[1] + third[1], gamma * d[2] + third[2],
+                     dx);
   dx[6] = gamma * gamma / exhaust;
 }
 
@@ -124,8 +125,8 @@ struct PhaseLink {
 };
 
 std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
-  return {{"a", a_lo, a_hi}, {"l", -2000, 2000}, {"P1", -0.7, 0.7}, {"P2", -0.7, 0.7},
-          {"Q1", -3, 3},      {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
+  return {{"a", a_lo, a_hi}, {"l", -2000, 2000}, {"P1", -0.7, 0.7},        {"P2", -0.7, 0.7},
+          {"Q1", -3, 3},     {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
 }
 
 // beta's range is centred on the expected direction (prograde, beta ~ 0, on departure; braking,
@@ -136,7 +137,8 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
 // move case D to a worse local optimum.
 std::vector<VariableSpec> controls(ControlKind k, double beta_centre, double turns) {
   if (k == ControlKind::angles)
-    return {{"alpha", -pi / 2, pi / 2}, {"beta", beta_centre - turns * pi, beta_centre + turns * pi, 0.0, 2 * pi}};
+    return {{"alpha", -pi / 2, pi / 2},
+            {"beta", beta_centre - turns * pi, beta_centre + turns * pi, 0.0, 2 * pi}};
   return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
 }
 
@@ -162,15 +164,25 @@ Problem make_lunar_transfer(const Settings& s) {
   const double gamma0 = s.number("gamma0"), inc_moon = s.number("moon_inclination");
   const double switch_radius = s.number("switch_radius"), departure_guess = s.number("departure_guess");
   if (!(isp > 0)) throw InputError("setting 'isp' must be positive (seconds), got " + s.text("isp"));
-  if (!(rf > 1)) throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " + s.text("final_radius"));
-  if (!(r0 > 1)) throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " + s.text("initial_radius"));
-  for (auto [name, v] : {std::pair{"final_inclination", incf}, {"initial_inclination", inc0}, {"moon_inclination", inc_moon}})
-    if (!(v >= 0 && v <= 180)) throw InputError(std::string("setting '") + name + "' must be in [0, 180] degrees, got " + std::to_string(v));
-  if (incf >= 180 || inc0 >= 180) throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
+  if (!(rf > 1))
+    throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " +
+                     s.text("final_radius"));
+  if (!(r0 > 1))
+    throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " +
+                     s.text("initial_radius"));
+  for (auto [name, v] :
+       {std::pair{"final_inclination", incf}, {"initial_inclination", inc0}, {"moon_inclination", inc_moon}})
+    if (!(v >= 0 && v <= 180))
+      throw InputError(std::string("setting '") + name + "' must be in [0, 180] degrees, got " +
+                       std::to_string(v));
+  if (incf >= 180 || inc0 >= 180)
+    throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
   const double grading = s.number("mesh_grading");
-  if (!(grading >= 0 && grading <= 1)) throw InputError("setting 'mesh_grading' must be in [0, 1], got " + s.text("mesh_grading"));
+  if (!(grading >= 0 && grading <= 1))
+    throw InputError("setting 'mesh_grading' must be in [0, 1], got " + s.text("mesh_grading"));
   if (!(gamma0 > 0)) throw InputError("setting 'gamma0' must be positive, got " + s.text("gamma0"));
-  if (!(switch_radius > rf)) throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
+  if (!(switch_radius > rf))
+    throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
   const std::string eph = s.text("ephemeris"), ctl = s.text("control");
   if (eph != "paper" && eph != "consistent")
     throw InputError("setting 'ephemeris' takes paper or consistent, got '" + eph + "'");
@@ -181,7 +193,8 @@ Problem make_lunar_transfer(const Settings& s) {
   model->moon.inclination = inc_moon * pi / 180.0;
   // mu_M / mu_E as implied by the paper's two canonical unit systems (each with mu = 1).
   model->moon.mu_moon = kMuMoonInEarthUnits;
-  model->moon.set_mean_motion(eph == "consistent" ? lunar::MoonMeanMotion::consistent : lunar::MoonMeanMotion::paper);
+  model->moon.set_mean_motion(eph == "consistent" ? lunar::MoonMeanMotion::consistent
+                                                  : lunar::MoonMeanMotion::paper);
   lunar::moon_plane_matrix(model->moon, model->S);
   model->third_body = s.flag("third_body");
   model->exhaust_earth = kG0 * isp / kVelEarth;
@@ -204,12 +217,13 @@ Problem make_lunar_transfer(const Settings& s) {
   moon.states(states(1.0, 200.0, 1.0))
       .controls(controls(ck, pi, 1))
       .final({rf, kFree, 0.0, 0.0, 0.0, q2_f, kFree})
-      .initial("switch radius",
-               [](const auto* x, const auto&) {
-                 const auto g = lunar::geometry(x, 1.0);
-                 return g.r;
-               },
-               switch_radius, switch_radius)
+      .initial(
+          "switch radius",
+          [](const auto* x, const auto&) {
+            const auto g = lunar::geometry(x, 1.0);
+            return g.r;
+          },
+          switch_radius, switch_radius)
       .initial_time(0.0, 120.0 * days_m)
       .final_time(0.0, 150.0 * days_m)
       .segments(30)
@@ -228,19 +242,25 @@ Problem make_lunar_transfer(const Settings& s) {
     auto guess_model = std::make_shared<Model>(*model);
     guess_model->third_body = false;
     Problem g;
-    g.add(Phase("earth-departure", EarthDeparture{guess_model}).states(states(1, 120, 1e-2)).controls(controls(ck, 0.0, 1)));
-    g.add(Phase("lunar-arrival", LunarArrival{guess_model}).states(states(1, 200, 1)).controls(controls(ck, pi, 1)));
+    g.add(Phase("earth-departure", EarthDeparture{guess_model})
+              .states(states(1, 120, 1e-2))
+              .controls(controls(ck, 0.0, 1)));
+    g.add(Phase("lunar-arrival", LunarArrival{guess_model})
+              .states(states(1, 200, 1))
+              .controls(controls(ck, pi, 1)));
     PropagateOptions po;
     po.samples = 400;
     po.relative_tolerance = 1e-9;
     const double t0 = departure_guess * days_e;
-    auto ge = propagate(g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, t0, t0 + 120 * days_e,
-                        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, 0.0); },
-                        [](double, const std::vector<double>& x) { return x[0] - 60.0; }, po);
+    auto ge = propagate(
+        g, 0, {}, {r0, 0.0, 0.0, 0.0, 0.0, q2_0, gamma0}, t0, t0 + 120 * days_e,
+        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, 0.0); },
+        [](double, const std::vector<double>& x) { return x[0] - 60.0; }, po);
     const double gamma_f = ge.states.back()[6] * (kAccEarth / kAccMoon) * 1.03;
-    auto gm = propagate(g, 1, {}, {rf, 0.0, 0.0, 0.0, 0.0, q2_f, gamma_f}, 0.0, -60 * days_m,
-                        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, pi); },
-                        [](double, const std::vector<double>& x) { return x[0] - 25.0; }, po);
+    auto gm = propagate(
+        g, 1, {}, {rf, 0.0, 0.0, 0.0, 0.0, q2_f, gamma_f}, 0.0, -60 * days_m,
+        [ck](double, const std::vector<double>&) { return angles_to_controls(ck, 0.0, pi); },
+        [](double, const std::vector<double>& x) { return x[0] - 25.0; }, po);
     // Reverse into increasing time, starting where the departure guess ends.
     std::reverse(gm.time.begin(), gm.time.end());
     std::reverse(gm.states.begin(), gm.states.end());
@@ -279,13 +299,14 @@ Problem make_lunar_transfer(const Settings& s) {
     const double gamma_f = xf[6] * (kAccMoon / kAccEarth);
     const double ecc = std::hypot(xf[2], xf[3]);
     const double inc = 2 * std::atan(std::hypot(xf[4], xf[5])) * 180 / pi;
-    return nlohmann::json{{"tof_days", (m.final_time() * kTuMoon - e.initial_time() * kTuEarth) / kDay},
-                          {"mass_ratio", gamma0 / gamma_f},
-                          {"departure_days_after_perigee", e.initial_time() * kTuEarth / kDay},
-                          {"arrival_days_after_perigee", m.final_time() * kTuMoon / kDay},
-                          {"earth_revolutions", (e.states.back()[1] - e.states.front()[1]) / (2 * pi)},
-                          {"moon_revolutions", (m.states.back()[1] - m.states.front()[1]) / (2 * pi)},
-                          {"final_orbit", {{"radius_rm", xf[0]}, {"eccentricity", ecc}, {"inclination_deg", inc}}}};
+    return nlohmann::json{
+        {"tof_days", (m.final_time() * kTuMoon - e.initial_time() * kTuEarth) / kDay},
+        {"mass_ratio", gamma0 / gamma_f},
+        {"departure_days_after_perigee", e.initial_time() * kTuEarth / kDay},
+        {"arrival_days_after_perigee", m.final_time() * kTuMoon / kDay},
+        {"earth_revolutions", (e.states.back()[1] - e.states.front()[1]) / (2 * pi)},
+        {"moon_revolutions", (m.states.back()[1] - m.states.front()[1]) / (2 * pi)},
+        {"final_orbit", {{"radius_rm", xf[0]}, {"eccentricity", ecc}, {"inclination_deg", inc}}}};
   });
   // For plots: positions (departure on the ECI basis in R_E, arrival on the moon-plane basis in
   // R_M), radius, eccentricity and inclination, sampled densely from the interpolant; and the
@@ -326,8 +347,18 @@ Problem make_lunar_transfer(const Settings& s) {
         const bool angles = model->control == ControlKind::angles;
         const double alpha = angles ? u[0] : std::asin(std::clamp(u[2], -1.0, 1.0));
         const double beta = angles ? u[1] : std::atan2(u[0], u[1]);
-        double vals[] = {r[0], r[1], r[2], std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), x[0], e, inc,
-                         alpha * 180 / pi, beta * 180 / pi, 0, 0, 0};
+        double vals[] = {r[0],
+                         r[1],
+                         r[2],
+                         std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]),
+                         x[0],
+                         e,
+                         inc,
+                         alpha * 180 / pi,
+                         beta * 180 / pi,
+                         0,
+                         0,
+                         0};
         if (ip == 0) {
           double rm[3], vm[3];
           lunar::moon_state(model->moon, tt, rm, vm);
@@ -362,19 +393,36 @@ ProblemInfo info() {
                 {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
                 {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
   const std::string table = "Herman & Conway (1998), Table 1";
-  i.cases = {{"A", "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)", {},
-              {{"tof_days", 33.54}, {"mass_ratio", 0.942}, {"departure_days_after_perigee", 5.286},
-               {"arrival_days_after_perigee", 38.83}}, table},
-             {"B", "no third body (Table 1: 94.3 %, 33.32 days)", {{"third_body", "false"}},
-              {{"tof_days", 33.32}, {"mass_ratio", 0.943}, {"departure_days_after_perigee", 4.969},
-               {"arrival_days_after_perigee", 38.29}}, table},
-             {"C", "Isp 2500 s (Table 1: 88.7 %, 32.67 days)", {{"isp", "2500"}},
-              {{"tof_days", 32.67}, {"mass_ratio", 0.887}}, table},
-             {"D", "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)", {{"final_radius", "3"}},
-              {{"tof_days", 31.15}, {"mass_ratio", 0.946}}, table}};
+  i.cases = {{"A",
+              "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)",
+              {},
+              {{"tof_days", 33.54},
+               {"mass_ratio", 0.942},
+               {"departure_days_after_perigee", 5.286},
+               {"arrival_days_after_perigee", 38.83}},
+              table},
+             {"B",
+              "no third body (Table 1: 94.3 %, 33.32 days)",
+              {{"third_body", "false"}},
+              {{"tof_days", 33.32},
+               {"mass_ratio", 0.943},
+               {"departure_days_after_perigee", 4.969},
+               {"arrival_days_after_perigee", 38.29}},
+              table},
+             {"C",
+              "Isp 2500 s (Table 1: 88.7 %, 32.67 days)",
+              {{"isp", "2500"}},
+              {{"tof_days", 32.67}, {"mass_ratio", 0.887}},
+              table},
+             {"D",
+              "final radius 3 R_M (Table 1: 94.6 %, 31.15 days)",
+              {{"final_radius", "3"}},
+              {{"tof_days", 31.15}, {"mass_ratio", 0.946}},
+              table}};
   i.default_transcription = "gauss-lobatto-7";
   // Meshes on which each transcription resolves case A's TOF to better than 0.03% (docs/lunar-transfer.md).
-  i.default_segments = {{"gauss-lobatto-7", {40, 30}}, {"hermite-simpson", {160, 120}}, {"trapezoid", {600, 400}}};
+  i.default_segments = {
+      {"gauss-lobatto-7", {40, 30}}, {"hermite-simpson", {160, 120}}, {"trapezoid", {600, 400}}};
   i.make = make_lunar_transfer;
   return i;
 }
