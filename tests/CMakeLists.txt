@@ -12,6 +12,7 @@ add_executable(lobatto_tests
   test_periodic_controls.cpp
   test_second_order_jet.cpp
   test_parallel_for.cpp
+  test_input_subset.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)

@@ -78,7 +78,8 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
 // carry), and sin, cos are taken of the number K0 only: no sine of a derivative type.
 template <class T>
 T eccentric_longitude(const T& l, const T& P1, const T& P2) {
-  const double K0 = solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2));
+  const double K0 =
+      solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2));
   const double s = std::sin(K0), c = std::cos(K0);
   const T F = (K0 - l) + P1 * c - P2 * s;
   const T F1 = 1.0 - P1 * s - P2 * c;
@@ -188,12 +189,15 @@ void position_velocity(const T* x, double mu, T r[3], T v[3]) {
   position_velocity(geometry(x, mu), x, mu, r, v);
 }
 
-// Gauss variational equations (12)-(17) for the direct equinoctial set; AR, AT, AN are the
-// perturbing accelerations along the radial, transverse (in-plane, direction of motion side) and
-// orbit-normal (angular momentum) directions. As printed in the paper, which agrees with Battin.
+// Gauss variational equations (12)-(17) for the direct equinoctial set, as dx/dt = n e_l + B A
+// with A = (AR, AT, AN) the perturbing accelerations along the radial, transverse (in-plane,
+// direction of motion side) and orbit-normal (angular momentum) directions. As printed in the
+// paper, which agrees with Battin. B's 13 non-zero entries, row by row (a, l, P1, P2, Q1, Q2):
+// a: R T; l: R T N; P1: R T N; P2: R T N; Q1: N; Q2: N.
+constexpr int kGaussEntries = 13;
+
 template <class T>
-void gauss_rates(const Geometry<T>& g, const T* x, double /*mu*/, const T& AR, const T& AT,
-                 const T& AN, T dx[6]) {
+void gauss_matrix(const Geometry<T>& g, const T* x, T B[kGaussEntries]) {
   const T& a = x[0];
   const T& P1 = x[2];
   const T& P2 = x[3];
@@ -205,19 +209,48 @@ void gauss_rates(const Geometry<T>& g, const T* x, double /*mu*/, const T& AR, c
   const T& rh = g.r_over_h;
   const T one_pr = 1.0 + pr;
   const T qn = Q1 * cL - Q2 * sL;
-  const T q2 = 0.5 * (1.0 + Q1 * Q1 + Q2 * Q2) * rh * AN;
+  const T aa_h = 2.0 * a * a / g.h;
   // (12)
-  dx[0] = 2.0 * a * a / g.h * ((P2 * sL - P1 * cL) * AR + pr * AT);
-  // (13)
-  dx[1] = g.n - rh * ((g.a_ab * pr * (P1 * sL + P2 * cL) + 2.0 * g.b / a) * AR +
-                      g.a_ab * one_pr * (P1 * cL - P2 * sL) * AT + qn * AN);
+  B[0] = aa_h * (P2 * sL - P1 * cL);
+  B[1] = aa_h * pr;
+  // (13), without the mean motion
+  B[2] = -rh * (g.a_ab * pr * (P1 * sL + P2 * cL) + 2.0 * g.b / a);
+  B[3] = -rh * (g.a_ab * one_pr * (P1 * cL - P2 * sL));
+  B[4] = -rh * qn;
   // (14)
-  dx[2] = rh * (-pr * cL * AR + (P1 + one_pr * sL) * AT - P2 * qn * AN);
+  B[5] = -rh * (pr * cL);
+  B[6] = rh * (P1 + one_pr * sL);
+  B[7] = -rh * (P2 * qn);
   // (15)
-  dx[3] = rh * (pr * sL * AR + (P2 + one_pr * cL) * AT + P1 * qn * AN);
+  B[8] = rh * (pr * sL);
+  B[9] = rh * (P2 + one_pr * cL);
+  B[10] = rh * (P1 * qn);
   // (16), (17)
-  dx[4] = q2 * sL;
-  dx[5] = q2 * cL;
+  const T q2 = 0.5 * (1.0 + Q1 * Q1 + Q2 * Q2) * rh;
+  B[11] = q2 * sL;
+  B[12] = q2 * cL;
+}
+
+// dx[0..5] += B (AR, AT, AN)
+template <class T>
+void add_gauss_matrix_times(const T B[kGaussEntries], const T& AR, const T& AT, const T& AN, T dx[6]) {
+  dx[0] += B[0] * AR + B[1] * AT;
+  dx[1] += B[2] * AR + B[3] * AT + B[4] * AN;
+  dx[2] += B[5] * AR + B[6] * AT + B[7] * AN;
+  dx[3] += B[8] * AR + B[9] * AT + B[10] * AN;
+  dx[4] += B[11] * AN;
+  dx[5] += B[12] * AN;
+}
+
+template <class T>
+void gauss_rates(const Geometry<T>& g, const T* x, double /*mu*/, const T& AR, const T& AT, const T& AN,
+                 T dx[6]) {
+  T B[kGaussEntries];
+  gauss_matrix(g, x, B);
+  const T zero = g.n * 0.0;  // T(0.0) does not compile for a nested Jet
+  for (int i = 0; i < 6; ++i) dx[i] = zero;
+  dx[1] = g.n;
+  add_gauss_matrix_times(B, AR, AT, AN, dx);
 }
 
 template <class T>
@@ -414,7 +447,11 @@ inline double wrap_2pi(double x) {
 inline std::array<double, 6> equinoctial_from_classical(const Classical& c) {
   const double varpi = c.raan + c.argp;
   const double ti = std::tan(0.5 * c.i);
-  return {c.a, varpi + c.M, c.e * std::sin(varpi), c.e * std::cos(varpi), ti * std::sin(c.raan),
+  return {c.a,
+          varpi + c.M,
+          c.e * std::sin(varpi),
+          c.e * std::cos(varpi),
+          ti * std::sin(c.raan),
           ti * std::cos(c.raan)};
 }
 
@@ -437,10 +474,8 @@ inline Classical classical_from_equinoctial(const double* x) {
 // Q2 = -w_y/(1 + w_z); (f, g) are the first two columns of R; P2 = e.f, P1 = e.g with e the
 // eccentricity vector; K from the in-plane coordinates (Broucke & Cefola); l from Eq. (5).
 // Returns l in [-pi - e, pi + e]. Requires an ellipse not at i = 180 deg.
-inline std::array<double, 6> equinoctial_from_cartesian(const double r[3], const double v[3],
-                                                        double mu) {
-  const double hv[3] = {r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2],
-                        r[0] * v[1] - r[1] * v[0]};
+inline std::array<double, 6> equinoctial_from_cartesian(const double r[3], const double v[3], double mu) {
+  const double hv[3] = {r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2], r[0] * v[1] - r[1] * v[0]};
   const double hn = std::sqrt(hv[0] * hv[0] + hv[1] * hv[1] + hv[2] * hv[2]);
   const double w[3] = {hv[0] / hn, hv[1] / hn, hv[2] / hn};
   const double Q1 = w[0] / (1.0 + w[2]);

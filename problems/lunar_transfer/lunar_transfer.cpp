@@ -2,10 +2,12 @@
 // equinoctial elements, the moon on its eccentric inclined Keplerian orbit, third-body gravity
 // in both phases, minimum total time.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "framework/errors.h"
+#include "framework/input_subset.h"
 #include "framework/propagate.h"
 #include "framework/registry.h"
 #include "problems/lunar_transfer/lunar_model.h"
@@ -37,30 +39,56 @@ struct Model {
   ControlKind control = ControlKind::angles;
 };
 
-// Thrust acceleration direction in (radial, transverse, normal) from the controls.
+// Thrust acceleration Gamma u in (radial, transverse, normal) from the controls; with angles, a
+// function of (Gamma, alpha, beta) alone, differentiated on those three inputs.
 template <class T>
-void thrust_direction(const Model& m, const T* u, T d[3]) {
-  if (m.control == ControlKind::angles) {
-    const T ca = cos(u[0]);
-    d[0] = ca * sin(u[1]);
-    d[1] = ca * cos(u[1]);
-    d[2] = sin(u[0]);
-  } else {
-    d[0] = u[0];
-    d[1] = u[1];
-    d[2] = u[2];
-  }
+std::array<T, 3> thrust_acceleration(const Model& m, const T& gamma, const T* u) {
+  if (m.control == ControlKind::unit_vector) return {gamma * u[0], gamma * u[1], gamma * u[2]};
+  return on_input_subset(std::array<T, 3>{gamma, u[0], u[1]}, [](const auto& w) {
+    using S = std::decay_t<decltype(w[0])>;
+    const S ca = cos(w[1]);
+    return std::array<S, 3>{w[0] * (ca * sin(w[2])), w[0] * (ca * cos(w[2])), w[0] * sin(w[1])};
+  });
 }
 
-template <class T>
-void equations_of_motion(const Model& m, const lunar::Geometry<T>& g, const T* x, const T* u, const T* third,
-                         double exhaust, T* dx) {
-  T d[3];
-  thrust_direction(m, u, d);
+// dx/dt = n e_l + B (a_thrust + a_third) (Eqs. 12-17) and dGamma/dt = Gamma^2 / c. Everything
+// but the thrust (the orbit geometry with its Kepler solve, B, the third body) depends on the
+// orbit and the time alone: `orbit_part` computes it from (a, l, P1, P2, Q1, Q2, t) and is
+// differentiated on those 7 inputs instead of all 10 (framework/input_subset.h), about half the
+// work of the second derivatives. It returns the drift n e_l + B a_third, then B.
+template <class T, class OrbitPart>
+void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, double exhaust,
+                         const OrbitPart& orbit_part, T* dx) {
+  const std::array<T, 7> w{x[0], x[1], x[2], x[3], x[4], x[5], t};
+  const auto o = on_input_subset(w, orbit_part);
   const T& gamma = x[6];
-  lunar::gauss_rates(g, x, 1.0, gamma * d[0] + third[0], gamma * d[1] + third[1], gamma * d[2] + third[2],
-                     dx);
+  const auto thrust = thrust_acceleration(m, gamma, u);
+  for (int i = 0; i < 6; ++i) dx[i] = o[i];
+  lunar::add_gauss_matrix_times(o.data() + 6, thrust[0], thrust[1], thrust[2], dx);
   dx[6] = gamma * gamma / exhaust;
+}
+
+// The orbit part of the dynamics for either phase; third_body(g, R, w, acc) adds the phase's
+// third-body acceleration (inertial, on the phase's basis) for elements and time w.
+template <class S, class ThirdBody>
+std::array<S, 6 + lunar::kGaussEntries> orbit_part(const std::array<S, 7>& w, bool with_third_body,
+                                                   const ThirdBody& third_body) {
+  std::array<S, 6 + lunar::kGaussEntries> o;
+  const auto g = lunar::geometry(w.data(), 1.0);  // one Kepler solve per evaluation
+  S* B = o.data() + 6;
+  lunar::gauss_matrix(g, w.data(), B);
+  const S zero = g.n * 0.0;
+  for (int i = 0; i < 6; ++i) o[i] = zero;
+  o[1] = g.n;
+  if (with_third_body) {
+    S R[9], r[3], acc[3], local[3];
+    lunar::rotation_R(w[4], w[5], R);
+    lunar::position(g, R, r);
+    third_body(r, w[6], acc);
+    lunar::to_local_with_R(g, R, acc, local);
+    lunar::add_gauss_matrix_times(B, local[0], local[1], local[2], o.data());
+  }
+  return o;
 }
 
 // Earth-centred inertial, Earth canonical units, t in Earth TU since lunar perigee.
@@ -68,17 +96,17 @@ struct EarthDeparture {
   std::shared_ptr<const Model> m;
   template <class T>
   void operator()(const T* x, const T* u, const T& t, T* dx) const {
-    const auto g = lunar::geometry(x, 1.0);  // one Kepler solve per evaluation
-    T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
-    if (m->third_body) {
-      T R[9], r[3], rm[3], acc[3];
-      lunar::rotation_R(x[4], x[5], R);
-      lunar::position(g, R, r);
-      lunar::moon_position(m->moon, m->S, t, rm);
-      lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
-      lunar::to_local_with_R(g, R, acc, third);
-    }
-    equations_of_motion(*m, g, x, u, third, m->exhaust_earth, dx);
+    equations_of_motion(
+        *m, x, u, t, m->exhaust_earth,
+        [this](const auto& w) {
+          return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
+            using S = std::decay_t<decltype(tw)>;
+            S rm[3];
+            lunar::moon_position(m->moon, m->S, tw, rm);
+            lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
+          });
+        },
+        dx);
   }
 };
 
@@ -87,18 +115,18 @@ struct LunarArrival {
   std::shared_ptr<const Model> m;
   template <class T>
   void operator()(const T* x, const T* u, const T& t, T* dx) const {
-    const auto g = lunar::geometry(x, 1.0);
-    T third[3] = {x[0] * 0.0, x[0] * 0.0, x[0] * 0.0};
-    if (m->third_body) {
-      T R[9], r[3], rm[3], acc[3];
-      lunar::rotation_R(x[4], x[5], R);
-      lunar::position(g, R, r);
-      lunar::moon_position_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm);  // Eq. (26a)
-      for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
-      lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
-      lunar::to_local_with_R(g, R, acc, third);
-    }
-    equations_of_motion(*m, g, x, u, third, m->exhaust_moon, dx);
+    equations_of_motion(
+        *m, x, u, t, m->exhaust_moon,
+        [this](const auto& w) {
+          return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
+            using S = std::decay_t<decltype(tw)>;
+            S rm[3];
+            lunar::moon_position_mcnr(m->moon, tw * (kTuMoon / kTuEarth), rm);  // Eq. (26a)
+            for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
+            lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
+          });
+        },
+        dx);
   }
 };
 

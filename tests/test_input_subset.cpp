@@ -1,0 +1,102 @@
+// on_input_subset: a part of a function evaluated in a derivative type as wide as its own inputs
+// gives the derivatives of the same part evaluated in the full-width type, to rounding (the
+// compiler fuses multiply-adds differently in loops of different lengths; a misplaced entry would
+// be off by its whole size), for first
+// (ceres::Jet) and second (SecondOrderJet) derivatives, and falls back to the full width when its
+// arguments are not independent inputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "framework/autodiff.h"
+#include "framework/input_subset.h"
+
+namespace lobatto {
+namespace {
+
+constexpr int N = 6;
+using S = SecondOrderJet<N>;
+using J = Jet1<N>;
+
+// The part: three outputs of inputs 4, 1 and 3 (deliberately out of order).
+template <class T>
+std::array<T, 3> part(const std::array<T, 3>& w) {
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
+  return {sin(w[0]) * w[1] + w[2] * w[2] * w[0], exp(w[1] * w[2]) / (1.0 + w[0] * w[0]),
+          sqrt(2.0 + cos(w[2] * w[1]))};
+}
+// The whole function: the part's results combined with the other inputs.
+template <class T>
+std::array<T, 3> whole(const T* z, bool narrow) {
+  const std::array<T, 3> w{z[4], z[1], z[3]};
+  const auto p = narrow ? on_input_subset(w, [](const auto& v) { return part(v); }) : part(w);
+  return {p[0] * z[0] + z[2], p[1] * z[5] * z[5], p[2] * z[0] * z[2]};
+}
+
+const double kAt[N] = {0.3, -0.7, 1.1, 0.45, -1.3, 0.8};
+
+void expect_same(double narrow, double wide, const char* what, int m, int k) {
+  EXPECT_NEAR(narrow, wide, 1e-14 * std::max(1.0, std::abs(wide)))
+      << what << " of output " << m << ", entry " << k;
+}
+
+TEST(InputSubset, SecondDerivativesAreThoseOfTheFullWidth) {
+  S z[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k);
+  const auto narrow = whole(z, true), wide = whole(z, false);
+  for (int m = 0; m < 3; ++m) {
+    expect_same(narrow[m].a, wide[m].a, "value", m, 0);
+    for (int i = 0; i < N; ++i) expect_same(narrow[m].v[i], wide[m].v[i], "gradient", m, i);
+    for (int k = 0; k < S::kPacked; ++k) expect_same(narrow[m].h[k], wide[m].h[k], "Hessian", m, k);
+  }
+  // Not vacuous: second derivatives across the subset and the rest are there.
+  EXPECT_NE(wide[0].h[S::packed(4, 0)], 0.0);
+  EXPECT_NE(wide[0].h[S::packed(4, 1)], 0.0);
+  EXPECT_NE(wide[1].h[S::packed(5, 3)], 0.0);
+}
+
+TEST(InputSubset, FirstDerivativesAreThoseOfTheFullWidth) {
+  J z[N];
+  for (int k = 0; k < N; ++k) z[k] = J(kAt[k], k);
+  const auto narrow = whole(z, true), wide = whole(z, false);
+  for (int m = 0; m < 3; ++m) {
+    expect_same(narrow[m].a, wide[m].a, "value", m, 0);
+    for (int i = 0; i < N; ++i) expect_same(narrow[m].v[i], wide[m].v[i], "gradient", m, i);
+  }
+}
+
+TEST(InputSubset, DoublesPassStraightThrough) {
+  const auto narrow = whole(kAt, true), wide = whole(kAt, false);
+  for (int m = 0; m < 3; ++m) EXPECT_EQ(narrow[m], wide[m]);
+}
+
+// Arguments that are not distinct independent inputs cannot be narrowed; the result is still right.
+TEST(InputSubset, ComposedOrRepeatedArgumentsFallBackToTheFullWidth) {
+  S z[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k);
+  const auto f = [](const auto& v) { return part(v); };
+  const std::array<S, 3> composed{z[4] * z[0], z[1], z[3]};
+  const std::array<S, 3> repeated{z[1], z[1], z[3]};
+  for (const auto& w : {composed, repeated}) {
+    const auto r = on_input_subset(w, f), ref = part(w);
+    for (int m = 0; m < 3; ++m) {
+      EXPECT_EQ(r[m].a, ref[m].a);
+      for (int i = 0; i < N; ++i) EXPECT_EQ(r[m].v[i], ref[m].v[i]);
+      for (int k = 0; k < S::kPacked; ++k) EXPECT_EQ(r[m].h[k], ref[m].h[k]);
+    }
+  }
+  // The repeated input's second derivative is the full one, d2/dz1^2 of part(z1, z1, z3).
+  const auto r = on_input_subset(repeated, f);
+  const double h = 1e-4;
+  auto p0 = [&](double z1) { return part(std::array<double, 3>{z1, z1, kAt[3]})[0]; };
+  const double fd = (p0(kAt[1] + h) - 2 * p0(kAt[1]) + p0(kAt[1] - h)) / (h * h);
+  EXPECT_NEAR(r[0].h[S::packed(1, 1)], fd, 1e-6);
+}
+
+}  // namespace
+}  // namespace lobatto
