@@ -1,8 +1,10 @@
 #include "transcriptions/collocation_nlp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
@@ -26,6 +28,9 @@ struct PointEval {
   std::vector<Eigen::MatrixXd> H;  // nq of m x m
 };
 }  // namespace
+
+// Row-major: the chain's matrices are added and scaled a whole block of state rows at a time.
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct CollocationNlp::PhaseData {
   int nx = 0, nu = 0, np = 0, m = 0;  // m = width of z = [x, u, p, t]
@@ -54,6 +59,10 @@ struct CollocationNlp::PhaseData {
   std::vector<double> seg_obj;
   std::vector<Eigen::RowVectorXd> seg_grad;
   std::vector<Eigen::MatrixXd> seg_hess;
+  // Per segment and point: Zp = d z_j / d v and GZ = G_j Zp (eval_phase), kept from a Jacobian's
+  // pass for the Hessian's at the same x (chain_valid) instead of being formed twice.
+  std::vector<std::vector<RowMatrix>> seg_Zp, seg_GZ;
+  bool chain_valid = false;
   // segment-local offsets
   int lx(int node, int r) const { return node * nx + r; }
   int lu(int point, int r) const { return nn * nx + point * nu + r; }
@@ -79,6 +88,68 @@ double magnitude_floor(double m, double lo, double hi) {
   return b > 1e-12 ? b : 1.0;
 }
 
+}  // namespace
+
+namespace {
+// out (rows x nv, row-major) = A Z with A (rows x depth) column-major of leading dimension lda
+// and Z the first depth rows of a row-major matrix with nv columns. The chain's products are
+// small (7 x 7 times 7 x 44 for the lunar problem): written out, each output entry is summed in
+// registers over the short depth with the loop over entries vectorised, which the compiler does
+// when the depth (a state count) is a constant: instances for up to 16 states, a loop beyond.
+// Measured on the lunar segments: 2.6x faster than Eigen's product (which packs its operands
+// first), 3x faster than rank-1 updates.
+constexpr int kMaxDepth = 48;  // depth is a state count: below the 48 inputs AD is compiled for
+template <int D>
+void row_combination(const double* A, int lda, int rows, int depth_rt, const double* Z, int nv, double* out) {
+  const int depth = D > 0 ? D : depth_rt;
+  double c[D > 0 ? D : kMaxDepth];  // local: the stores to out cannot alias it
+  for (int r = 0; r < rows; ++r) {
+    double* o = out + static_cast<size_t>(r) * nv;
+    for (int l = 0; l < depth; ++l) c[l] = A[r + static_cast<size_t>(l) * lda];
+    for (int b = 0; b < nv; ++b) {
+      double sum = 0;
+      for (int l = 0; l < depth; ++l) sum += c[l] * Z[static_cast<size_t>(l) * nv + b];
+      o[b] = sum;
+    }
+  }
+}
+
+// H (n x n, column-major) += X^T Y for X, Y (depth x n, row-major), on the lower triangle (and
+// the few entries above it that keep each column's loop on whole vectors).
+template <int D>
+void add_lower_xty(const double* X, const double* Y, int depth_rt, int n, double* H) {
+  const int depth = D > 0 ? D : depth_rt;
+  double y[D > 0 ? D : kMaxDepth];  // local: the stores to H cannot alias it
+  for (int b = 0; b < n; ++b) {
+    double* h = H + static_cast<size_t>(b) * n;
+    for (int k = 0; k < depth; ++k) y[k] = Y[static_cast<size_t>(k) * n + b];
+    for (int a = b & ~7; a < n; ++a) {
+      double sum = 0;
+      for (int k = 0; k < depth; ++k) sum += X[static_cast<size_t>(k) * n + a] * y[k];
+      h[a] += sum;
+    }
+  }
+}
+
+using RowCombination = void (*)(const double*, int, int, int, const double*, int, double*);
+using AddLowerXty = void (*)(const double*, const double*, int, int, double*);
+template <int... D>
+constexpr std::array<RowCombination, sizeof...(D) + 1> row_combinations(std::integer_sequence<int, D...>) {
+  return {&row_combination<0>, &row_combination<D + 1>...};
+}
+template <int... D>
+constexpr std::array<AddLowerXty, sizeof...(D) + 1> add_lower_xtys(std::integer_sequence<int, D...>) {
+  return {&add_lower_xty<0>, &add_lower_xty<D + 1>...};
+}
+constexpr auto kRowCombination = row_combinations(std::make_integer_sequence<int, 16>{});
+constexpr auto kAddLowerXty = add_lower_xtys(std::make_integer_sequence<int, 16>{});
+void row_combination(const double* A, int lda, int rows, int depth, const double* Z, int nv, double* out) {
+  kRowCombination[depth < static_cast<int>(kRowCombination.size()) ? depth : 0](A, lda, rows, depth, Z, nv,
+                                                                                out);
+}
+void add_lower_xty(const double* X, const double* Y, int depth, int n, double* H) {
+  kAddLowerXty[depth < static_cast<int>(kAddLowerXty.size()) ? depth : 0](X, Y, depth, n, H);
+}
 }  // namespace
 
 // Evaluates the stacked per-point function q = [f, path..., L] at z.
@@ -504,6 +575,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
                      std::equal(pd.eval_x.begin(), pd.eval_x.end(), x);
   if (!reuse) {
     pd.eval_level = -1;  // until both sweeps below have finished
+    pd.chain_valid = false;
     node.resize(pd.npts);
     parallel_for(pd.npts, threads, [&](int k) {
       if (pd.xvar[k] < 0) return;
@@ -587,13 +659,21 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int a = 0; a < nv; ++a)
         for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += seg_hess[slot](a, b);
   };
+  // Zp and GZ depend on x only: a Hessian right after a Jacobian at the same x reuses them.
+  const bool chain_known = level == 2 && reuse && pd.chain_valid;
+  if (level >= 1) {
+    pd.seg_Zp.resize(pd.S);
+    pd.seg_GZ.resize(pd.S);
+  }
   parallel_for(pd.S, threads, [&](int s) {
     const int slot = direct ? 0 : s;
-    thread_local std::vector<Eigen::MatrixXd> Zp, GZ;
-    thread_local Eigen::RowVectorXd dh;
-    thread_local Eigen::MatrixXd Jd, Hz;
-    Zp.resize(pd.P);
-    GZ.resize(pd.P);
+    thread_local Eigen::RowVectorXd dh, rr;
+    thread_local Eigen::VectorXd omega, eta;
+    thread_local RowMatrix Jd, W, C;
+    thread_local Eigen::MatrixXd Hz;
+    thread_local Eigen::VectorXd BF, EF;
+    thread_local std::vector<Eigen::VectorXd> defect, alpha, wc;
+    thread_local std::vector<const PointEval*> pe;
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
     const double h = sigma_s * (tf - t0);
@@ -603,12 +683,13 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       const int ci = static_cast<int>(std::find(sc.colloc.begin(), sc.colloc.end(), j) - sc.colloc.begin());
       return col[ci];
     };
-    std::vector<const PointEval*> pe(pd.P);
+    pe.resize(pd.P);
     for (int j = 0; j < pd.P; ++j) pe[j] = &point_eval(j);
 
     // Values.
-    std::vector<Eigen::VectorXd> defect(pd.ndef, Eigen::VectorXd::Zero(nx));
+    defect.resize(pd.ndef);
     for (int jd = 0; jd < pd.ndef; ++jd) {
+      defect[jd].setZero(nx);
       for (int i = 0; i < pd.nn; ++i)
         defect[jd] += sc.D(jd, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[base + sc.nodes[i]], nx);
       for (int j = 0; j < pd.P; ++j)
@@ -629,6 +710,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       return;
     }
 
+    std::vector<RowMatrix>& Zp = pd.seg_Zp[s];
+    std::vector<RowMatrix>& GZ = pd.seg_GZ[s];
+    Zp.resize(pd.P);
+    GZ.resize(pd.P);
     dh.setZero(nv);  // d h / d v
     dh[pd.lt0()] = -sigma_s;
     dh[pd.ltf()] = sigma_s;
@@ -639,53 +724,88 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         H.col(c) += dh[c] * r.transpose();
       }
     };
-    // Column of v that input a of point j's z selects, with its weight (time: two columns).
-    auto targets = [&](int j, int node_index, int a, int* c, double* w) {
-      if (a < nx) return c[0] = pd.lx(node_index, a), w[0] = 1.0, 1;
-      if (a < nx + nu) return c[0] = pd.lu(j, a - nx), w[0] = 1.0, 1;
-      if (a < nx + nu + np) return c[0] = pd.lp(a - nx - nu), w[0] = 1.0, 1;
-      const double tk = pd.tau[base + j];
-      c[0] = pd.lt0(), w[0] = 1 - tk, c[1] = pd.ltf(), w[1] = tk;
-      return 2;
+    // Point j's z = [x, u, p, t] in terms of the segment's variables v: x is a node's own state
+    // (nodes) or the interpolant (collocation points, Zp's dense rows); u and p select contiguous
+    // columns; t = (1 - tau) t0 + tau tf. A selection is a block copy, not a product.
+    struct Run {
+      int z, v, n;  // z rows [z, z + n) select v columns [v, v + n)
     };
-    for (int i = 0; i < pd.nn; ++i) {
-      const int j = sc.nodes[i];
-      GZ[j].setZero(pd.nq, nv);
-      for (int a = 0; a < m; ++a) {
-        int c[2];
-        double w[2];
-        const int nt = targets(j, i, a, c, w);
-        for (int t = 0; t < nt; ++t) GZ[j].col(c[t]) += w[t] * pe[j]->G.col(a);
+    auto runs_of = [&](int j, int node_index, Run* r) {
+      int k = 0;
+      if (node_index >= 0) r[k++] = {0, pd.lx(node_index, 0), nx};
+      if (nu > 0) r[k++] = {nx, pd.lu(j, 0), nu};
+      if (np > 0) r[k++] = {nx + nu, pd.lp(0), np};
+      return k;
+    };
+    // Hs += P^T Hz P for P: the runs and the time row (weights 1 - tau, tau on t0, tf).
+    auto add_selected = [&](Eigen::MatrixXd& H, const Eigen::MatrixXd& Hz, const Run* r, int k, int j) {
+      const double tk = pd.tau[base + j];
+      const int t0c = pd.lt0(), tfc = pd.ltf(), zt = m - 1;
+      for (int p = 0; p < k; ++p) {
+        for (int q = 0; q < k; ++q)
+          H.block(r[p].v, r[q].v, r[p].n, r[q].n) += Hz.block(r[p].z, r[q].z, r[p].n, r[q].n);
+        const auto hz = Hz.col(zt).segment(r[p].z, r[p].n);
+        H.col(t0c).segment(r[p].v, r[p].n) += (1 - tk) * hz;
+        H.col(tfc).segment(r[p].v, r[p].n) += tk * hz;
+        H.row(t0c).segment(r[p].v, r[p].n) += (1 - tk) * hz.transpose();
+        H.row(tfc).segment(r[p].v, r[p].n) += tk * hz.transpose();
       }
+      const double htt = Hz(zt, zt);
+      H(t0c, t0c) += (1 - tk) * (1 - tk) * htt;
+      H(tfc, tfc) += tk * tk * htt;
+      H(t0c, tfc) += (1 - tk) * tk * htt;
+      H(tfc, t0c) += (1 - tk) * tk * htt;
+    };
+    // Row-major M (rows x nv) += A Pr for Pr: the runs of rows >= nx and the time row (A: rows x m).
+    auto add_rest_columns = [&](auto& M, const auto& A, const Run* r, int k, int j) {
+      const double tk = pd.tau[base + j];
+      for (int p = 0; p < k; ++p)
+        if (r[p].z >= nx) M.middleCols(r[p].v, r[p].n) += A.middleCols(r[p].z, r[p].n);
+      M.col(pd.lt0()) += (1 - tk) * A.col(m - 1);
+      M.col(pd.ltf()) += tk * A.col(m - 1);
+    };
+    Run runs[3];
+    for (int i = 0; i < pd.nn && !chain_known; ++i) {
+      const int j = sc.nodes[i];
+      RowMatrix& Gj = GZ[j];
+      Gj.setZero(pd.nq, nv);
+      const int k = runs_of(j, i, runs);
+      for (int p = 0; p < k; ++p)
+        Gj.middleCols(runs[p].v, runs[p].n) = pe[j]->G.middleCols(runs[p].z, runs[p].n);
+      const double tk = pd.tau[base + j];
+      Gj.col(pd.lt0()) += (1 - tk) * pe[j]->G.col(m - 1);
+      Gj.col(pd.ltf()) += tk * pe[j]->G.col(m - 1);
     }
-    for (int ci = 0; ci < pd.nc; ++ci) {
+    for (int ci = 0; ci < pd.nc && !chain_known; ++ci) {
       const int j = sc.colloc[ci];
-      Eigen::MatrixXd& Z = Zp[j];
+      RowMatrix& Z = Zp[j];
       Z.setZero(m, nv);
       const double tk = pd.tau[base + j];
       for (int r = 0; r < nu; ++r) Z(nx + r, pd.lu(j, r)) = 1;
       for (int q = 0; q < np; ++q) Z(nx + nu + q, pd.lp(q)) = 1;
       Z(m - 1, pd.lt0()) = 1 - tk;
       Z(m - 1, pd.ltf()) = tk;
-      Eigen::VectorXd BF = Eigen::VectorXd::Zero(nx);
+      BF.setZero(nx);
       for (int i = 0; i < pd.nn; ++i) {
         const int jn = sc.nodes[i];
-        for (int r = 0; r < nx; ++r) Z(r, pd.lx(i, r)) += sc.A(ci, i);
+        Z.block(0, pd.lx(i, 0), nx, nx).diagonal().array() += sc.A(ci, i);
         Z.topRows(nx) += (h * sc.B(ci, i)) * GZ[jn].topRows(nx);
         BF += sc.B(ci, i) * pe[jn]->q.head(nx);
       }
       Z.col(pd.lt0()).head(nx) -= sigma_s * BF;  // Z.topRows(nx) += BF * dh
       Z.col(pd.ltf()).head(nx) += sigma_s * BF;
-      GZ[j].noalias() = col[ci].G * Z;
+      // GZ = G Z: the state rows of Z are dense, the others select columns.
+      GZ[j].resize(pd.nq, nv);
+      row_combination(col[ci].G.data(), pd.nq, pd.nq, nx, Z.data(), nv, GZ[j].data());
+      add_rest_columns(GZ[j], col[ci].G, runs, runs_of(j, -1, runs), j);
     }
 
     if (level == 1) {
       if (jac) {
         for (int jd = 0; jd < pd.ndef; ++jd) {
           Jd.setZero(nx, nv);
-          Eigen::VectorXd EF = Eigen::VectorXd::Zero(nx);
-          for (int i = 0; i < pd.nn; ++i)
-            for (int r = 0; r < nx; ++r) Jd(r, pd.lx(i, r)) += sc.D(jd, i);
+          EF.setZero(nx);
+          for (int i = 0; i < pd.nn; ++i) Jd.block(0, pd.lx(i, 0), nx, nx).diagonal().array() += sc.D(jd, i);
           for (int j = 0; j < pd.P; ++j) {
             if (sc.E(jd, j) == 0.0) continue;
             Jd += (h * sc.E(jd, j)) * GZ[j].topRows(nx);
@@ -693,15 +813,14 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
           }
           Jd.col(pd.lt0()) -= sigma_s * EF;
           Jd.col(pd.ltf()) += sigma_s * EF;
-          for (int r = 0; r < nx; ++r)
-            for (int a = 0; a < nv; ++a) {
-              const int idx = pd.defect_jidx[s][(jd * nx + r) * nv + a];
-              if (idx >= 0) jac[idx] += Jd(r, a);
-            }
+          const int* idx = pd.defect_jidx[s].data() + jd * nx * nv;
+          const double* d = Jd.data();  // row-major: the same order as idx
+          for (int e = 0; e < nx * nv; ++e)
+            if (idx[e] >= 0) jac[idx[e]] += d[e];
         }
         for (int ci = 0; ci < pd.nc; ++ci) {
           if (pd.npath == 0) break;
-          const Eigen::MatrixXd& GZc = GZ[sc.colloc[ci]];
+          const RowMatrix& GZc = GZ[sc.colloc[ci]];
           for (int i = 0; i < pd.npath; ++i)
             for (int a = 0; a < nv; ++a) {
               const int idx = pd.cpath_jidx[s][(ci * pd.npath + i) * nv + a];
@@ -719,8 +838,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
 
     // level 2: Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) + sigma * integral.
-    std::vector<Eigen::VectorXd> alpha(pd.P, Eigen::VectorXd::Zero(pd.nq));  // multiplied by h
+    // Only Hs's lower triangle is read (add_shared).
+    alpha.resize(pd.P);  // multiplied by h
     for (int j = 0; j < pd.P; ++j) {
+      alpha[j].setZero(pd.nq);
       for (int jd = 0; jd < pd.ndef; ++jd)
         if (sc.E(jd, j) != 0.0)
           alpha[j].head(nx) += sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(
@@ -729,46 +850,55 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
     Eigen::MatrixXd& Hs = seg_hess[slot];
     Hs.setZero(nv, nv);
-    std::vector<Eigen::VectorXd> wc(pd.nc);
+    wc.resize(pd.nc);
     for (int ci = 0; ci < pd.nc; ++ci) {
       const int j = sc.colloc[ci];
-      Eigen::VectorXd omega = h * alpha[j];
+      omega = h * alpha[j];
       for (int i = 0; i < pd.npath; ++i) omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
-      wc[ci] = (omega.transpose() * col[ci].G).head(nx).transpose();
+      wc[ci].noalias() = col[ci].G.leftCols(nx).transpose() * omega;
       Hz.setZero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * col[ci].H[q];
-      Hs.noalias() += Zp[j].transpose() * (Hz * Zp[j]);
-      const Eigen::RowVectorXd rr = alpha[j].transpose() * GZ[j];
+      // Hs += Zp^T Hz Zp with Zp = [Zx; Zr]: Zx (the state rows) is dense, Zr selects columns, so
+      // Zx^T Hxx Zx is the one matrix product; the Zr terms are block additions.
+      const auto Zx = Zp[j].topRows(nx);
+      W.resize(nx, nv);
+      row_combination(Hz.data(), m, nx, nx, Zx.data(), nv, W.data());
+      add_lower_xty(Zx.data(), W.data(), nx, nv, Hs.data());
+      C.resize(m - nx, nv);  // Hrx Zx
+      row_combination(Hz.data() + nx, m, m - nx, nx, Zx.data(), nv, C.data());
+      const int k = runs_of(j, -1, runs);
+      // Zr^T (Hrx Zx) and its transpose
+      for (int p = 0; p < k; ++p) {
+        Hs.middleRows(runs[p].v, runs[p].n) += C.middleRows(runs[p].z - nx, runs[p].n);
+        Hs.middleCols(runs[p].v, runs[p].n) += C.middleRows(runs[p].z - nx, runs[p].n).transpose();
+      }
+      const double tk = pd.tau[base + j];
+      for (const auto& [c, w] : {std::pair{pd.lt0(), 1 - tk}, std::pair{pd.ltf(), tk}}) {
+        Hs.row(c) += w * C.row(m - 1 - nx);
+        Hs.col(c) += w * C.row(m - 1 - nx).transpose();
+      }
+      add_selected(Hs, Hz, runs, k, j);  // Zr^T Hrr Zr
+      rr.noalias() = alpha[j].transpose() * GZ[j];
       add_dh_outer(Hs, rr);
     }
     for (int i = 0; i < pd.nn; ++i) {
       const int j = sc.nodes[i];
-      Eigen::VectorXd eta = alpha[j];
+      eta = alpha[j];
       for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
-      const Eigen::VectorXd omega = h * eta;
+      omega = h * eta;
       Hz.setZero(m, m);
       for (int q = 0; q < pd.nq; ++q)
         if (omega[q] != 0.0) Hz += omega[q] * pe[j]->H[q];
-      // Zp of a node is a selection (plus the two time columns): scatter instead of multiplying.
-      for (int a = 0; a < m; ++a) {
-        int ca[2], cb[2];
-        double wa[2], wb[2];
-        const int na = targets(j, i, a, ca, wa);
-        for (int b = 0; b < m; ++b) {
-          if (Hz(a, b) == 0.0) continue;
-          const int nb = targets(j, i, b, cb, wb);
-          for (int p = 0; p < na; ++p)
-            for (int q = 0; q < nb; ++q) Hs(ca[p], cb[q]) += wa[p] * wb[q] * Hz(a, b);
-        }
-      }
-      const Eigen::RowVectorXd rr = eta.transpose() * GZ[j];
+      add_selected(Hs, Hz, runs, runs_of(j, i, runs), j);  // a node's Zp is a selection
+      rr.noalias() = eta.transpose() * GZ[j];
       add_dh_outer(Hs, rr);
     }
     if (direct) add_shared(s, slot);
   });
   if (!direct)
     for (int s = 0; s < pd.S; ++s) add_shared(s, s);
+  if (level >= 1) pd.chain_valid = true;  // for the points evaluated at this x
 }
 
 void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad,
