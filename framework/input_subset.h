@@ -18,6 +18,11 @@
 // a unit vector, no second derivative) of a distinct index, as they are where the framework
 // evaluates a point function; anything else (a composed argument, the same input twice, a
 // nested Jet) is evaluated in T as it is, so the result is right in every case.
+//
+// affine_on_input_subsets(wa, fa, wb, fb) is the common case of dynamics affine in a vector of
+// functions of other inputs (a thrust acceleration of the controls and the mass, say):
+// y = c(wa) + M(wa) g(wb), each part differentiated on its own subset, the product rule across
+// them done once per output instead of in full-width arithmetic for every product.
 #pragma once
 
 #include <ceres/jet.h>
@@ -37,28 +42,56 @@ auto on_input_subset(const std::array<T, K>& w, F&& f) {
 }
 
 namespace detail {
-// Index of the input that x is the seed of, or -1.
+// R, the number of outputs, from fa's R (1 + C) and fb's C values.
+template <class A, class G>
+constexpr std::size_t affine_rows() {
+  constexpr std::size_t na = std::tuple_size_v<A>, c = std::tuple_size_v<G>;
+  static_assert(na % (c + 1) == 0,
+                "fa returns c (R values), then M (R x C, row-major); fb returns g (C values)");
+  return na / (c + 1);
+}
+template <class T, class A, class G>
+auto affine_combine(const A& a, const G& g) {
+  constexpr std::size_t R = affine_rows<A, G>(), C = std::tuple_size_v<G>;
+  std::array<T, R> y;
+  for (std::size_t i = 0; i < R; ++i) {
+    y[i] = a[i];
+    for (std::size_t k = 0; k < C; ++k) y[i] += a[R + i * C + k] * g[k];
+  }
+  return y;
+}
+}  // namespace detail
+
+// y = c(wa) + M(wa) g(wb) for any scalar type, in that type.
+template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<T, KA>& wa, FA&& fa, const std::array<T, KB>& wb, FB&& fb) {
+  return detail::affine_combine<T>(fa(wa), fb(wb));
+}
+
+namespace detail {
+// Index of the input that x is the seed of, or -1. (Branch-free scans: this runs for every
+// argument of every narrowed evaluation.)
+template <int N>
+int seed_index(const double* v, const double* h, int nh) {
+  bool curved = false;
+  for (int k = 0; k < nh; ++k) curved |= h[k] != 0.0;
+  int nonzero = 0, index = -1;
+  bool unit = true;
+  for (int i = 0; i < N; ++i) {
+    const bool nz = v[i] != 0.0;
+    nonzero += nz;
+    unit &= !nz || v[i] == 1.0;
+    index = nz ? i : index;
+  }
+  return !curved && unit && nonzero == 1 ? index : -1;
+}
 template <int N>
 int seed_index(const SecondOrderJet<N>& x) {
-  for (double h : x.h)
-    if (h != 0.0) return -1;
-  int k = -1;
-  for (int i = 0; i < N; ++i) {
-    if (x.v[i] == 0.0) continue;
-    if (x.v[i] != 1.0 || k >= 0) return -1;
-    k = i;
-  }
-  return k;
+  return seed_index<N>(x.v, x.h, SecondOrderJet<N>::kPacked);
 }
 template <int N>
 int seed_index(const ceres::Jet<double, N>& x) {
-  int k = -1;
-  for (int i = 0; i < N; ++i) {
-    if (x.v[i] == 0.0) continue;
-    if (x.v[i] != 1.0 || k >= 0) return -1;
-    k = i;
-  }
-  return k;
+  return seed_index<N>(x.v.data(), nullptr, 0);
 }
 // Fills idx with the seeds' input indices; false unless all are seeds of distinct inputs.
 template <class T, std::size_t K>
@@ -70,6 +103,20 @@ bool seed_indices(const std::array<T, K>& w, int (&idx)[K]) {
       if (idx[l] == idx[k]) return false;
   }
   return true;
+}
+// Both subsets independent inputs, and no input in both.
+template <class T, std::size_t KA, std::size_t KB>
+bool disjoint_seed_indices(const std::array<T, KA>& wa, int (&ia)[KA], const std::array<T, KB>& wb,
+                           int (&ib)[KB]) {
+  if (!seed_indices(wa, ia) || !seed_indices(wb, ib)) return false;
+  for (int i : ia)
+    for (int j : ib)
+      if (i == j) return false;
+  return true;
+}
+template <int N>
+constexpr int wide_packed(int i, int j) {
+  return i >= j ? SecondOrderJet<N>::packed(i, j) : SecondOrderJet<N>::packed(j, i);
 }
 }  // namespace detail
 
@@ -90,7 +137,7 @@ auto on_input_subset(const std::array<SecondOrderJet<N>, K>& w, F&& f) {
   for (std::size_t k = 0; k < K; ++k)
     for (std::size_t l = 0; l <= k; ++l) {
       const int i = idx[k], j = idx[l];
-      to_wide[Narrow::packed(k, l)] = i >= j ? Wide::packed(i, j) : Wide::packed(j, i);
+      to_wide[Narrow::packed(k, l)] = detail::wide_packed<N>(i, j);
     }
   Result out;  // zero-filled by the default constructor
   for (std::size_t m = 0; m < r.size(); ++m) {
@@ -120,6 +167,83 @@ auto on_input_subset(const std::array<ceres::Jet<double, N>, K>& w, F&& f) {
     for (std::size_t k = 0; k < K; ++k) out[m].v[idx[k]] = r[m].v[k];
   }
   return out;
+}
+
+template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& fa,
+                             const std::array<SecondOrderJet<N>, KB>& wb, FB&& fb) {
+  using Wide = SecondOrderJet<N>;
+  using NA = SecondOrderJet<static_cast<int>(KA)>;
+  using NB = SecondOrderJet<static_cast<int>(KB)>;
+  int ia[KA], ib[KB];
+  if (!detail::disjoint_seed_indices(wa, ia, wb, ib)) return detail::affine_combine<Wide>(fa(wa), fb(wb));
+  std::array<NA, KA> na;
+  std::array<NB, KB> nb;
+  for (std::size_t k = 0; k < KA; ++k) na[k] = NA::variable(wa[k].a, static_cast<int>(k));
+  for (std::size_t k = 0; k < KB; ++k) nb[k] = NB::variable(wb[k].a, static_cast<int>(k));
+  const auto a = fa(na);
+  const auto g = fb(nb);
+  constexpr std::size_t R = detail::affine_rows<std::decay_t<decltype(a)>, std::decay_t<decltype(g)>>();
+  constexpr std::size_t C = std::tuple_size_v<std::decay_t<decltype(g)>>;
+  std::array<Wide, R> y;  // zero-filled by the default constructor
+  for (std::size_t i = 0; i < R; ++i) {
+    // On wa: c + M g(wb) with g's value; on wb: M's value times g; across: grad M_ik grad g_k^T.
+    NA ya = a[i];
+    NB yb(0.0);
+    for (std::size_t k = 0; k < C; ++k) {
+      ya += a[R + i * C + k] * g[k].a;
+      yb += g[k] * a[R + i * C + k].a;
+    }
+    Wide& o = y[i];
+    o.a = ya.a;
+    for (std::size_t p = 0; p < KA; ++p) {
+      o.v[ia[p]] = ya.v[p];
+      for (std::size_t q = 0; q <= p; ++q) o.h[detail::wide_packed<N>(ia[p], ia[q])] = ya.h[NA::packed(p, q)];
+    }
+    for (std::size_t p = 0; p < KB; ++p) {
+      o.v[ib[p]] = yb.v[p];
+      for (std::size_t q = 0; q <= p; ++q) o.h[detail::wide_packed<N>(ib[p], ib[q])] = yb.h[NB::packed(p, q)];
+    }
+    for (std::size_t p = 0; p < KA; ++p)
+      for (std::size_t q = 0; q < KB; ++q) {
+        double cross = 0.0;
+        for (std::size_t k = 0; k < C; ++k) cross += a[R + i * C + k].v[p] * g[k].v[q];
+        o.h[detail::wide_packed<N>(ia[p], ib[q])] = cross;
+      }
+  }
+  return y;
+}
+
+template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<ceres::Jet<double, N>, KA>& wa, FA&& fa,
+                             const std::array<ceres::Jet<double, N>, KB>& wb, FB&& fb) {
+  using Wide = ceres::Jet<double, N>;
+  using NA = ceres::Jet<double, static_cast<int>(KA)>;
+  using NB = ceres::Jet<double, static_cast<int>(KB)>;
+  int ia[KA], ib[KB];
+  if (!detail::disjoint_seed_indices(wa, ia, wb, ib)) return detail::affine_combine<Wide>(fa(wa), fb(wb));
+  std::array<NA, KA> na;
+  std::array<NB, KB> nb;
+  for (std::size_t k = 0; k < KA; ++k) na[k] = NA(wa[k].a, static_cast<int>(k));
+  for (std::size_t k = 0; k < KB; ++k) nb[k] = NB(wb[k].a, static_cast<int>(k));
+  const auto a = fa(na);
+  const auto g = fb(nb);
+  constexpr std::size_t R = detail::affine_rows<std::decay_t<decltype(a)>, std::decay_t<decltype(g)>>();
+  constexpr std::size_t C = std::tuple_size_v<std::decay_t<decltype(g)>>;
+  std::array<Wide, R> y;
+  for (std::size_t i = 0; i < R; ++i) {
+    NA ya = a[i];
+    NB yb(0.0);
+    for (std::size_t k = 0; k < C; ++k) {
+      ya += a[R + i * C + k] * g[k].a;
+      yb += g[k] * a[R + i * C + k].a;
+    }
+    y[i].a = ya.a;
+    y[i].v.setZero();
+    for (std::size_t p = 0; p < KA; ++p) y[i].v[ia[p]] = ya.v[p];
+    for (std::size_t p = 0; p < KB; ++p) y[i].v[ib[p]] = yb.v[p];
+  }
+  return y;
 }
 
 }  // namespace lobatto

@@ -98,5 +98,51 @@ TEST(InputSubset, ComposedOrRepeatedArgumentsFallBackToTheFullWidth) {
   EXPECT_NEAR(r[0].h[S::packed(1, 1)], fd, 1e-6);
 }
 
+// y = c(wa) + M(wa) g(wb): two outputs, g of size 2.
+template <class T>
+std::array<T, 6> affine_a(const std::array<T, 2>& w) {  // c (2), then M (2 x 2, row-major)
+  using std::cos;
+  using std::sin;
+  return {sin(w[0]) * w[1], w[0] * w[0], cos(w[1]), w[0] * w[1], w[1] * w[1] + 1.0, sin(w[0] + w[1])};
+}
+template <class T>
+std::array<T, 2> affine_g(const std::array<T, 2>& w) {
+  using std::cos;
+  using std::exp;
+  return {exp(w[0]) * w[1], cos(w[0] * w[1])};
+}
+template <class T>
+std::array<T, 2> affine_whole(const T* z, bool narrow, int second_b = 0) {
+  const std::array<T, 2> wa{z[4], z[1]}, wb{z[3], z[second_b]};
+  const auto fa = [](const auto& w) { return affine_a(w); };
+  const auto fb = [](const auto& w) { return affine_g(w); };
+  if (narrow) return affine_on_input_subsets(wa, fa, wb, fb);
+  const auto a = affine_a(wa);
+  const auto g = affine_g(wb);
+  return {a[0] + a[2] * g[0] + a[3] * g[1], a[1] + a[4] * g[0] + a[5] * g[1]};
+}
+
+TEST(InputSubset, AffineCombinationHasTheFullWidthDerivatives) {
+  S z[N];
+  J zj[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k), zj[k] = J(kAt[k], k);
+  // second_b = 0: disjoint subsets, narrowed; second_b = 1: input 1 in both, the full-width path.
+  for (int second_b : {0, 1}) {
+    const auto narrow = affine_whole(z, true, second_b), wide = affine_whole(z, false, second_b);
+    const auto narrow_j = affine_whole(zj, true, second_b), wide_j = affine_whole(zj, false, second_b);
+    for (int m = 0; m < 2; ++m) {
+      expect_same(narrow[m].a, wide[m].a, "value", m, 0);
+      for (int i = 0; i < N; ++i) expect_same(narrow[m].v[i], wide[m].v[i], "gradient", m, i);
+      for (int k = 0; k < S::kPacked; ++k) expect_same(narrow[m].h[k], wide[m].h[k], "Hessian", m, k);
+      for (int i = 0; i < N; ++i) expect_same(narrow_j[m].v[i], wide_j[m].v[i], "first-order gradient", m, i);
+    }
+    // Not vacuous: the cross second derivatives (across the two subsets) are there.
+    EXPECT_NE(wide[0].h[S::packed(4, 3)], 0.0);
+    EXPECT_NE(wide[1].h[S::packed(3, 1)], 0.0);
+  }
+  const double d[N] = {kAt[0], kAt[1], kAt[2], kAt[3], kAt[4], kAt[5]};
+  EXPECT_EQ(affine_whole(d, true)[0], affine_whole(d, false)[0]);
+}
+
 }  // namespace
 }  // namespace lobatto

@@ -39,46 +39,49 @@ struct Model {
   ControlKind control = ControlKind::angles;
 };
 
-// Thrust acceleration Gamma u in (radial, transverse, normal) from the controls; with angles, a
-// function of (Gamma, alpha, beta) alone, differentiated on those three inputs.
-template <class T>
-std::array<T, 3> thrust_acceleration(const Model& m, const T& gamma, const T* u) {
-  if (m.control == ControlKind::unit_vector) return {gamma * u[0], gamma * u[1], gamma * u[2]};
-  return on_input_subset(std::array<T, 3>{gamma, u[0], u[1]}, [](const auto& w) {
-    using S = std::decay_t<decltype(w[0])>;
-    const S ca = cos(w[1]);
-    return std::array<S, 3>{w[0] * (ca * sin(w[2])), w[0] * (ca * cos(w[2])), w[0] * sin(w[1])};
-  });
+// Thrust acceleration Gamma u in (radial, transverse, normal), from w = (Gamma, alpha, beta) or
+// w = (Gamma, u_R, u_T, u_N).
+template <class S>
+std::array<S, 3> thrust_of_angles(const std::array<S, 3>& w) {
+  const S ca = cos(w[1]);
+  return {w[0] * (ca * sin(w[2])), w[0] * (ca * cos(w[2])), w[0] * sin(w[1])};
+}
+template <class S>
+std::array<S, 3> thrust_of_unit_vector(const std::array<S, 4>& w) {
+  return {w[0] * w[1], w[0] * w[2], w[0] * w[3]};
 }
 
-// dx/dt = n e_l + B (a_thrust + a_third) (Eqs. 12-17) and dGamma/dt = Gamma^2 / c. Everything
-// but the thrust (the orbit geometry with its Kepler solve, B, the third body) depends on the
-// orbit and the time alone: `orbit_part` computes it from (a, l, P1, P2, Q1, Q2, t) and is
-// differentiated on those 7 inputs instead of all 10 (framework/input_subset.h), about half the
-// work of the second derivatives. It returns the drift n e_l + B a_third, then B.
+// dx/dt = n e_l + B (a_third + a_thrust) (Eqs. 12-17) and dGamma/dt = Gamma^2 / c: affine in the
+// thrust acceleration, which depends on Gamma and the controls alone, while everything else (the
+// orbit geometry with its Kepler solve, B, the third body) depends on the orbit and the time
+// alone. Each part is differentiated on its own inputs, 7 and 3 (or 4) of the 10
+// (framework/input_subset.h): a third of the work of the second derivatives in 10-wide
+// arithmetic. `orbit_part` returns the drift n e_l + B a_third, then B (6 x 3, row-major).
 template <class T, class OrbitPart>
 void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, double exhaust,
                          const OrbitPart& orbit_part, T* dx) {
-  const std::array<T, 7> w{x[0], x[1], x[2], x[3], x[4], x[5], t};
-  const auto o = on_input_subset(w, orbit_part);
-  const T& gamma = x[6];
-  const auto thrust = thrust_acceleration(m, gamma, u);
-  for (int i = 0; i < 6; ++i) dx[i] = o[i];
-  lunar::add_gauss_matrix_times(o.data() + 6, thrust[0], thrust[1], thrust[2], dx);
-  dx[6] = gamma * gamma / exhaust;
+  const std::array<T, 7> orbit_and_time{x[0], x[1], x[2], x[3], x[4], x[5], t};
+  const auto rates =
+      m.control == ControlKind::unit_vector
+          ? affine_on_input_subsets(orbit_and_time, orbit_part, std::array<T, 4>{x[6], u[0], u[1], u[2]},
+                                    [](const auto& w) { return thrust_of_unit_vector(w); })
+          : affine_on_input_subsets(orbit_and_time, orbit_part, std::array<T, 3>{x[6], u[0], u[1]},
+                                    [](const auto& w) { return thrust_of_angles(w); });
+  for (int i = 0; i < 6; ++i) dx[i] = rates[i];
+  dx[6] = x[6] * x[6] / exhaust;
 }
 
-// The orbit part of the dynamics for either phase; third_body(g, R, w, acc) adds the phase's
-// third-body acceleration (inertial, on the phase's basis) for elements and time w.
+// The orbit part of the dynamics for either phase; third_body(r, t, acc) is the phase's
+// third-body acceleration (inertial, on the phase's basis) at position r and time t.
 template <class S, class ThirdBody>
-std::array<S, 6 + lunar::kGaussEntries> orbit_part(const std::array<S, 7>& w, bool with_third_body,
-                                                   const ThirdBody& third_body) {
-  std::array<S, 6 + lunar::kGaussEntries> o;
+std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body,
+                                 const ThirdBody& third_body) {
+  std::array<S, 6 + 18> o;
   const auto g = lunar::geometry(w.data(), 1.0);  // one Kepler solve per evaluation
-  S* B = o.data() + 6;
+  S B[lunar::kGaussEntries];
   lunar::gauss_matrix(g, w.data(), B);
   const S zero = g.n * 0.0;
-  for (int i = 0; i < 6; ++i) o[i] = zero;
+  for (auto& e : o) e = zero;
   o[1] = g.n;
   if (with_third_body) {
     S R[9], r[3], acc[3], local[3];
@@ -88,6 +91,9 @@ std::array<S, 6 + lunar::kGaussEntries> orbit_part(const std::array<S, 7>& w, bo
     lunar::to_local_with_R(g, R, acc, local);
     lunar::add_gauss_matrix_times(B, local[0], local[1], local[2], o.data());
   }
+  // B's non-zero entries (lunar_model.h) in the dense 6 x 3 matrix.
+  constexpr int kAt[lunar::kGaussEntries] = {0, 1, 3, 4, 5, 6, 7, 8, 9, 10, 11, 14, 17};
+  for (int e = 0; e < lunar::kGaussEntries; ++e) o[6 + kAt[e]] = B[e];
   return o;
 }
 
