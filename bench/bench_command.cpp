@@ -81,7 +81,8 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
     const int k = static_cast<int>(pt.time.size()) / 2;
     std::vector<double> z = pt.states[k];
     z.insert(z.end(), pt.controls[k].begin(), pt.controls[k].end());
-    for (int q = 0; q < np; ++q) z.push_back(q < static_cast<int>(guess.parameters.size()) ? guess.parameters[q] : 0.0);
+    for (int q = 0; q < np; ++q)
+      z.push_back(q < static_cast<int>(guess.parameters.size()) ? guess.parameters[q] : 0.0);
     z.push_back(pt.time[k]);
     const int n = fn->inputs(), m = fn->outputs();
     if (static_cast<int>(z.size()) != n) continue;
@@ -89,7 +90,8 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
     PointCost c{pr.phase(ip).name(), n, m};
     c.value_us = microseconds_per_call([&] { fn->value(z.data(), out.data()); }, repeat);
     c.jacobian_us = microseconds_per_call([&] { fn->jacobian(z.data(), out.data(), J.data()); }, repeat);
-    c.hessians_us = microseconds_per_call([&] { fn->hessians(z.data(), out.data(), J.data(), H.data()); }, repeat);
+    c.hessians_us =
+        microseconds_per_call([&] { fn->hessians(z.data(), out.data(), J.data(), H.data()); }, repeat);
     r.push_back(c);
   }
   return r;
@@ -124,19 +126,29 @@ int run_bench(const std::vector<std::string>& args) {
       return args[++i];
     };
     const std::string& a = args[i];
-    if (a == "--problems") problems = split(value());
-    else if (a == "--transcriptions") transcriptions = split(value());
-    else if (a == "--solvers") solvers = split(value());
-    else if (a == "--segments") segments = positive_integer(a, value());
-    else if (a == "--case") case_name = value();
-    else if (a == "--solver-option") solver_options.push_back(key_value(a, value()));
-    else if (a == "--repeat") repeat = positive_integer(a, value());
-    else if (a == "--out") out = value();
-    else if (a == "--threads") threads = thread_count(a, value());
+    if (a == "--problems")
+      problems = split(value());
+    else if (a == "--transcriptions")
+      transcriptions = split(value());
+    else if (a == "--solvers")
+      solvers = split(value());
+    else if (a == "--segments")
+      segments = positive_integer(a, value());
+    else if (a == "--case")
+      case_name = value();
+    else if (a == "--solver-option")
+      solver_options.push_back(key_value(a, value()));
+    else if (a == "--repeat")
+      repeat = positive_integer(a, value());
+    else if (a == "--out")
+      out = value();
+    else if (a == "--threads")
+      threads = thread_count(a, value());
     else if (a == "--help") {
       std::fputs(kBenchUsage, stdout);
       return 0;
-    } else throw InputError("unknown option '" + a + "' for bench; see 'lobatto bench --help'");
+    } else
+      throw InputError("unknown option '" + a + "' for bench; see 'lobatto bench --help'");
   }
   for (const auto& p : problems) find_problem(p);
   for (const auto& t : transcriptions) make_transcription(t);
@@ -146,13 +158,16 @@ int run_bench(const std::vector<std::string>& args) {
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
          "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
          "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb,threads\n";
-  md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian µs/seg | "
+  md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian "
+        "µs/seg | "
         "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
-        "eval share | derivative share | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "eval share | derivative share | peak RSS MB "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream points_csv, points_md;
   points_csv << "problem,case,phase,inputs,outputs,value_us,jacobian_us,hessians_us\n";
-  points_md << "| problem | phase | inputs → outputs | value µs | Jacobian µs (× value) | second derivatives µs "
-               "(× value) |\n|---|---|---|---|---|---|\n";
+  points_md
+      << "| problem | phase | inputs → outputs | value µs | Jacobian µs (× value) | second derivatives µs "
+         "(× value) |\n|---|---|---|---|---|---|\n";
   for (const auto& problem : problems)
     for (const auto& tname : transcriptions) {
       SolveRequest req;
@@ -168,18 +183,20 @@ int run_bench(const std::vector<std::string>& args) {
       nlp->threads = threads;
       int total_segments = 0;
       std::string mesh;
-      for (int s : nlp->segments()) total_segments += s, mesh += (mesh.empty() ? "" : "+") + std::to_string(s);
+      for (int s : nlp->segments())
+        total_segments += s, mesh += (mesh.empty() ? "" : "+") + std::to_string(s);
       const auto x0 = nlp->initial_point();
       if (tname == transcriptions.front())
         for (const PointCost& c : point_costs(pr, nlp->trajectory(x0.data()), repeat)) {
           char line[512];
-          std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", problem.c_str(), case_name.c_str(),
-                        c.phase.c_str(), c.inputs, c.outputs, c.value_us, c.jacobian_us, c.hessians_us);
+          std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", problem.c_str(),
+                        case_name.c_str(), c.phase.c_str(), c.inputs, c.outputs, c.value_us, c.jacobian_us,
+                        c.hessians_us);
           points_csv << line;
           std::snprintf(line, sizeof line, "| %s%s | %s | %d → %d | %.3f | %.2f (%.0f) | %.2f (%.0f) |\n",
                         problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), c.phase.c_str(),
-                        c.inputs, c.outputs, c.value_us, c.jacobian_us, c.jacobian_us / c.value_us, c.hessians_us,
-                        c.hessians_us / c.value_us);
+                        c.inputs, c.outputs, c.value_us, c.jacobian_us, c.jacobian_us / c.value_us,
+                        c.hessians_us, c.hessians_us / c.value_us);
           points_md << line;
         }
       std::vector<double> jac(nlp->jacobian_nonzeros()), hess(nlp->hessian_nonzeros()),
@@ -197,7 +214,7 @@ int run_bench(const std::vector<std::string>& args) {
       for (const auto& sname : solvers) {
         req.solver = sname;
         req.solver_options.values = solver_options;
-        std::string algorithm = sname == "ipopt" ? "interior point, exact Hessian"
+        std::string algorithm = sname == "ipopt"   ? "interior point, exact Hessian"
                                 : sname == "nlopt" ? "LD_SLSQP"
                                 : sname == "ceres" ? "augmented Lagrangian"
                                                    : sname;
@@ -218,13 +235,14 @@ int run_bench(const std::vector<std::string>& args) {
         if (!failure.empty()) {
           for (char& c : failure)
             if (c == ',' || c == '|' || c == '\n') c = ' ';
-          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f,%d\n", problem.c_str(),
-                        case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
-                        failure.c_str(), peak_rss_mb(), resolve_threads(threads));
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f,%d\n",
+                        problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(),
+                        mesh.c_str(), jus, hus, failure.c_str(), peak_rss_mb(), resolve_threads(threads));
           csv << line;
-          std::snprintf(line, sizeof line, "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
-                        problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus, hus,
-                        failure.c_str(), peak_rss_mb());
+          std::snprintf(line, sizeof line,
+                        "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
+                        problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus,
+                        hus, failure.c_str(), peak_rss_mb());
           md << line;
           std::fprintf(stderr, "bench: %s %s %s failed: %s\n", problem.c_str(), tname.c_str(), sname.c_str(),
                        failure.c_str());
@@ -233,25 +251,27 @@ int run_bench(const std::vector<std::string>& args) {
         const double med = median(wall);
         const auto pub = last.problem.published_value();
         const double rel = pub ? std::abs(last.objective - *pub) / std::abs(*pub) : NAN;
-        const double es = last.result.wall_seconds > 0 ? last.result.eval_seconds / last.result.wall_seconds : 0;
-        const double ds = last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
+        const double es =
+            last.result.wall_seconds > 0 ? last.result.eval_seconds / last.result.wall_seconds : 0;
+        const double ds =
+            last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
-        std::snprintf(line, sizeof line,
-                      "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d\n",
-                      problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(),
-                      mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
-                      to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
-                      last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(),
-                      resolve_threads(threads));
+        std::snprintf(
+            line, sizeof line,
+            "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d\n",
+            problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(),
+            last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
+            to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
+            last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(), resolve_threads(threads));
         csv << line;
-        std::snprintf(line, sizeof line,
-                      "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
-                      "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f |\n",
-                      problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), tname.c_str(),
-                      sname.c_str(), algorithm.c_str(), mesh.c_str(), last.variables, last.constraints,
-                      last.jacobian_nonzeros, jus, hus, to_string(last.result.status).c_str(), last.objective, rel,
-                      last.result.iterations, last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds,
-                      peak_rss_mb());
+        std::snprintf(
+            line, sizeof line,
+            "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
+            "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f |\n",
+            problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), tname.c_str(), sname.c_str(),
+            algorithm.c_str(), mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus,
+            hus, to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
+            last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds, peak_rss_mb());
         md << line;
         std::fprintf(stderr, "bench: %s %s %s done (median %.3f s)\n", problem.c_str(), tname.c_str(),
                      sname.c_str(), med);
@@ -263,11 +283,13 @@ int run_bench(const std::vector<std::string>& args) {
     std::filesystem::create_directories(out);
     write_file_atomically(out + "/bench.csv", csv.str());
     write_file_atomically(out + "/points.csv", points_csv.str());
-    write_file_atomically(out + "/bench.md", "Medians over " + std::to_string(repeat) + " runs, " +
-                                                  std::to_string(resolve_threads(threads)) +
-                                                  " evaluation thread(s).\n\n" + md.str() +
-                                                  "\nPer point (each phase's dynamics at the middle of the guess, one "
-                                                  "thread):\n\n" + points_md.str());
+    write_file_atomically(out + "/bench.md",
+                          "Medians over " + std::to_string(repeat) + " runs, " +
+                              std::to_string(resolve_threads(threads)) + " evaluation thread(s).\n\n" +
+                              md.str() +
+                              "\nPer point (each phase's dynamics at the middle of the guess, one "
+                              "thread):\n\n" +
+                              points_md.str());
   }
   return 0;
 }
