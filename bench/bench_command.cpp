@@ -86,12 +86,12 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
     z.push_back(pt.time[k]);
     const int n = fn->inputs(), m = fn->outputs();
     if (static_cast<int>(z.size()) != n) continue;
-    std::vector<double> out(m), J(m * n), H(m * n * n);
+    std::vector<double> out(m), J(m * n), H(m * fn->packed_size());
     PointCost c{pr.phase(ip).name(), n, m};
     c.value_us = microseconds_per_call([&] { fn->value(z.data(), out.data()); }, repeat);
     c.jacobian_us = microseconds_per_call([&] { fn->jacobian(z.data(), out.data(), J.data()); }, repeat);
     c.hessians_us =
-        microseconds_per_call([&] { fn->hessians(z.data(), out.data(), J.data(), H.data()); }, repeat);
+        microseconds_per_call([&] { fn->hessians_packed(z.data(), out.data(), J.data(), H.data()); }, repeat);
     r.push_back(c);
   }
   return r;

@@ -2,6 +2,7 @@
 // templated on its scalar type (the way ceres::AutoDiffCostFunction wraps a cost functor).
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,18 @@ class SmoothFunction {
   virtual void jacobian(const double* z, double* out, double* J) const = 0;
   // Every output's Hessian: H[k * n * n + a * n + b] = d2 out_k / dz_a dz_b; plus out and J.
   virtual void hessians(const double* z, double* out, double* J, double* H) const = 0;
+  // The same, each Hessian's lower triangle packed by rows: Hp[k * packed_size() + packed(a, b)]
+  // for b <= a, half the numbers to store and read (what the transcriptions use).
+  static int packed(int a, int b) { return a * (a + 1) / 2 + b; }
+  int packed_size() const { return inputs_ * (inputs_ + 1) / 2; }
+  virtual void hessians_packed(const double* z, double* out, double* J, double* Hp) const {
+    const int n = inputs_, m = outputs_;
+    std::vector<double> H(static_cast<size_t>(m) * n * n);
+    hessians(z, out, J, H.data());
+    for (int k = 0; k < m; ++k)
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b <= a; ++b) Hp[k * packed_size() + packed(a, b)] = H[(k * n + a) * n + b];
+  }
 
  private:
   int inputs_;
@@ -59,9 +72,8 @@ void with_width(int n, Visitor&& visit) {
 template <class F>
 class AutoDiffFunction final : public SmoothFunction {
  public:
-  AutoDiffFunction(F f, int inputs, int outputs)
-      : SmoothFunction(inputs, outputs), f_(std::move(f)) {
-    if (inputs > 48) detail::with_width(inputs, [] <int N>() {});
+  AutoDiffFunction(F f, int inputs, int outputs) : SmoothFunction(inputs, outputs), f_(std::move(f)) {
+    if (inputs > 48) detail::with_width(inputs, []<int N>() {});
   }
 
   void value(const double* z, double* out) const override { f_(z, out); }
@@ -83,6 +95,24 @@ class AutoDiffFunction final : public SmoothFunction {
       for (int k = 0; k < m; ++k) {
         out[k] = oj[k].a;
         for (int a = 0; a < n; ++a) J[k * n + a] = oj[k].v[a];
+      }
+    });
+  }
+
+  void hessians_packed(const double* z, double* out, double* J, double* Hp) const override {
+    const int n = inputs(), m = outputs(), np = packed_size();
+    detail::with_width(n, [&]<int N>() {
+      using S = SecondOrderJet<N>;
+      thread_local std::vector<S> zj, oj;
+      zj.resize(n);
+      oj.assign(m, S(0.0));
+      for (int a = 0; a < n; ++a) zj[a] = S::variable(z[a], a);
+      f_(zj.data(), oj.data());
+      // S's packed triangle for n < N inputs starts the same way: its first np entries.
+      for (int k = 0; k < m; ++k) {
+        out[k] = oj[k].a;
+        for (int a = 0; a < n; ++a) J[k * n + a] = oj[k].v[a];
+        std::copy(oj[k].h, oj[k].h + np, Hp + k * np);
       }
     });
   }

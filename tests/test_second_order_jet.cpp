@@ -10,6 +10,7 @@
 
 #include "framework/autodiff.h"
 #include "framework/smooth_function.h"
+#include "framework/solve.h"
 #include "problems/lunar_transfer/lunar_model.h"
 
 namespace lobatto {
@@ -182,6 +183,49 @@ TEST(SecondOrderJet, LunarDynamicsHessiansMatchTheNestedJetAndFiniteDifferences)
         const double h = H[(k * n + a) * n + b];
         EXPECT_NEAR(h, fd, 1e-5 * std::max(1.0, std::abs(fd))) << k << " " << a << " " << b;
       }
+  }
+}
+
+// hessians_packed is hessians' lower triangle, for AutoDiffFunction's own packing (the registered
+// lunar dynamics, whose narrowed parts write into the same triangle) and for the default one a
+// SmoothFunction without it inherits.
+TEST(SecondOrderJet, PackedHessiansAreTheLowerTriangles) {
+  struct OnlyFull final : SmoothFunction {
+    SmoothFunctionPtr inner;
+    explicit OnlyFull(SmoothFunctionPtr f) : SmoothFunction(f->inputs(), f->outputs()), inner(std::move(f)) {}
+    void value(const double* z, double* out) const override { inner->value(z, out); }
+    void jacobian(const double* z, double* out, double* J) const override { inner->jacobian(z, out, J); }
+    void hessians(const double* z, double* out, double* J, double* H) const override {
+      inner->hessians(z, out, J, H);
+    }
+  };
+  SolveRequest req;
+  req.problem = "lunar-transfer";
+  req.case_name = "A";
+  const Problem pr = build_problem(req);
+  const std::vector<double> z = {8.0, 2.3, 0.05, -0.1, 0.02, 0.25, 1e-4, 0.4, -0.3, 12.0};
+  for (int ip = 0; ip < pr.num_phases(); ++ip) {
+    const SmoothFunctionPtr fn = pr.phase(ip).dynamics(0);
+    const OnlyFull by_default(fn);
+    const int n = fn->inputs(), m = fn->outputs(), np = fn->packed_size();
+    ASSERT_EQ(n, static_cast<int>(z.size()));
+    std::vector<double> out(m), J(m * n), H(m * n * n), outp(m), Jp(m * n), Hp(m * np), Hd(m * np);
+    fn->hessians(z.data(), out.data(), J.data(), H.data());
+    fn->hessians_packed(z.data(), outp.data(), Jp.data(), Hp.data());
+    by_default.hessians_packed(z.data(), outp.data(), Jp.data(), Hd.data());
+    EXPECT_EQ(outp, out);
+    EXPECT_EQ(Jp, J);
+    int nonzero = 0;
+    for (int k = 0; k < m; ++k)
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b <= a; ++b) {
+          const double h = H[(k * n + a) * n + b];
+          EXPECT_EQ(Hp[k * np + SmoothFunction::packed(a, b)], h) << k << " " << a << " " << b;
+          EXPECT_EQ(Hd[k * np + SmoothFunction::packed(a, b)], h) << k << " " << a << " " << b;
+          EXPECT_EQ(H[(k * n + b) * n + a], h);
+          nonzero += h != 0.0;
+        }
+    EXPECT_GT(nonzero, m * n);
   }
 }
 

@@ -24,9 +24,24 @@ namespace {
 // The stacked per-point function q = [f, path..., L] at one point, with its derivatives.
 struct PointEval {
   Eigen::VectorXd q;
-  Eigen::MatrixXd G;               // nq x m
-  std::vector<Eigen::MatrixXd> H;  // nq of m x m
+  Eigen::MatrixXd G;       // nq x m
+  std::vector<double> Hp;  // nq packed lower triangles of m x m (SmoothFunction::hessians_packed)
 };
+
+// Hz = sum_q w_q H_q (m x m, both triangles) from the packed Hessians.
+void weighted_hessian(const PointEval& e, const double* w, int nq, int m, Eigen::MatrixXd& Hz) {
+  const int np = m * (m + 1) / 2;
+  thread_local std::vector<double> sum;
+  sum.assign(np, 0.0);
+  for (int q = 0; q < nq; ++q) {
+    if (w[q] == 0.0) continue;
+    const double* h = e.Hp.data() + static_cast<size_t>(q) * np;
+    for (int k = 0; k < np; ++k) sum[k] += w[q] * h[k];
+  }
+  Hz.resize(m, m);
+  for (int a = 0, k = 0; a < m; ++a)
+    for (int b = 0; b <= a; ++b, ++k) Hz(a, b) = Hz(b, a) = sum[k];
+}
 }  // namespace
 
 // Row-major: the chain's matrices are added and scaled a whole block of state rows at a time.
@@ -157,12 +172,10 @@ static void eval_point(const std::vector<SmoothFunctionPtr>& pieces, int m, int 
                        int level, PointEval& e) {
   e.q.resize(nq);
   if (level >= 1) e.G.resize(nq, m);
-  if (level >= 2) {
-    e.H.resize(nq);
-    for (auto& Hq : e.H) Hq.resize(m, m);
-  }
+  const int np = m * (m + 1) / 2;
+  if (level >= 2) e.Hp.resize(static_cast<size_t>(nq) * np);
   int row = 0;
-  thread_local std::vector<double> J, H;
+  thread_local std::vector<double> J;
   for (const auto& fn : pieces) {
     const int k = fn->outputs();
     if (level == 0) {
@@ -174,12 +187,9 @@ static void eval_point(const std::vector<SmoothFunctionPtr>& pieces, int m, int 
         for (int b = 0; b < m; ++b) e.G(row + a, b) = J[a * m + b];
     } else {
       J.resize(k * m);
-      H.resize(k * m * m);
-      fn->hessians(z, e.q.data() + row, J.data(), H.data());
-      for (int a = 0; a < k; ++a) {
+      fn->hessians_packed(z, e.q.data() + row, J.data(), e.Hp.data() + static_cast<size_t>(row) * np);
+      for (int a = 0; a < k; ++a)
         for (int b = 0; b < m; ++b) e.G(row + a, b) = J[a * m + b];
-        e.H[row + a] = Eigen::Map<const Eigen::MatrixXd>(H.data() + a * m * m, m, m);
-      }
     }
     row += k;
   }
@@ -628,8 +638,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int q = 0; q < np; ++q) Pm(nx + nu + q, nx + nu + 2 + q) = 1;
       Pm(m - 1, nx + nu) = 1 - pd.tau[k];
       Pm(m - 1, nx + nu + 1) = pd.tau[k];
-      Eigen::MatrixXd Hz = Eigen::MatrixXd::Zero(m, m);
-      for (int i = 0; i < pd.npath; ++i) Hz += lambda[pd.path_row0 + k * pd.npath + i] * node[k].H[nx + i];
+      Eigen::VectorXd wq = Eigen::VectorXd::Zero(pd.nq);
+      for (int i = 0; i < pd.npath; ++i) wq[nx + i] = lambda[pd.path_row0 + k * pd.npath + i];
+      Eigen::MatrixXd Hz;
+      weighted_hessian(node[k], wq.data(), pd.nq, m, Hz);
       const Eigen::MatrixXd Hl = Pm.transpose() * Hz * Pm;
       for (int a = 0; a < w; ++a)
         for (int b = 0; b <= a; ++b) hess[pd.point_hidx[k][a * w + b]] += Hl(a, b);
@@ -856,9 +868,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       omega = h * alpha[j];
       for (int i = 0; i < pd.npath; ++i) omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
       wc[ci].noalias() = col[ci].G.leftCols(nx).transpose() * omega;
-      Hz.setZero(m, m);
-      for (int q = 0; q < pd.nq; ++q)
-        if (omega[q] != 0.0) Hz += omega[q] * col[ci].H[q];
+      weighted_hessian(col[ci], omega.data(), pd.nq, m, Hz);
       // Hs += Zp^T Hz Zp with Zp = [Zx; Zr]: Zx (the state rows) is dense, Zr selects columns, so
       // Zx^T Hxx Zx is the one matrix product; the Zr terms are block additions.
       const auto Zx = Zp[j].topRows(nx);
@@ -887,9 +897,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       eta = alpha[j];
       for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
       omega = h * eta;
-      Hz.setZero(m, m);
-      for (int q = 0; q < pd.nq; ++q)
-        if (omega[q] != 0.0) Hz += omega[q] * pe[j]->H[q];
+      weighted_hessian(*pe[j], omega.data(), pd.nq, m, Hz);
       add_selected(Hs, Hz, runs, runs_of(j, i, runs), j);  // a node's Zp is a selection
       rr.noalias() = eta.transpose() * GZ[j];
       add_dh_outer(Hs, rr);
