@@ -140,19 +140,37 @@ struct LunarArrival {
 // Earth units on the ECI basis.
 struct PhaseLink {
   std::shared_ptr<const Model> m;
+  // Each term depends on one phase's orbit or on the time alone: differentiated on those 6, 6
+  // and 1 inputs instead of all 16 (framework/input_subset.h).
   template <class T>
   void operator()(const T* xe, const T& te, const T* xm, const T& tm, const T*, T* out) const {
-    T re[3], ve[3], rs[3], vs[3], rm[3], vm[3];
-    lunar::position_velocity(xe, 1.0, re, ve);
-    lunar::position_velocity(xm, 1.0, rs, vs);
-    lunar::moon_state(m->moon, te, rm, vm);
-    const double* S = m->S;
-    for (int i = 0; i < 3; ++i) {
-      const T rs_eci = S[3 * i] * rs[0] + S[3 * i + 1] * rs[1] + S[3 * i + 2] * rs[2];
-      const T vs_eci = S[3 * i] * vs[0] + S[3 * i + 1] * vs[1] + S[3 * i + 2] * vs[2];
-      out[i] = re[i] - rm[i] - rs_eci * (kLuMoon / kLuEarth);
-      out[3 + i] = ve[i] - vm[i] - vs_eci * (kVelMoon / kVelEarth);
-    }
+    const auto state = [](const auto& w) {  // position and velocity from (a, l, P1, P2, Q1, Q2)
+      using S = std::decay_t<decltype(w[0])>;
+      std::array<S, 6> rv;
+      lunar::position_velocity(w.data(), 1.0, rv.data(), rv.data() + 3);
+      return rv;
+    };
+    const auto earth = on_input_subset(std::array<T, 6>{xe[0], xe[1], xe[2], xe[3], xe[4], xe[5]}, state);
+    // The moon-centred state on the ECI basis, in Earth units.
+    const auto moon_centred = on_input_subset(
+        std::array<T, 6>{xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]}, [this, &state](const auto& w) {
+          const auto rv = state(w);
+          auto eci = rv;
+          const double* S = m->S;
+          for (int i = 0; i < 3; ++i) {
+            eci[i] = (S[3 * i] * rv[0] + S[3 * i + 1] * rv[1] + S[3 * i + 2] * rv[2]) * (kLuMoon / kLuEarth);
+            eci[3 + i] =
+                (S[3 * i] * rv[3] + S[3 * i + 1] * rv[4] + S[3 * i + 2] * rv[5]) * (kVelMoon / kVelEarth);
+          }
+          return eci;
+        });
+    const auto moon = on_input_subset(std::array<T, 1>{te}, [this](const auto& w) {
+      using S = std::decay_t<decltype(w[0])>;
+      std::array<S, 6> rv;
+      lunar::moon_state(m->moon, w[0], rv.data(), rv.data() + 3);
+      return rv;
+    });
+    for (int i = 0; i < 6; ++i) out[i] = earth[i] - moon[i] - moon_centred[i];
     out[6] = xe[6] - xm[6] * (kAccMoon / kAccEarth);
     out[7] = te - tm * (kTuMoon / kTuEarth);
   }
