@@ -6,7 +6,8 @@
 namespace lobatto {
 
 Scaling identity_scaling(const Nlp& nlp) {
-  return {std::vector<double>(nlp.num_variables(), 1.0), std::vector<double>(nlp.num_constraints(), 1.0), 1.0};
+  return {std::vector<double>(nlp.num_variables(), 1.0), std::vector<double>(nlp.num_constraints(), 1.0),
+          1.0};
 }
 
 Scaling automatic_scaling(Nlp& nlp, const std::vector<double>& x0, const std::vector<double>& variable_hint,
@@ -55,6 +56,12 @@ ScaledNlp::ScaledNlp(Nlp& inner, Scaling s) : inner_(inner), s_(std::move(s)) {
   hess_cols = inner.hess_cols;
   x_.resize(n);
   lam_.resize(m);
+  // Each non-zero's factor once, so that scaling a Jacobian or Hessian is one contiguous multiply
+  // per entry (these run after every derivative evaluation, in one thread).
+  jac_factor_.resize(jac_rows.size());
+  for (size_t k = 0; k < jac_rows.size(); ++k) jac_factor_[k] = s_.g[jac_rows[k]] * s_.x[jac_cols[k]];
+  hess_factor_.resize(hess_rows.size());
+  for (size_t k = 0; k < hess_rows.size(); ++k) hess_factor_[k] = s_.x[hess_rows[k]] * s_.x[hess_cols[k]];
 }
 
 const double* ScaledNlp::unscale(const double* y) {
@@ -76,13 +83,13 @@ void ScaledNlp::constraints(const double* y, double* g) {
 
 void ScaledNlp::jacobian(const double* y, double* values) {
   inner_.jacobian(unscale(y), values);
-  for (int k = 0; k < jacobian_nonzeros(); ++k) values[k] *= s_.g[jac_rows[k]] * s_.x[jac_cols[k]];
+  for (size_t k = 0; k < jac_factor_.size(); ++k) values[k] *= jac_factor_[k];
 }
 
 void ScaledNlp::hessian(const double* y, double sigma, const double* lambda, double* values) {
   for (size_t j = 0; j < lam_.size(); ++j) lam_[j] = lambda[j] * s_.g[j];
   inner_.hessian(unscale(y), sigma * s_.f, lam_.data(), values);
-  for (int k = 0; k < hessian_nonzeros(); ++k) values[k] *= s_.x[hess_rows[k]] * s_.x[hess_cols[k]];
+  for (size_t k = 0; k < hess_factor_.size(); ++k) values[k] *= hess_factor_[k];
 }
 
 std::vector<double> ScaledNlp::to_scaled(const std::vector<double>& x) const {

@@ -42,6 +42,7 @@ class ScaledNlp : public Nlp {
   Nlp& inner_;
   Scaling s_;
   std::vector<double> x_, lam_;
+  std::vector<double> jac_factor_, hess_factor_;  // per non-zero: s_g[row] s_x[col], s_x[row] s_x[col]
 };
 
 }  // namespace lobatto
