@@ -28,7 +28,9 @@
 #include <ceres/jet.h>
 
 #include <array>
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include "framework/second_order_jet.h"
@@ -70,11 +72,12 @@ auto affine_on_input_subsets(const std::array<T, KA>& wa, FA&& fa, const std::ar
 
 namespace detail {
 // Index of the input that x is the seed of, or -1. (Branch-free scans: this runs for every
-// argument of every narrowed evaluation.)
+// argument of every narrowed evaluation; the curvature test ORs the bits below the sign, so that
+// -0.0 counts as zero and a NaN does not.)
 template <int N>
 int seed_index(const double* v, const double* h, int nh) {
-  bool curved = false;
-  for (int k = 0; k < nh; ++k) curved |= h[k] != 0.0;
+  std::uint64_t bits = 0;
+  for (int k = 0; k < nh; ++k) bits |= std::bit_cast<std::uint64_t>(h[k]) & 0x7fffffffffffffffULL;
   int nonzero = 0, index = -1;
   bool unit = true;
   for (int i = 0; i < N; ++i) {
@@ -83,7 +86,7 @@ int seed_index(const double* v, const double* h, int nh) {
     unit &= !nz || v[i] == 1.0;
     index = nz ? i : index;
   }
-  return !curved && unit && nonzero == 1 ? index : -1;
+  return bits == 0 && unit && nonzero == 1 ? index : -1;
 }
 template <int N>
 int seed_index(const SecondOrderJet<N>& x) {
@@ -118,11 +121,24 @@ template <int N>
 constexpr int wide_packed(int i, int j) {
   return i >= j ? SecondOrderJet<N>::packed(i, j) : SecondOrderJet<N>::packed(j, i);
 }
+// Where each second derivative of a K-input jet on inputs idx goes in an N-input jet's triangle.
+template <int N, std::size_t K>
+void packed_map(const int (&idx)[K], int* to_wide) {
+  for (std::size_t k = 0; k < K; ++k)
+    for (std::size_t l = 0; l <= k; ++l)
+      to_wide[SecondOrderJet<static_cast<int>(K)>::packed(k, l)] = wide_packed<N>(idx[k], idx[l]);
+}
+// o's gradient and second derivatives on the inputs idx from the narrow r (o's others untouched).
+template <int N, std::size_t K>
+void scatter(const SecondOrderJet<static_cast<int>(K)>& r, const int (&idx)[K], const int* to_wide,
+             SecondOrderJet<N>& o) {
+  for (std::size_t k = 0; k < K; ++k) o.v[idx[k]] = r.v[k];
+  for (int p = 0; p < SecondOrderJet<static_cast<int>(K)>::kPacked; ++p) o.h[to_wide[p]] = r.h[p];
+}
 }  // namespace detail
 
 template <int N, std::size_t K, class F>
 auto on_input_subset(const std::array<SecondOrderJet<N>, K>& w, F&& f) {
-  using Wide = SecondOrderJet<N>;
   using Narrow = SecondOrderJet<static_cast<int>(K)>;
   using Result = decltype(f(w));
   int idx[K];
@@ -132,19 +148,12 @@ auto on_input_subset(const std::array<SecondOrderJet<N>, K>& w, F&& f) {
   const auto r = f(n);
   static_assert(std::tuple_size_v<std::decay_t<decltype(r)>> == std::tuple_size_v<Result>,
                 "the callable returns as many values for either scalar type");
-  // Where each narrow second derivative goes in the wide packed triangle.
   int to_wide[Narrow::kPacked];
-  for (std::size_t k = 0; k < K; ++k)
-    for (std::size_t l = 0; l <= k; ++l) {
-      const int i = idx[k], j = idx[l];
-      to_wide[Narrow::packed(k, l)] = detail::wide_packed<N>(i, j);
-    }
+  detail::packed_map<N>(idx, to_wide);
   Result out;  // zero-filled by the default constructor
   for (std::size_t m = 0; m < r.size(); ++m) {
-    Wide& o = out[m];
-    o.a = r[m].a;
-    for (std::size_t k = 0; k < K; ++k) o.v[idx[k]] = r[m].v[k];
-    for (int p = 0; p < Narrow::kPacked; ++p) o.h[to_wide[p]] = r[m].h[p];
+    out[m].a = r[m].a;
+    detail::scatter(r[m], idx, to_wide, out[m]);
   }
   return out;
 }
@@ -185,6 +194,11 @@ auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& f
   const auto g = fb(nb);
   constexpr std::size_t R = detail::affine_rows<std::decay_t<decltype(a)>, std::decay_t<decltype(g)>>();
   constexpr std::size_t C = std::tuple_size_v<std::decay_t<decltype(g)>>;
+  int aa[NA::kPacked], bb[NB::kPacked], ab[KA * KB];
+  detail::packed_map<N>(ia, aa);
+  detail::packed_map<N>(ib, bb);
+  for (std::size_t p = 0; p < KA; ++p)
+    for (std::size_t q = 0; q < KB; ++q) ab[p * KB + q] = detail::wide_packed<N>(ia[p], ib[q]);
   std::array<Wide, R> y;  // zero-filled by the default constructor
   for (std::size_t i = 0; i < R; ++i) {
     // On wa: c + M g(wb) with g's value; on wb: M's value times g; across: grad M_ik grad g_k^T.
@@ -196,19 +210,13 @@ auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& f
     }
     Wide& o = y[i];
     o.a = ya.a;
-    for (std::size_t p = 0; p < KA; ++p) {
-      o.v[ia[p]] = ya.v[p];
-      for (std::size_t q = 0; q <= p; ++q) o.h[detail::wide_packed<N>(ia[p], ia[q])] = ya.h[NA::packed(p, q)];
-    }
-    for (std::size_t p = 0; p < KB; ++p) {
-      o.v[ib[p]] = yb.v[p];
-      for (std::size_t q = 0; q <= p; ++q) o.h[detail::wide_packed<N>(ib[p], ib[q])] = yb.h[NB::packed(p, q)];
-    }
+    detail::scatter(ya, ia, aa, o);
+    detail::scatter(yb, ib, bb, o);
     for (std::size_t p = 0; p < KA; ++p)
       for (std::size_t q = 0; q < KB; ++q) {
         double cross = 0.0;
         for (std::size_t k = 0; k < C; ++k) cross += a[R + i * C + k].v[p] * g[k].v[q];
-        o.h[detail::wide_packed<N>(ia[p], ib[q])] = cross;
+        o.h[ab[p * KB + q]] = cross;
       }
   }
   return y;

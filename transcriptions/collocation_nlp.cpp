@@ -103,9 +103,6 @@ double magnitude_floor(double m, double lo, double hi) {
   return b > 1e-12 ? b : 1.0;
 }
 
-}  // namespace
-
-namespace {
 // out (rows x nv, row-major) = A Z with A (rows x depth) column-major of leading dimension lda
 // and Z the first depth rows of a row-major matrix with nv columns. The chain's products are
 // small (7 x 7 times 7 x 44 for the lunar problem): written out, each output entry is summed in
