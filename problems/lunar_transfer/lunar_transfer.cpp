@@ -77,18 +77,28 @@ template <class S, class ThirdBody>
 std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body,
                                  const ThirdBody& third_body) {
   std::array<S, 6 + 18> o;
-  const auto g = lunar::geometry(w.data(), 1.0);  // one Kepler solve per evaluation
+  // Within it, the geometry (with the Kepler solve) depends on (a, l, P1, P2) alone and R on
+  // (Q1, Q2): narrower again.
+  const auto gv = on_input_subset(std::array<S, 4>{w[0], w[1], w[2], w[3]}, [](const auto& v) {
+    const auto g = lunar::geometry(v.data(), 1.0);  // one Kepler solve per evaluation
+    return std::array{g.K, g.sinL, g.cosL, g.r, g.a_over_r, g.p_over_r, g.r_over_h, g.h, g.n, g.b, g.a_ab};
+  });
+  const lunar::Geometry<S> g{gv[0], gv[1], gv[2], gv[3], gv[4], gv[5], gv[6], gv[7], gv[8], gv[9], gv[10]};
   S B[lunar::kGaussEntries];
   lunar::gauss_matrix(g, w.data(), B);
   const S zero = g.n * 0.0;
   for (auto& e : o) e = zero;
   o[1] = g.n;
   if (with_third_body) {
-    S R[9], r[3], acc[3], local[3];
-    lunar::rotation_R(w[4], w[5], R);
-    lunar::position(g, R, r);
+    const auto R = on_input_subset(std::array<S, 2>{w[4], w[5]}, [](const auto& v) {
+      std::array<std::decay_t<decltype(v[0])>, 9> R;
+      lunar::rotation_R(v[0], v[1], R.data());
+      return R;
+    });
+    S r[3], acc[3], local[3];
+    lunar::position(g, R.data(), r);
     third_body(r, w[6], acc);
-    lunar::to_local_with_R(g, R, acc, local);
+    lunar::to_local_with_R(g, R.data(), acc, local);
     lunar::add_gauss_matrix_times(B, local[0], local[1], local[2], o.data());
   }
   // B's non-zero entries (lunar_model.h) in the dense 6 x 3 matrix.
@@ -107,9 +117,12 @@ struct EarthDeparture {
         [this](const auto& w) {
           return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
             using S = std::decay_t<decltype(tw)>;
-            S rm[3];
-            lunar::moon_position(m->moon, m->S, tw, rm);
-            lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
+            const auto rm = on_input_subset(std::array<S, 1>{tw}, [this](const auto& v) {  // the time alone
+              std::array<std::decay_t<decltype(v[0])>, 3> rm;
+              lunar::moon_position(m->moon, m->S, v[0], rm.data());
+              return rm;
+            });
+            lunar::third_body_on_spacecraft_earth_phase(r, rm.data(), m->moon.mu_moon, acc);
           });
         },
         dx);
@@ -126,10 +139,13 @@ struct LunarArrival {
         [this](const auto& w) {
           return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
             using S = std::decay_t<decltype(tw)>;
-            S rm[3];
-            lunar::moon_position_mcnr(m->moon, tw * (kTuMoon / kTuEarth), rm);  // Eq. (26a)
-            for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
-            lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
+            const auto rm = on_input_subset(std::array<S, 1>{tw}, [this](const auto& v) {  // the time alone
+              std::array<std::decay_t<decltype(v[0])>, 3> rm;
+              lunar::moon_position_mcnr(m->moon, v[0] * (kTuMoon / kTuEarth), rm.data());  // Eq. (26a)
+              for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
+              return rm;
+            });
+            lunar::third_body_on_spacecraft_moon_phase(r, rm.data(), 1.0 / m->moon.mu_moon, acc);
           });
         },
         dx);
