@@ -14,9 +14,10 @@
 //   });
 //
 // The callable must accept std::array<S, K> for S = T and S = the narrow type and return
-// std::array<S, M>. Narrowing applies when every w[k] is an independent input (a seed: gradient
-// a unit vector, no second derivative) of a distinct index, as they are where the framework
-// evaluates a point function; anything else (a composed argument, the same input twice, a
+// std::array<S, M>, computed from w alone: anything it captures is a constant to it (capturing
+// the value of another input would drop that input's derivatives). Narrowing applies when every w[k] is an
+// independent input (a seed: gradient a unit vector, no second derivative) of a distinct index, as they are
+// where the framework evaluates a point function; anything else (a composed argument, the same input twice, a
 // nested Jet) is evaluated in T as it is, so the result is right in every case.
 //
 // affine_on_input_subsets(wa, fa, wb, fb) is the common case of dynamics affine in a vector of
