@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "framework/second_order_jet.h"
 
@@ -136,6 +137,18 @@ void scatter(const SecondOrderJet<static_cast<int>(K)>& r, const int (&idx)[K], 
   for (std::size_t k = 0; k < K; ++k) o.v[idx[k]] = r.v[k];
   for (int p = 0; p < SecondOrderJet<static_cast<int>(K)>::kPacked; ++p) o.h[to_wide[p]] = r.h[p];
 }
+// Row i of y = c + M g on each subset: on wa, c_i + M_i g with g's value; on wb, M_i's value
+// times g. (The second derivatives across the subsets, grad M_ik grad g_k^T, are the caller's.)
+template <std::size_t R, std::size_t C, class A, class G>
+auto affine_row_on_each_subset(const A& a, const G& g, std::size_t i) {
+  auto ya = a[i];
+  std::decay_t<decltype(g[0])> yb(0.0);
+  for (std::size_t k = 0; k < C; ++k) {
+    ya += a[R + i * C + k] * g[k].a;
+    yb += g[k] * a[R + i * C + k].a;
+  }
+  return std::pair{ya, yb};
+}
 }  // namespace detail
 
 template <int N, std::size_t K, class F>
@@ -202,13 +215,7 @@ auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& f
     for (std::size_t q = 0; q < KB; ++q) ab[p * KB + q] = detail::wide_packed<N>(ia[p], ib[q]);
   std::array<Wide, R> y;  // zero-filled by the default constructor
   for (std::size_t i = 0; i < R; ++i) {
-    // On wa: c + M g(wb) with g's value; on wb: M's value times g; across: grad M_ik grad g_k^T.
-    NA ya = a[i];
-    NB yb(0.0);
-    for (std::size_t k = 0; k < C; ++k) {
-      ya += a[R + i * C + k] * g[k].a;
-      yb += g[k] * a[R + i * C + k].a;
-    }
+    const auto [ya, yb] = detail::affine_row_on_each_subset<R, C>(a, g, i);
     Wide& o = y[i];
     o.a = ya.a;
     detail::scatter(ya, ia, aa, o);
@@ -241,12 +248,7 @@ auto affine_on_input_subsets(const std::array<ceres::Jet<double, N>, KA>& wa, FA
   constexpr std::size_t C = std::tuple_size_v<std::decay_t<decltype(g)>>;
   std::array<Wide, R> y;
   for (std::size_t i = 0; i < R; ++i) {
-    NA ya = a[i];
-    NB yb(0.0);
-    for (std::size_t k = 0; k < C; ++k) {
-      ya += a[R + i * C + k] * g[k].a;
-      yb += g[k] * a[R + i * C + k].a;
-    }
+    const auto [ya, yb] = detail::affine_row_on_each_subset<R, C>(a, g, i);
     y[i].a = ya.a;
     y[i].v.setZero();
     for (std::size_t p = 0; p < KA; ++p) y[i].v[ia[p]] = ya.v[p];

@@ -100,24 +100,31 @@ class AutoDiffFunction final : public SmoothFunction {
   }
 
   void hessians_packed(const double* z, double* out, double* J, double* Hp) const override {
-    const int n = inputs(), m = outputs(), np = packed_size();
-    detail::with_width(n, [&]<int N>() {
-      using S = SecondOrderJet<N>;
-      thread_local std::vector<S> zj, oj;
-      zj.resize(n);
-      oj.assign(m, S(0.0));
-      for (int a = 0; a < n; ++a) zj[a] = S::variable(z[a], a);
-      f_(zj.data(), oj.data());
-      // S's packed triangle for n < N inputs starts the same way: its first np entries.
-      for (int k = 0; k < m; ++k) {
-        out[k] = oj[k].a;
-        for (int a = 0; a < n; ++a) J[k * n + a] = oj[k].v[a];
-        std::copy(oj[k].h, oj[k].h + np, Hp + k * np);
-      }
+    const int n = inputs(), np = packed_size();
+    second_order(z, [&](int k, const auto& o) {
+      out[k] = o.a;
+      for (int a = 0; a < n; ++a) J[k * n + a] = o.v[a];
+      // The packed triangle of a jet wider than n inputs starts the same way: its first np entries.
+      std::copy(o.h, o.h + np, Hp + k * np);
     });
   }
 
   void hessians(const double* z, double* out, double* J, double* H) const override {
+    const int n = inputs();
+    second_order(z, [&](int k, const auto& o) {
+      out[k] = o.a;
+      double* Hk = H + k * n * n;
+      for (int a = 0; a < n; ++a) {
+        J[k * n + a] = o.v[a];
+        for (int b = 0; b <= a; ++b) Hk[a * n + b] = Hk[b * n + a] = o.h[packed(a, b)];
+      }
+    });
+  }
+
+ private:
+  // The functor on SecondOrderJet inputs seeded at z; write(k, output k's jet) for every output.
+  template <class Write>
+  void second_order(const double* z, Write&& write) const {
     const int n = inputs(), m = outputs();
     detail::with_width(n, [&]<int N>() {
       using S = SecondOrderJet<N>;
@@ -126,18 +133,10 @@ class AutoDiffFunction final : public SmoothFunction {
       oj.assign(m, S(0.0));
       for (int a = 0; a < n; ++a) zj[a] = S::variable(z[a], a);
       f_(zj.data(), oj.data());
-      for (int k = 0; k < m; ++k) {
-        out[k] = oj[k].a;
-        double* Hk = H + k * n * n;
-        for (int a = 0; a < n; ++a) {
-          J[k * n + a] = oj[k].v[a];
-          for (int b = 0; b <= a; ++b) Hk[a * n + b] = Hk[b * n + a] = oj[k].h[S::packed(a, b)];
-        }
-      }
+      for (int k = 0; k < m; ++k) write(k, oj[k]);
     });
   }
 
- private:
   F f_;
 };
 

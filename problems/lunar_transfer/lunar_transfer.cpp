@@ -71,10 +71,11 @@ void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, dou
   dx[6] = x[6] * x[6] / exhaust;
 }
 
-// The orbit part of the dynamics for either phase; third_body(r, t, acc) is the phase's
-// third-body acceleration (inertial, on the phase's basis) at position r and time t.
-template <class S, class ThirdBody>
-std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body,
+// The orbit part of the dynamics for either phase: moon(t) is the moon's position at time t and
+// third_body(r, rm, acc) the third-body acceleration at position r with the moon at rm (both
+// inertial, on the phase's basis and in its units).
+template <class S, class Moon, class ThirdBody>
+std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body, const Moon& moon,
                                  const ThirdBody& third_body) {
   std::array<S, 6 + 18> o;
   // Within it, the geometry (with the Kepler solve) depends on (a, l, P1, P2) alone and R on
@@ -97,7 +98,9 @@ std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body
     });
     S r[3], acc[3], local[3];
     lunar::position(g, R.data(), r);
-    third_body(r, w[6], acc);
+    // the moon on the time alone
+    const auto rm = on_input_subset(std::array<S, 1>{w[6]}, [&](const auto& t) { return moon(t[0]); });
+    third_body(r, rm.data(), acc);
     lunar::to_local_with_R(g, R.data(), acc, local);
     lunar::add_gauss_matrix_times(B, local[0], local[1], local[2], o.data());
   }
@@ -115,15 +118,16 @@ struct EarthDeparture {
     equations_of_motion(
         *m, x, u, t, m->exhaust_earth,
         [this](const auto& w) {
-          return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
-            using S = std::decay_t<decltype(tw)>;
-            const auto rm = on_input_subset(std::array<S, 1>{tw}, [this](const auto& v) {  // the time alone
-              std::array<std::decay_t<decltype(v[0])>, 3> rm;
-              lunar::moon_position(m->moon, m->S, v[0], rm.data());
-              return rm;
-            });
-            lunar::third_body_on_spacecraft_earth_phase(r, rm.data(), m->moon.mu_moon, acc);
-          });
+          return orbit_part(
+              w, m->third_body,
+              [this](const auto& t) {
+                std::array<std::decay_t<decltype(t)>, 3> rm;
+                lunar::moon_position(m->moon, m->S, t, rm.data());
+                return rm;
+              },
+              [this](const auto* r, const auto* rm, auto* acc) {
+                lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
+              });
         },
         dx);
   }
@@ -137,16 +141,17 @@ struct LunarArrival {
     equations_of_motion(
         *m, x, u, t, m->exhaust_moon,
         [this](const auto& w) {
-          return orbit_part(w, m->third_body, [this](const auto* r, const auto& tw, auto* acc) {
-            using S = std::decay_t<decltype(tw)>;
-            const auto rm = on_input_subset(std::array<S, 1>{tw}, [this](const auto& v) {  // the time alone
-              std::array<std::decay_t<decltype(v[0])>, 3> rm;
-              lunar::moon_position_mcnr(m->moon, v[0] * (kTuMoon / kTuEarth), rm.data());  // Eq. (26a)
-              for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
-              return rm;
-            });
-            lunar::third_body_on_spacecraft_moon_phase(r, rm.data(), 1.0 / m->moon.mu_moon, acc);
-          });
+          return orbit_part(
+              w, m->third_body,
+              [this](const auto& t) {
+                std::array<std::decay_t<decltype(t)>, 3> rm;
+                lunar::moon_position_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm.data());  // Eq. (26a)
+                for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
+                return rm;
+              },
+              [this](const auto* r, const auto* rm, auto* acc) {
+                lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
+              });
         },
         dx);
   }
