@@ -2,9 +2,11 @@
 // worker threads that lives for the process: starting threads per call cost tens of
 // microseconds each time and, worse, threw away their thread_local buffers (the per-point
 // derivative workspaces), which were then allocated and faulted in again on every NLP call.
-// Idle workers block on a condition variable; a fork()ed child starts a pool of its own. A call
-// made from inside a body, or while another thread is using the pool, runs serially. The first
-// exception thrown by any body is rethrown in the caller after every worker has finished the call.
+// An idle worker spins for 200 µs, then blocks on a condition variable; a call does not wait for
+// workers that have not woken by the time its items are all taken. A fork()ed child starts a pool
+// of its own. A call made from inside a body, or while another thread is using the pool, runs
+// serially. The first exception thrown by any body is rethrown in the caller after every worker
+// that took part has finished the call.
 #pragma once
 
 #include <algorithm>

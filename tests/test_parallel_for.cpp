@@ -47,6 +47,15 @@ TEST(ParallelFor, UsesTheWorkersItWasGiven) {
   EXPECT_EQ(met, 2);
 }
 
+TEST(ParallelFor, CallsAfterTheWorkersFellAsleepCountEveryIndexOnce) {
+  // Between calls longer than a worker spins (200 µs): the caller may take every item before a
+  // sleeping worker wakes, and that worker must then take none of this call's or the next's.
+  for (int round = 0; round < 40; ++round) {
+    std::this_thread::sleep_for(std::chrono::microseconds(round % 2 ? 1000 : 50));
+    for (int n : {1, 2, 3, 50}) EXPECT_EQ(hits(n, 2), std::vector<int>(n, 1)) << round << " " << n;
+  }
+}
+
 TEST(ParallelFor, AnExceptionReachesTheCallerAndThePoolStaysUsable) {
   EXPECT_THROW(parallel_for(100, 2,
                             [](int i) {

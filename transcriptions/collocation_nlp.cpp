@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 #include <utility>
 
 #include "framework/errors.h"
@@ -61,6 +62,10 @@ struct CollocationNlp::PhaseData {
   int nv = 0;                              // segment-local variables
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
   std::vector<std::vector<int>> defect_jidx, cpath_jidx, seg_hidx;
+  // Per segment, its lower-triangle positions a * nv + b whose Hessian entry no other segment
+  // of the phase adds to (own) and the others (shared): with several threads a segment adds
+  // its own entries itself and only the shared ones wait for the sum in segment order.
+  std::vector<std::vector<int>> seg_hown, seg_hshared;
   std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
   std::vector<Block> boundary;
   // The last point evaluations (nodes by point, collocation points by segment), the x they are
@@ -509,6 +514,20 @@ void CollocationNlp::finish_structure() {
       for (int a = 0; a < pd.nv; ++a)
         for (int b = 0; b <= a; ++b) pd.seg_hidx[s][a * pd.nv + b] = hess_index(sv[a], sv[b]);
     }
+    std::unordered_map<int, int> touched_by;  // Hessian entry -> its one segment, or -1: several
+    for (int s = 0; s < pd.S; ++s)
+      for (int a = 0; a < pd.nv; ++a)
+        for (int b = 0; b <= a; ++b) {
+          const auto [it, first] = touched_by.try_emplace(pd.seg_hidx[s][a * pd.nv + b], s);
+          if (!first && it->second != s) it->second = -1;
+        }
+    pd.seg_hown.assign(pd.S, {});
+    pd.seg_hshared.assign(pd.S, {});
+    for (int s = 0; s < pd.S; ++s)
+      for (int a = 0; a < pd.nv; ++a)
+        for (int b = 0; b <= a; ++b)
+          (touched_by.at(pd.seg_hidx[s][a * pd.nv + b]) == s ? pd.seg_hown : pd.seg_hshared)[s].push_back(
+              a * pd.nv + b);
     // Node points: path constraints on [X, U, t0, tf, p].
     pd.npath_jidx.assign(pd.npts, {});
     pd.point_hidx.assign(pd.npts, {});
@@ -664,9 +683,26 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     if (obj && pd.integrand) *obj += seg_obj[s];
     if (level == 1 && obj_grad && pd.integrand)
       for (int a = 0; a < nv; ++a) obj_grad[pd.seg_vars[s][a]] += sign * seg_grad[slot][a];
-    if (level == 2)
-      for (int a = 0; a < nv; ++a)
-        for (int b = 0; b <= a; ++b) hess[pd.seg_hidx[s][a * nv + b]] += seg_hess[slot](a, b);
+    if (level == 2) {
+      const double* Hs = seg_hess[slot].data();  // column-major: (a, b) at a + b * nv
+      const int* hidx = pd.seg_hidx[s].data();
+      auto add = [&](const std::vector<int>& positions) {
+        for (const int ab : positions) hess[hidx[ab]] += Hs[ab / nv + (ab % nv) * nv];
+      };
+      if (direct) {
+        for (int a = 0; a < nv; ++a)
+          for (int b = 0; b <= a; ++b) hess[hidx[a * nv + b]] += Hs[a + b * nv];
+      } else {
+        add(pd.seg_hshared[s]);  // after the sweep, in segment order; the own entries are added
+      }
+    }
+  };
+  // A segment's own Hessian entries, added by the thread that computed them (no other segment
+  // adds to them, so the sum is the one-thread sum).
+  auto add_own = [&](int s) {
+    const double* Hs = seg_hess[s].data();
+    const int* hidx = pd.seg_hidx[s].data();
+    for (const int ab : pd.seg_hown[s]) hess[hidx[ab]] += Hs[ab / nv + (ab % nv) * nv];
   };
   // Zp and GZ depend on x only: a Hessian right after a Jacobian at the same x reuses them.
   const bool chain_known = level == 2 && reuse && pd.chain_valid;
@@ -899,7 +935,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       rr.noalias() = eta.transpose() * GZ[j];
       add_dh_outer(Hs, rr);
     }
-    if (direct) add_shared(s, slot);
+    if (direct)
+      add_shared(s, slot);
+    else
+      add_own(s);
   });
   if (!direct)
     for (int s = 0; s < pd.S; ++s) add_shared(s, s);
