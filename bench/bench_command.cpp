@@ -220,13 +220,16 @@ int run_bench(const std::vector<std::string>& args) {
                                                    : sname;
         for (const auto& [k, v] : solver_options)
           if (k == "algorithm" || k == "hessian" || k == "objective") algorithm = k + "=" + v;
-        std::vector<double> wall;
+        std::vector<double> wall, eval_share, derivative_share;  // per run: the shares are medians too
         SolveOutcome last;
         std::string failure;
         try {  // one failing row does not stop the others; its status says why
           for (int r = 0; r < repeat; ++r) {
             last = solve(req);
-            wall.push_back(last.result.wall_seconds);
+            const double w = last.result.wall_seconds;
+            wall.push_back(w);
+            eval_share.push_back(w > 0 ? last.result.eval_seconds / w : 0);
+            derivative_share.push_back(w > 0 ? last.result.derivative_seconds / w : 0);
           }
         } catch (const std::exception& e) {
           failure = e.what();
@@ -251,10 +254,7 @@ int run_bench(const std::vector<std::string>& args) {
         const double med = median(wall);
         const auto pub = last.problem.published_value();
         const double rel = pub ? std::abs(last.objective - *pub) / std::abs(*pub) : NAN;
-        const double es =
-            last.result.wall_seconds > 0 ? last.result.eval_seconds / last.result.wall_seconds : 0;
-        const double ds =
-            last.result.wall_seconds > 0 ? last.result.derivative_seconds / last.result.wall_seconds : 0;
+        const double es = median(eval_share), ds = median(derivative_share);
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
         std::snprintf(
             line, sizeof line,
