@@ -119,14 +119,14 @@ Phase& Phase::final_state(const std::string& state, double lower, double upper) 
 
 Phase& Phase::default_mesh_scale(double k) {
   if (!(k > 0) || !std::isfinite(k))
-    throw InputError("phase '" + name_ + "': the default mesh scale must be a positive number, got " + std::to_string(k));
+    throw InputError("phase '" + name_ + "': the default mesh scale must be a positive number, got " +
+                     std::to_string(k));
   mesh_scale_ = k;
   return *this;
 }
 
 Phase& Phase::segments(int n) {
-  if (n < 1)
-    throw InputError("phase '" + name_ + "': segments must be at least 1, got " + std::to_string(n));
+  if (n < 1) throw InputError("phase '" + name_ + "': segments must be at least 1, got " + std::to_string(n));
   mesh_.assign(n, 1.0 / n);
   if (grading_) {
     for (int k = 0; k < n; ++k) mesh_[k] = grading_((k + 1.0) / n) - grading_(static_cast<double>(k) / n);
@@ -198,10 +198,10 @@ SmoothFunctionPtr Phase::integrand(int np) const {
   return integrand_ ? integrand_(num_states(), num_controls(), np) : nullptr;
 }
 
-std::vector<Phase::PointPiece> Phase::boundary_constraints(int np) const {
-  std::vector<PointPiece> r;
+std::vector<Phase::BoundaryPiece> Phase::boundary_constraints(int np) const {
+  std::vector<BoundaryPiece> r;
   for (const auto& d : boundary_)
-    r.push_back({d.name, d.make(num_states(), num_controls(), np), {d.lower}, {d.upper}});
+    r.push_back({d.name, d.make(num_states(), num_controls(), np), d.lower, d.upper, d.ends});
   return r;
 }
 

@@ -129,8 +129,17 @@ class Phase {
   SmoothFunctionPtr dynamics(int np) const { return dynamics_(num_states(), num_controls(), np); }
   std::vector<PointPiece> path_constraints(int np) const;
   SmoothFunctionPtr integrand(int np) const;  // null when there is no integral cost
-  // Boundary functions of z = [x0, t0, xf, tf, p].
-  std::vector<PointPiece> boundary_constraints(int np) const;
+  // A boundary function reads the ends it is written for: an initial() one z = [x0, t0, p], a
+  // final() one [xf, tf, p], a boundary() one [x0, t0, xf, tf, p]. It is differentiated on those
+  // inputs alone (an initial condition of a 7-state phase has 8 inputs, not 16).
+  enum class Ends { initial, final, both };
+  struct BoundaryPiece {
+    std::string name;
+    SmoothFunctionPtr fn;
+    double lower, upper;
+    Ends ends;
+  };
+  std::vector<BoundaryPiece> boundary_constraints(int np) const;
 
  private:
   void resize_bounds();
@@ -138,6 +147,7 @@ class Phase {
     std::string name;
     FunctionFactory make;
     double lower, upper;
+    Ends ends = Ends::both;  // boundary functions only
   };
 
   std::string name_;
@@ -235,11 +245,11 @@ Phase& Phase::initial(const std::string& name, G g, double lower, double upper) 
   boundary_.push_back({name,
                        [g](int nx, int, int np) {
                          auto f = [g, nx](const auto* z, auto* out) {
-                           out[0] = detail::call_end(g, z, z[nx], z + 2 * nx + 2);
+                           out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
                          };
-                         return make_autodiff(f, 2 * nx + 2 + np, 1);
+                         return make_autodiff(f, nx + 1 + np, 1);
                        },
-                       lower, upper});
+                       lower, upper, Ends::initial});
   return *this;
 }
 
@@ -248,11 +258,11 @@ Phase& Phase::final(const std::string& name, G g, double lower, double upper) {
   boundary_.push_back({name,
                        [g](int nx, int, int np) {
                          auto f = [g, nx](const auto* z, auto* out) {
-                           out[0] = detail::call_end(g, z + nx + 1, z[2 * nx + 1], z + 2 * nx + 2);
+                           out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
                          };
-                         return make_autodiff(f, 2 * nx + 2 + np, 1);
+                         return make_autodiff(f, nx + 1 + np, 1);
                        },
-                       lower, upper});
+                       lower, upper, Ends::final});
   return *this;
 }
 

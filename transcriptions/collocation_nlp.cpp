@@ -404,14 +404,18 @@ void CollocationNlp::build_endpoint_blocks() {
       Block b;
       b.name = ph.name() + ": boundary '" + piece.name + "'";
       b.fn = piece.fn;
-      for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(first(ip) + r);
-      b.zmap.push_back(pd.t0v);
-      for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(last(ip) + r);
-      b.zmap.push_back(pd.tfv);
+      if (piece.ends != Phase::Ends::final) {
+        for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(first(ip) + r);
+        b.zmap.push_back(pd.t0v);
+      }
+      if (piece.ends != Phase::Ends::initial) {
+        for (int r = 0; r < pd.nx; ++r) b.zmap.push_back(last(ip) + r);
+        b.zmap.push_back(pd.tfv);
+      }
       for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
       b.row0 = num_constraints();
-      g_lower.push_back(piece.lower[0]);
-      g_upper.push_back(piece.upper[0]);
+      g_lower.push_back(piece.lower);
+      g_upper.push_back(piece.upper);
       constraint_scale_hint.push_back(0.0);
       con_names_.push_back(b.name);
       endpoint_blocks_.push_back(std::move(b));
