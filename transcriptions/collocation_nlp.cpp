@@ -62,10 +62,16 @@ struct CollocationNlp::PhaseData {
   int nv = 0;                              // segment-local variables
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
   std::vector<std::vector<int>> defect_jidx, cpath_jidx, seg_hidx;
-  // Per segment, its lower-triangle positions a * nv + b whose Hessian entry no other segment
-  // of the phase adds to (own) and the others (shared): with several threads a segment adds
-  // its own entries itself and only the shared ones wait for the sum in segment order.
-  std::vector<std::vector<int>> seg_hown, seg_hshared;
+  // Per segment, the terms of its Hessian block (lower triangle) that no other segment of the
+  // phase adds to (own) and the others (shared): with several threads a segment adds its own
+  // terms itself and leaves the shared ones' values (seg_shared_values, in the order of
+  // seg_hshared) for the sum in segment order after the sweep.
+  struct HessianTerm {
+    int at;     // in the segment's column-major nv x nv block
+    int entry;  // in the NLP's Hessian values
+  };
+  std::vector<std::vector<HessianTerm>> seg_hown, seg_hshared;
+  std::vector<std::vector<double>> seg_shared_values;
   std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
   std::vector<Block> boundary;
   // The last point evaluations (nodes by point, collocation points by segment), the x they are
@@ -78,7 +84,6 @@ struct CollocationNlp::PhaseData {
   // and the Hessian block, added in segment order after the parallel sweep.
   std::vector<double> seg_obj;
   std::vector<Eigen::RowVectorXd> seg_grad;
-  std::vector<Eigen::MatrixXd> seg_hess;
   // Per segment and point: Zp = d z_j / d v and GZ = G_j Zp (eval_phase), kept from a Jacobian's
   // pass for the Hessian's at the same x (chain_valid) instead of being formed twice.
   std::vector<std::vector<RowMatrix>> seg_Zp, seg_GZ;
@@ -529,9 +534,12 @@ void CollocationNlp::finish_structure() {
     pd.seg_hshared.assign(pd.S, {});
     for (int s = 0; s < pd.S; ++s)
       for (int a = 0; a < pd.nv; ++a)
-        for (int b = 0; b <= a; ++b)
-          (touched_by.at(pd.seg_hidx[s][a * pd.nv + b]) == s ? pd.seg_hown : pd.seg_hshared)[s].push_back(
-              a * pd.nv + b);
+        for (int b = 0; b <= a; ++b) {
+          const int entry = pd.seg_hidx[s][a * pd.nv + b];
+          (touched_by.at(entry) == s ? pd.seg_hown : pd.seg_hshared)[s].push_back({a + b * pd.nv, entry});
+        }
+    pd.seg_shared_values.assign(pd.S, {});
+    for (int s = 0; s < pd.S; ++s) pd.seg_shared_values[s].resize(pd.seg_hshared[s].size());
     // Node points: path constraints on [X, U, t0, tf, p].
     pd.npath_jidx.assign(pd.npts, {});
     pd.point_hidx.assign(pd.npts, {});
@@ -677,36 +685,29 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // its own slot, summed below in segment order, so every thread count gives the same bits.
   std::vector<double>& seg_obj = pd.seg_obj;
   std::vector<Eigen::RowVectorXd>& seg_grad = pd.seg_grad;
-  std::vector<Eigen::MatrixXd>& seg_hess = pd.seg_hess;
   // With one thread a segment adds its share at once instead (the same sums in the same order).
   const bool direct = std::min(resolve_threads(threads), pd.S) <= 1;
   seg_obj.assign(pd.S, 0.0);
   if (level == 1 && obj_grad && pd.integrand) seg_grad.resize(direct ? 1 : pd.S);
-  if (level == 2) seg_hess.resize(direct ? 1 : pd.S);
   auto add_shared = [&](int s, int slot) {
     if (obj && pd.integrand) *obj += seg_obj[s];
     if (level == 1 && obj_grad && pd.integrand)
       for (int a = 0; a < nv; ++a) obj_grad[pd.seg_vars[s][a]] += sign * seg_grad[slot][a];
-    if (level == 2) {
-      const double* Hs = seg_hess[slot].data();  // column-major: (a, b) at a + b * nv
-      const int* hidx = pd.seg_hidx[s].data();
-      auto add = [&](const std::vector<int>& positions) {
-        for (const int ab : positions) hess[hidx[ab]] += Hs[ab / nv + (ab % nv) * nv];
-      };
-      if (direct) {
-        for (int a = 0; a < nv; ++a)
-          for (int b = 0; b <= a; ++b) hess[hidx[a * nv + b]] += Hs[a + b * nv];
-      } else {
-        add(pd.seg_hshared[s]);  // after the sweep, in segment order; the own entries are added
-      }
-    }
   };
-  // A segment's own Hessian entries, added by the thread that computed them (no other segment
-  // adds to them, so the sum is the one-thread sum).
-  auto add_own = [&](int s) {
-    const double* Hs = seg_hess[s].data();
-    const int* hidx = pd.seg_hidx[s].data();
-    for (const int ab : pd.seg_hown[s]) hess[hidx[ab]] += Hs[ab / nv + (ab % nv) * nv];
+  // Segment s's Hessian block Hs: with one thread all of it is added at once; with several, the
+  // terms no other segment adds to by the thread that computed them (a sum of one term, so the
+  // one-thread bits), the shared ones' values kept for the sum in segment order below.
+  auto add_hessian_block = [&](int s, const Eigen::MatrixXd& Hs) {
+    const double* H = Hs.data();
+    if (direct) {
+      const int* hidx = pd.seg_hidx[s].data();
+      for (int a = 0; a < nv; ++a)
+        for (int b = 0; b <= a; ++b) hess[hidx[a * nv + b]] += H[a + b * nv];
+      return;
+    }
+    for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
+    double* kept = pd.seg_shared_values[s].data();
+    for (const auto& t : pd.seg_hshared[s]) *kept++ = H[t.at];
   };
   // Zp and GZ depend on x only: a Hessian right after a Jacobian at the same x reuses them.
   const bool chain_known = level == 2 && reuse && pd.chain_valid;
@@ -887,7 +888,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
 
     // level 2: Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) + sigma * integral.
-    // Only Hs's lower triangle is read (add_shared).
+    // Only Hs's lower triangle is read (add_hessian_block).
     alpha.resize(pd.P);  // multiplied by h
     for (int j = 0; j < pd.P; ++j) {
       alpha[j].setZero(pd.nq);
@@ -897,7 +898,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
                                                  lambda + pd.defect_row0 + (s * pd.ndef + jd) * nx, nx);
       if (pd.integrand) alpha[j][Lrow] = sigma * sign * sc.quadrature[j];
     }
-    Eigen::MatrixXd& Hs = seg_hess[slot];
+    thread_local Eigen::MatrixXd Hs;
     Hs.setZero(nv, nv);
     wc.resize(pd.nc);
     for (int ci = 0; ci < pd.nc; ++ci) {
@@ -939,13 +940,16 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       rr.noalias() = eta.transpose() * GZ[j];
       add_dh_outer(Hs, rr);
     }
-    if (direct)
-      add_shared(s, slot);
-    else
-      add_own(s);
+    add_hessian_block(s, Hs);
+    if (direct) add_shared(s, slot);
   });
   if (!direct)
-    for (int s = 0; s < pd.S; ++s) add_shared(s, s);
+    for (int s = 0; s < pd.S; ++s) {
+      add_shared(s, s);
+      if (level == 2)
+        for (size_t k = 0; k < pd.seg_hshared[s].size(); ++k)
+          hess[pd.seg_hshared[s][k].entry] += pd.seg_shared_values[s][k];
+    }
   if (level >= 1) pd.chain_valid = true;  // for the points evaluated at this x
 }
 
