@@ -80,8 +80,9 @@ struct CollocationNlp::PhaseData {
   std::vector<PointEval> node_eval, col_eval;
   std::vector<double> eval_x;
   int eval_level = -1;
-  // Per segment (per thread with one), what eval_phase's segments share: objective, its gradient
-  // and the Hessian block, added in segment order after the parallel sweep.
+  // Per segment (per thread with one), what eval_phase's segments share: objective and its
+  // gradient, added in segment order after the parallel sweep (the Hessian's shared terms:
+  // seg_shared_values above).
   std::vector<double> seg_obj;
   std::vector<Eigen::RowVectorXd> seg_grad;
   // Per segment and point: Zp = d z_j / d v and GZ = G_j Zp (eval_phase), kept from a Jacobian's
