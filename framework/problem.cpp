@@ -1,5 +1,7 @@
 #include "framework/problem.h"
 
+#include <stdexcept>
+
 #include "framework/errors.h"
 
 namespace lobatto {
@@ -26,8 +28,7 @@ Problem& Problem::link_continuity(const std::string& from, const std::string& to
   const int n = static_cast<int>(pairs.size()) + 1;
   return link(
       from, to, "continuity", n,
-      [pairs](const auto* xa, const auto& ta, const auto* xb, const auto& tb, const auto*,
-              auto* out) {
+      [pairs](const auto* xa, const auto& ta, const auto* xb, const auto& tb, const auto*, auto* out) {
         for (size_t k = 0; k < pairs.size(); ++k) out[k] = xb[pairs[k].second] - xa[pairs[k].first];
         out[pairs.size()] = tb - ta;
       },
@@ -85,41 +86,100 @@ EndpointLayout Problem::endpoint_layout() const {
   return l;
 }
 
+EndpointMap EndpointMap::all(const EndpointLayout& layout) {
+  EndpointMap m;
+  for (size_t i = 0; i < layout.offsets.size(); ++i) {
+    const int o = layout.offsets[i], n = layout.sizes[i];
+    m.start_.insert(m.start_.end(), {o, o + n, o + n + 1, o + 2 * n + 1});
+    m.size_.insert(m.size_.end(), {n, 1, n, 1});
+  }
+  m.start_.push_back(layout.parameter_offset);
+  m.size_.push_back(layout.parameters);
+  return m;
+}
+
+int EndpointMap::block_index(int phase, Block b) const {
+  if (phase < 0 || 4 * phase + 4 >= num_blocks())
+    throw std::logic_error("an objective asked for the endpoints of phase " + std::to_string(phase) + " of " +
+                           std::to_string((num_blocks() - 1) / 4));
+  return 4 * phase + static_cast<int>(b);
+}
+
+int EndpointMap::at(int phase, Block b) const {
+  const int k = block_index(phase, b);
+  if (touched) (*touched)[k] = true;
+  if (start_[k] < 0) {
+    static const char* names[] = {"initial state", "initial time", "final state", "final time"};
+    throw std::logic_error(std::string("the objective read the ") + names[b] + " of phase " +
+                           std::to_string(phase) +
+                           ", which it did not read when the problem was transcribed: an endpoint objective "
+                           "must read the same endpoint values wherever it is evaluated");
+  }
+  return start_[k];
+}
+
+int EndpointMap::parameters_at() const {
+  const int k = num_blocks() - 1;
+  if (touched) (*touched)[k] = true;
+  if (start_[k] < 0)
+    throw std::logic_error(
+        "the objective read the parameters, which it did not read when the problem was transcribed: an "
+        "endpoint objective must read the same endpoint values wherever it is evaluated");
+  return start_[k];
+}
+
+EndpointMap EndpointMap::restricted(const std::vector<bool>& keep, std::vector<int>& positions) const {
+  EndpointMap m;
+  positions.clear();
+  for (int k = 0; k < num_blocks(); ++k) {
+    m.size_.push_back(size_[k]);
+    m.start_.push_back(keep[k] ? static_cast<int>(positions.size()) : -1);
+    if (keep[k])
+      for (int j = 0; j < size_[k]; ++j) positions.push_back(start_[k] + j);
+  }
+  return m;
+}
+
+namespace {
+// The objective z[0] - z[1] (or z[0] alone) of endpoint entries `inputs`.
+EndpointFunction entries(std::vector<int> inputs, bool difference) {
+  EndpointFunction r;
+  r.inputs = std::move(inputs);
+  auto g = [difference](const auto* z, auto* out) { out[0] = difference ? z[0] - z[1] : z[0]; };
+  r.fn = make_autodiff(g, static_cast<int>(r.inputs.size()), 1);
+  return r;
+}
+}  // namespace
+
 Objective final_value(const std::string& phase, const std::string& state) {
   return {[phase, state](const Problem& pr, const EndpointLayout& layout) {
             const int i = pr.phase_index(phase);
             const int k = pr.phase(i).state_index(state);
-            const int at = layout.offsets[i] + layout.sizes[i] + 1 + k;
-            auto g = [at](const auto* z, auto* out) { out[0] = z[at]; };
-            return make_autodiff(g, layout.width, 1);
+            return entries({EndpointMap::all(layout).at(i, EndpointMap::final_state) + k}, false);
           },
           state + "(tf) of " + phase};
 }
 
 Objective final_time(const std::string& phase) {
   return {[phase](const Problem& pr, const EndpointLayout& layout) {
-            const int i = pr.phase_index(phase);
-            const int at = layout.offsets[i] + 2 * layout.sizes[i] + 1;
-            auto g = [at](const auto* z, auto* out) { out[0] = z[at]; };
-            return make_autodiff(g, layout.width, 1);
+            return entries({EndpointMap::all(layout).at(pr.phase_index(phase), EndpointMap::final_time)},
+                           false);
           },
           "final time of " + phase};
 }
 
 Objective total_time() {
   return {[](const Problem& pr, const EndpointLayout& layout) {
-            const int last = pr.num_phases() - 1;
-            const int t0 = layout.offsets[0] + layout.sizes[0];
-            const int tf = layout.offsets[last] + 2 * layout.sizes[last] + 1;
-            auto g = [t0, tf](const auto* z, auto* out) { out[0] = z[tf] - z[t0]; };
-            return make_autodiff(g, layout.width, 1);
+            const EndpointMap map = EndpointMap::all(layout);
+            return entries(
+                {map.at(pr.num_phases() - 1, EndpointMap::final_time), map.at(0, EndpointMap::initial_time)},
+                true);
           },
           "total time"};
 }
 
 Objective integral_costs_only() {
-  return {[](const Problem&, const EndpointLayout&) { return SmoothFunctionPtr(); },
-          "integral cost"};
+  return {[](const Problem&, const EndpointLayout&) { return EndpointFunction{}; }, "integral cost"};
 }
 
 }  // namespace lobatto

@@ -5,11 +5,10 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "framework/phase.h"
 
@@ -17,42 +16,85 @@ namespace lobatto {
 
 class Problem;
 
-// The endpoint variables of every phase, as the objective sees them.
-template <class T>
-struct Endpoints {
-  const T* z;
-  const std::vector<int>* offsets;  // start of phase i in z
-  const std::vector<int>* sizes;    // states of phase i
-  int parameter_offset;
-  const T* initial_state(int i) const { return z + (*offsets)[i]; }
-  const T& initial_time(int i) const { return z[(*offsets)[i] + (*sizes)[i]]; }
-  const T* final_state(int i) const { return z + (*offsets)[i] + (*sizes)[i] + 1; }
-  const T& final_time(int i) const { return z[(*offsets)[i] + 2 * (*sizes)[i] + 1]; }
-  const T* parameters() const { return z + parameter_offset; }
-};
-
 // Layout of the objective's input: per phase [x0, t0, xf, tf], then the parameters.
 struct EndpointLayout {
   std::vector<int> offsets, sizes;
   int parameter_offset = 0, parameters = 0, width = 0;
 };
 
+// Where each endpoint block (a phase's initial state, initial time, final state, final time; the
+// parameters) starts in an objective's input z, or -1 for a block the objective does not read.
+// Reading a block that is not there is a programming error (std::logic_error); `touched`, when
+// set, records the blocks read instead.
+class EndpointMap {
+ public:
+  enum Block { initial_state, initial_time, final_state, final_time };
+  static EndpointMap all(const EndpointLayout& layout);
+  int at(int phase, Block b) const;
+  int parameters_at() const;
+  int num_blocks() const { return static_cast<int>(start_.size()); }
+  std::vector<bool>* touched = nullptr;
+  // The map of z restricted to the blocks in `keep` (in this map's order, packed), and the
+  // positions in this map's z of the restricted z's entries.
+  EndpointMap restricted(const std::vector<bool>& keep, std::vector<int>& positions) const;
+
+ private:
+  int block_index(int phase, Block b) const;
+  std::vector<int> start_, size_;  // per block: 4 per phase, then the parameters
+};
+
+// The endpoint variables of every phase, as the objective sees them.
+template <class T>
+struct Endpoints {
+  const T* z;
+  const EndpointMap* map;
+  const T* initial_state(int i) const { return z + map->at(i, EndpointMap::initial_state); }
+  const T& initial_time(int i) const { return z[map->at(i, EndpointMap::initial_time)]; }
+  const T* final_state(int i) const { return z + map->at(i, EndpointMap::final_state); }
+  const T& final_time(int i) const { return z[map->at(i, EndpointMap::final_time)]; }
+  const T* parameters() const { return z + map->parameters_at(); }
+};
+
+// The Mayer part of an objective as transcriptions use it: a function of the layout's entries
+// `inputs` (positions in the full endpoint vector), in that order.
+struct EndpointFunction {
+  SmoothFunctionPtr fn;  // null: no Mayer term
+  std::vector<int> inputs;
+};
+
 // The Mayer part of an objective, resolved against the problem when it is transcribed.
 struct Objective {
-  std::function<SmoothFunctionPtr(const Problem&, const EndpointLayout&)> make;
+  std::function<EndpointFunction(const Problem&, const EndpointLayout&)> make;
   std::string description;
 };
 
-// f(const Endpoints<T>&) -> T
+// f(const Endpoints<T>&) -> T. f is differentiated on the endpoint blocks it reads, found by
+// evaluating it once in double when the problem is transcribed (a minimum-time objective of a
+// two-phase, seven-state problem reads 2 of its 32 endpoint values); so f must read the same
+// blocks wherever it is evaluated, and reading another one later is refused (std::logic_error).
 template <class F>
 Objective endpoint_objective(std::string description, F f) {
   return {[f](const Problem&, const EndpointLayout& layout) {
-            auto g = [f, layout](const auto* z, auto* out) {
+            const EndpointMap full = EndpointMap::all(layout);
+            std::vector<bool> read(full.num_blocks(), false);
+            {
+              EndpointMap tracer = full;
+              tracer.touched = &read;
+              const std::vector<double> z(layout.width, 1.0);
+              try {
+                (void)f(Endpoints<double>{z.data(), &tracer});
+              } catch (...) {
+                read.assign(read.size(), true);  // cannot trace: differentiate on everything
+              }
+            }
+            EndpointFunction r;
+            const EndpointMap map = full.restricted(read, r.inputs);
+            auto g = [f, map](const auto* z, auto* out) {
               using T = std::remove_cv_t<std::remove_pointer_t<decltype(z)>>;
-              Endpoints<T> e{z, &layout.offsets, &layout.sizes, layout.parameter_offset};
-              out[0] = f(e);
+              out[0] = f(Endpoints<T>{z, &map});
             };
-            return make_autodiff(g, layout.width, 1);
+            r.fn = make_autodiff(g, static_cast<int>(r.inputs.size()), 1);
+            return r;
           },
           std::move(description)};
 }
@@ -81,8 +123,8 @@ class Problem {
 
   // lower <= f(x_from(tf), tf, x_to(t0), t0, p) <= upper, f writing `outputs` values.
   template <class F>
-  Problem& link(const std::string& from, const std::string& to, const std::string& name,
-                int outputs, F f, std::vector<double> lower, std::vector<double> upper);
+  Problem& link(const std::string& from, const std::string& to, const std::string& name, int outputs, F f,
+                std::vector<double> lower, std::vector<double> upper);
   // Equal states (by name) and times across the junction.
   Problem& link_continuity(const std::string& from, const std::string& to);
 
@@ -130,8 +172,8 @@ class Problem {
 };
 
 template <class F>
-Problem& Problem::link(const std::string& from, const std::string& to, const std::string& name,
-                       int outputs, F f, std::vector<double> lower, std::vector<double> upper) {
+Problem& Problem::link(const std::string& from, const std::string& to, const std::string& name, int outputs,
+                       F f, std::vector<double> lower, std::vector<double> upper) {
   Linkage l;
   l.name = name;
   l.from = from;

@@ -262,3 +262,50 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
   }
 }
 }  // namespace
+
+namespace {
+// An endpoint objective is differentiated on the endpoint values it reads (traced once when the
+// problem is transcribed), not on all of them.
+TEST(EndpointObjective, IsAFunctionOfTheEndpointValuesItReads) {
+  SolveRequest req;
+  req.problem = "lunar-transfer";
+  req.case_name = "A";
+  const Problem pr = build_problem(req);
+  const EndpointLayout layout = pr.endpoint_layout();
+  ASSERT_EQ(layout.width, 2 * (2 * 7 + 2));
+  const EndpointFunction obj = pr.objective().make(pr, layout);
+  // The time of flight: the departure phase's initial time and the arrival phase's final time.
+  EXPECT_EQ(obj.inputs, (std::vector<int>{7, 16 + 15}));
+  ASSERT_EQ(obj.fn->inputs(), 2);
+  const double z[2] = {2.0, 3.0};
+  double f = 0, J[2];
+  obj.fn->jacobian(z, &f, J);
+  EXPECT_GT(J[1], 0.0);  // later arrival: longer
+  EXPECT_LT(J[0], 0.0);  // later departure: shorter
+
+  // The built-ins read one or two entries.
+  EXPECT_EQ(total_time().make(pr, layout).inputs, (std::vector<int>{16 + 15, 7}));
+  EXPECT_EQ(final_time("earth-departure").make(pr, layout).inputs, (std::vector<int>{15}));
+  EXPECT_EQ(final_value("lunar-arrival", "Gamma").make(pr, layout).inputs, (std::vector<int>{16 + 8 + 6}));
+}
+
+TEST(EndpointObjective, ReadingAnotherEndpointValueLaterIsRefused) {
+  Phase ph("p", [](const auto* x, const auto* u, const auto&, auto* dx) {
+    dx[0] = x[1];
+    dx[1] = u[0];
+  });
+  ph.states({{"a", -5, 5}, {"b", -5, 5}}).controls({{"u", -3, 3}}).time(0.0, 1.5).segments(2);
+  Problem pr;
+  pr.add(ph);
+  // Traced where tf = 1 (it reads the final time only), then evaluated where it reads a state.
+  pr.minimize(endpoint_objective(
+      "odd", [](const auto& e) { return e.final_time(0) > 5.0 ? e.final_state(0)[0] : e.final_time(0); }));
+  const EndpointFunction obj = pr.objective().make(pr, pr.endpoint_layout());
+  ASSERT_EQ(obj.inputs, (std::vector<int>{5}));
+  double f = 0;
+  const double low = 1.0, high = 6.0;
+  obj.fn->value(&low, &f);
+  EXPECT_EQ(f, 1.0);
+  EXPECT_THROW(obj.fn->value(&high, &f), std::logic_error);
+}
+}  // namespace

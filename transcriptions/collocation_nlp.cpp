@@ -449,18 +449,20 @@ void CollocationNlp::build_endpoint_blocks() {
     endpoint_blocks_.push_back(std::move(b));
   }
   const EndpointLayout layout = problem_.endpoint_layout();
-  SmoothFunctionPtr obj = problem_.objective().make(problem_, layout);
-  if (obj) {
+  const EndpointFunction obj = problem_.objective().make(problem_, layout);
+  if (obj.fn) {
+    std::vector<int> endpoint_vars;  // the layout's entries as NLP variables
+    for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+      for (int r = 0; r < phases_[ip].nx; ++r) endpoint_vars.push_back(first(ip) + r);
+      endpoint_vars.push_back(phases_[ip].t0v);
+      for (int r = 0; r < phases_[ip].nx; ++r) endpoint_vars.push_back(last(ip) + r);
+      endpoint_vars.push_back(phases_[ip].tfv);
+    }
+    for (int q = 0; q < np; ++q) endpoint_vars.push_back(param_var_[q]);
     Block b;
     b.name = "objective";
-    b.fn = obj;
-    for (int ip = 0; ip < problem_.num_phases(); ++ip) {
-      for (int r = 0; r < phases_[ip].nx; ++r) b.zmap.push_back(first(ip) + r);
-      b.zmap.push_back(phases_[ip].t0v);
-      for (int r = 0; r < phases_[ip].nx; ++r) b.zmap.push_back(last(ip) + r);
-      b.zmap.push_back(phases_[ip].tfv);
-    }
-    for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
+    b.fn = obj.fn;
+    for (const int k : obj.inputs) b.zmap.push_back(endpoint_vars.at(k));
     objective_block_ = static_cast<int>(endpoint_blocks_.size());
     endpoint_blocks_.push_back(std::move(b));
   }
