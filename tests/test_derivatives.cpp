@@ -150,8 +150,9 @@ TEST_P(Derivatives, IndependentOfThreadCount) {
 
 // With the hint Ipopt gives (a Hessian follows every Jacobian), the Jacobian's pass computes the
 // points' second derivatives and the Hessian's reuses them: the Hessian is bitwise the one computed
-// on its own, the Jacobian agrees with the first-order one to rounding, and a Hessian asked at
-// another point than the last Jacobian is evaluated there, not taken from the cache.
+// on its own, the Jacobian agrees with the first-order one to rounding, constraint values in
+// between change neither, and a Hessian asked at another point than the last Jacobian is
+// evaluated there, not taken from the cache.
 TEST_P(Derivatives, HessianAfterJacobianReusesThePointsExactly) {
   auto nlp = transcribed(GetParam(), 5);
   auto reference = transcribed(GetParam(), 5);
@@ -178,6 +179,16 @@ TEST_P(Derivatives, HessianAfterJacobianReusesThePointsExactly) {
   double scale = 1.0;
   for (double v : j_first) scale = std::max(scale, std::abs(v));
   for (int k = 0; k < nj; ++k) EXPECT_NEAR(j_shared[k], j_first[k], 1e-13 * scale) << k;
+  // Constraint values (here or elsewhere) between the Jacobian and the Hessian leave both as
+  // computed on their own.
+  jacobian(*nlp, x);
+  std::vector<double> g(nlp->num_constraints()), g_reference(g.size());
+  for (const std::vector<double>* at : std::initializer_list<const std::vector<double>*>{&x2, &x}) {
+    nlp->constraints(at->data(), g.data());
+    reference->constraints(at->data(), g_reference.data());
+    EXPECT_EQ(g, g_reference);
+  }
+  EXPECT_EQ(hessian(*nlp, x), hessian(*reference, x));
   jacobian(*nlp, x);
   const auto h2 = hessian(*nlp, x2), h2_reference = hessian(*reference, x2);
   for (int k = 0; k < nh; ++k) ASSERT_TRUE(std::isfinite(h2_reference[k])) << k;

@@ -76,10 +76,15 @@ struct CollocationNlp::PhaseData {
   std::vector<Block> boundary;
   // The last point evaluations (nodes by point, collocation points by segment), the x they are
   // at and the derivative order they hold (-1: none): reused by the next call at the same x that
-  // needs the same order (the Hessian after a Jacobian that computed second derivatives).
-  std::vector<PointEval> node_eval, col_eval;
-  std::vector<double> eval_x;
-  int eval_level = -1;
+  // needs the same order (the Hessian after a Jacobian that computed second derivatives). Values
+  // alone are kept apart, so that a constraint evaluation between a Jacobian and the Hessian at
+  // the same x (Ipopt's first iteration has one) leaves the second derivatives in place.
+  struct PointEvals {
+    std::vector<PointEval> node, col;
+    std::vector<double> x;
+    int level = -1;
+  };
+  PointEvals values_only, with_derivatives;
   // Per segment (per thread with one), what eval_phase's segments share: objective and its
   // gradient, added in segment order after the parallel sweep (the Hessian's shared terms:
   // seg_shared_values above).
@@ -605,18 +610,19 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // The per-point evaluations (all the AD work) are independent given the node values, so they
   // run in two parallel sweeps, nodes then collocation points, before the segments (below).
   // Node points, once each (adjacent segments share their end nodes).
-  std::vector<PointEval>& node = pd.node_eval;
-  std::vector<PointEval>& col_all = pd.col_eval;
   // With a back end that asks for the Hessian right after the Jacobian, the Jacobian's pass
   // computes the points' second derivatives too, so that the Hessian's pass reuses them.
   const int point_level = (level == 1 && hessian_with_jacobian_) ? 2 : level;
+  PhaseData::PointEvals& evals = point_level == 0 ? pd.values_only : pd.with_derivatives;
+  std::vector<PointEval>& node = evals.node;
+  std::vector<PointEval>& col_all = evals.col;
   // (The same order only: a value or first derivative from a higher-order pass may differ from
   // the plain evaluation in the last bit, and results must not depend on the order of calls.)
-  const bool reuse = pd.eval_level == point_level && static_cast<int>(pd.eval_x.size()) == num_variables() &&
-                     std::equal(pd.eval_x.begin(), pd.eval_x.end(), x);
+  const bool reuse = evals.level == point_level && static_cast<int>(evals.x.size()) == num_variables() &&
+                     std::equal(evals.x.begin(), evals.x.end(), x);
   if (!reuse) {
-    pd.eval_level = -1;  // until both sweeps below have finished
-    pd.chain_valid = false;
+    evals.level = -1;  // until both sweeps below have finished
+    if (point_level > 0) pd.chain_valid = false;
     node.resize(pd.npts);
     parallel_for(pd.npts, threads, [&](int k) {
       if (pd.xvar[k] < 0) return;
@@ -643,8 +649,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       fill_z(xc.data(), base + j, z.data());
       eval_point(pieces, m, pd.nq, z.data(), point_level, col_all[idx]);
     });
-    pd.eval_x.assign(x, x + num_variables());
-    pd.eval_level = point_level;
+    evals.x.assign(x, x + num_variables());
+    evals.level = point_level;
   }
 
   for (int k = 0; k < pd.npts; ++k) {
