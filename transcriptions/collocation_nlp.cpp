@@ -61,7 +61,7 @@ struct CollocationNlp::PhaseData {
   int defect_row0 = 0, path_row0 = 0;
   int nv = 0;                              // segment-local variables
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
-  std::vector<std::vector<int>> defect_jidx, cpath_jidx, seg_hidx;
+  std::vector<std::vector<int>> defect_jidx, cpath_jidx;
   // Per segment, the terms of its Hessian block (lower triangle) that no other segment of the
   // phase adds to (own) and the others (shared): with several threads a segment adds its own
   // terms itself and leaves the shared ones' values (seg_shared_values, in the order of
@@ -506,7 +506,7 @@ void CollocationNlp::finish_structure() {
           for (int r = 0; r < pd.nu; ++r) uses[j][pd.lu(c, r)] = false;
     pd.defect_jidx.assign(pd.S, std::vector<int>(pd.ndef * pd.nx * pd.nv, -1));
     pd.cpath_jidx.assign(pd.S, std::vector<int>(pd.nc * pd.npath * pd.nv, -1));
-    pd.seg_hidx.assign(pd.S, std::vector<int>(pd.nv * pd.nv, -1));
+    std::vector<std::vector<int>> seg_hidx(pd.S, std::vector<int>(pd.nv * pd.nv, -1));
     for (int s = 0; s < pd.S; ++s) {
       const auto& sv = pd.seg_vars[s];
       for (int j = 0; j < pd.ndef; ++j)
@@ -529,13 +529,13 @@ void CollocationNlp::finish_structure() {
         }
       }
       for (int a = 0; a < pd.nv; ++a)
-        for (int b = 0; b <= a; ++b) pd.seg_hidx[s][a * pd.nv + b] = hess_index(sv[a], sv[b]);
+        for (int b = 0; b <= a; ++b) seg_hidx[s][a * pd.nv + b] = hess_index(sv[a], sv[b]);
     }
     std::unordered_map<int, int> touched_by;  // Hessian entry -> its one segment, or -1: several
     for (int s = 0; s < pd.S; ++s)
       for (int a = 0; a < pd.nv; ++a)
         for (int b = 0; b <= a; ++b) {
-          const auto [it, first] = touched_by.try_emplace(pd.seg_hidx[s][a * pd.nv + b], s);
+          const auto [it, first] = touched_by.try_emplace(seg_hidx[s][a * pd.nv + b], s);
           if (!first && it->second != s) it->second = -1;
         }
     pd.seg_hown.assign(pd.S, {});
@@ -543,7 +543,7 @@ void CollocationNlp::finish_structure() {
     for (int s = 0; s < pd.S; ++s)
       for (int a = 0; a < pd.nv; ++a)
         for (int b = 0; b <= a; ++b) {
-          const int entry = pd.seg_hidx[s][a * pd.nv + b];
+          const int entry = seg_hidx[s][a * pd.nv + b];
           (touched_by.at(entry) == s ? pd.seg_hown : pd.seg_hshared)[s].push_back({a + b * pd.nv, entry});
         }
     pd.seg_shared_values.assign(pd.S, {});
@@ -708,13 +708,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // one-thread bits), the shared ones' values kept for the sum in segment order below.
   auto add_hessian_block = [&](int s, const Eigen::MatrixXd& Hs) {
     const double* H = Hs.data();
+    for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
     if (direct) {
-      const int* hidx = pd.seg_hidx[s].data();
-      for (int a = 0; a < nv; ++a)
-        for (int b = 0; b <= a; ++b) hess[hidx[a * nv + b]] += H[a + b * nv];
+      for (const auto& t : pd.seg_hshared[s]) hess[t.entry] += H[t.at];
       return;
     }
-    for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
     double* kept = pd.seg_shared_values[s].data();
     for (const auto& t : pd.seg_hshared[s]) *kept++ = H[t.at];
   };
