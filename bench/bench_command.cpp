@@ -100,7 +100,9 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
 const char* kBenchUsage = R"(usage: lobatto bench [options]
   --problems a,b           problems (default: orbit-raising)
   --transcriptions a,b     transcriptions (default: all)
-  --solvers a,b            back ends (default: ipopt)
+  --solvers a,b            back ends (default: ipopt); a back end may carry its own options,
+                           NAME:KEY=VALUE[:KEY=VALUE...], e.g. ceres:method=sqp, so that one
+                           run compares variants of a back end
   --case NAME              a case of the problems (e.g. A for lunar-transfer)
   --solver-option K=V      passed to every back end of the run (repeatable)
   --segments N             segments per phase (default: the problem's default mesh)
@@ -152,7 +154,24 @@ int run_bench(const std::vector<std::string>& args) {
   }
   for (const auto& p : problems) find_problem(p);
   for (const auto& t : transcriptions) make_transcription(t);
-  for (const auto& s : solvers) make_solver(s);
+  // NAME[:KEY=VALUE...]: the back end and the options of its rows, checked before any solve.
+  struct SolverSpec {
+    std::string name;
+    std::vector<std::pair<std::string, std::string>> options;
+  };
+  std::vector<SolverSpec> specs;
+  for (const auto& s : solvers) {
+    SolverSpec spec;
+    std::istringstream parts(s);
+    std::getline(parts, spec.name, ':');
+    for (std::string kv; std::getline(parts, kv, ':');)
+      spec.options.push_back(key_value("--solvers " + s, kv));
+    SolverOptions check;
+    check.values = solver_options;
+    check.values.insert(check.values.end(), spec.options.begin(), spec.options.end());
+    make_solver(spec.name)->check_options(check);
+    specs.push_back(std::move(spec));
+  }
 
   std::ostringstream csv, md;
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
@@ -211,15 +230,21 @@ int run_bench(const std::vector<std::string>& args) {
         th.push_back(std::chrono::duration<double>(Clock::now() - t).count());
       }
       const double jus = 1e6 * median(tj) / total_segments, hus = 1e6 * median(th) / total_segments;
-      for (const auto& sname : solvers) {
+      for (const auto& spec : specs) {
+        const std::string& sname = spec.name;
         req.solver = sname;
         req.solver_options.values = solver_options;
+        req.solver_options.values.insert(req.solver_options.values.end(), spec.options.begin(),
+                                         spec.options.end());
         std::string algorithm = sname == "ipopt"   ? "interior point, exact Hessian"
                                 : sname == "nlopt" ? "LD_SLSQP"
                                 : sname == "ceres" ? "augmented Lagrangian"
                                                    : sname;
-        for (const auto& [k, v] : solver_options)
-          if (k == "algorithm" || k == "hessian" || k == "objective") algorithm = k + "=" + v;
+        for (const auto& [k, v] : req.solver_options.values)
+          if (sname == "ceres" && k == "method" && v == "sqp")
+            algorithm = "SQP with filter line search";
+          else if (k == "algorithm" || k == "hessian" || k == "objective" || k == "method")
+            algorithm = k + "=" + v;
         std::vector<double> wall, eval_share, derivative_share;  // per run: the shares are medians too
         SolveOutcome last;
         std::string failure;

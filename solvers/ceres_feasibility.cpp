@@ -145,7 +145,8 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     std::vector<double> c(m);
     for (int j = 0; j < m; ++j) {
       double gj = g0[j];
-      for (size_t b = 0; b < row_cols[j].size(); ++b) gj += row_vals0[j][b] * (z[row_cols[j][b]] - model.center[row_cols[j][b]]);
+      for (size_t b = 0; b < row_cols[j].size(); ++b)
+        gj += row_vals0[j][b] * (z[row_cols[j][b]] - model.center[row_cols[j][b]]);
       c[j] = gj - (slack_of[j] >= 0 ? z[slack_of[j]] : nlp.g_lower[j]);
     }
     return c;
@@ -256,10 +257,11 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
         if (model_cols[i].empty()) continue;
         blocks.clear();
         for (int c : model_cols[i]) blocks.push_back(&z[c]);
-        problem->AddResidualBlock(
-            cost(static_cast<int>(blocks.size()),
-                 [this, i](double const* const* p, double* r, double** J) { return model_row(static_cast<int>(i), p, r, J); }),
-            nullptr, blocks);
+        problem->AddResidualBlock(cost(static_cast<int>(blocks.size()),
+                                       [this, i](double const* const* p, double* r, double** J) {
+                                         return model_row(static_cast<int>(i), p, r, J);
+                                       }),
+                                  nullptr, blocks);
       }
     for (size_t idx = 0; idx < z.size(); ++idx) {
       double* p = &z[idx];
@@ -336,8 +338,10 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
       if (hold == static_cast<bool>(held[idx])) continue;
       held[idx] = hold;
       changed = true;
-      if (hold) problem->SetParameterBlockConstant(p);
-      else problem->SetParameterBlockVariable(p);
+      if (hold)
+        problem->SetParameterBlockConstant(p);
+      else
+        problem->SetParameterBlockVariable(p);
     }
     return changed;
   }
@@ -512,7 +516,7 @@ double CeresLeastSquares::penalty() {
   return p;
 }
 
-double CeresLeastSquares::projected_gradient(const std::vector<double>& mu) {
+double CeresLeastSquares::projected_gradient(const std::vector<double>& mu, int* worst_index) {
   Impl& d = *impl_;
   const std::vector<double> gz = d.gradient_z(mu, false);
   if (d.bad) return INFINITY;
@@ -521,7 +525,11 @@ double CeresLeastSquares::projected_gradient(const std::vector<double>& mu) {
     const double lo = d.lower(static_cast<int>(idx)), hi = d.upper(static_cast<int>(idx));
     if (lo == hi) continue;
     const double v = d.z[idx];
-    worst = std::max(worst, std::abs(v - std::clamp(v - gz[idx], lo, hi)));
+    const double pg = std::abs(v - std::clamp(v - gz[idx], lo, hi));
+    if (pg > worst) {
+      worst = pg;
+      if (worst_index) *worst_index = static_cast<int>(idx);
+    }
   }
   return worst;
 }
@@ -550,8 +558,8 @@ std::vector<double> ceres_feasibility(Nlp& nlp, const std::vector<double>& x0, b
   if (before) *before = v0;
   if (after) *after = v1;
   if (!quiet)
-    std::fprintf(stderr, "presolve ceres-feasibility: max violation %.3e -> %.3e (%d iterations, %.3f s%s)\n", v0, v1,
-                 inner.iterations, std::chrono::duration<double>(Clock::now() - start).count(),
+    std::fprintf(stderr, "presolve ceres-feasibility: max violation %.3e -> %.3e (%d iterations, %.3f s%s)\n",
+                 v0, v1, inner.iterations, std::chrono::duration<double>(Clock::now() - start).count(),
                  improved ? "" : "; no improvement, the guess is kept");
   return x;
 }

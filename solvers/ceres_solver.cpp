@@ -1,6 +1,12 @@
-// The ceres back end: an augmented-Lagrangian (AL) method, Conn-Gould-Toint / Birgin-Martinez
-// style, whose subproblems Ceres Solver solves as bound-constrained nonlinear least squares.
+// The ceres back end, two methods over the same least-squares machinery (option method=):
+//   al (default): an augmented-Lagrangian (AL) method, Conn-Gould-Toint / Birgin-Martinez style,
+//     whose subproblems Ceres Solver solves as bound-constrained nonlinear least squares;
+//   sqp: sequential quadratic programming whose QPs Ceres solves as bound-constrained linear
+//     least squares, globalised by a filter line search, with a Ceres least-squares restoration
+//     phase (see solve_sqp below). It is the one that solves the lunar transfer from the
+//     paper's guess (docs/solvers.md).
 //
+// method=al:
 // Problem: min f(x) s.t. g_l <= g(x) <= g_u, x_l <= x <= x_u. A ranged row (g_l < g_u) gets a
 // slack s_j in [g_l, g_u]; with t_j = s_j there and t_j = g_l on an equality row, the
 // constraints are c(z) = g(x) - t = 0, z = (x, s). Outer iteration k minimises, over z within
@@ -50,11 +56,11 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "framework/errors.h"
@@ -71,13 +77,15 @@ using LsObjective = CeresLeastSquares::Objective;
 
 struct Config {
   int max_outer = 30, max_inner = 200;
-  double constraint_tol = 1e-8, dual_tol = 1e-6, penalty0 = 10;
+  double constraint_tol = 1e-8, dual_tol = 1e-6, penalty0 = 10, qp_penalty = 1e7;
   bool model = true;
+  bool sqp = false;  // method=sqp
+  bool outer_given = false;
 };
 
 const std::vector<std::string>& option_keys() {
-  static const std::vector<std::string> k = {"max_outer", "max_inner", "constraint_tol", "dual_tol", "penalty0",
-                                             "objective"};
+  static const std::vector<std::string> k = {"method",   "max_outer", "max_inner",  "constraint_tol",
+                                             "dual_tol", "penalty0",  "qp_penalty", "objective"};
   return k;
 }
 
@@ -99,18 +107,33 @@ int count(const std::string& key, const std::string& v) {
 Config parse(const SolverOptions& options) {
   Config c;
   for (const auto& [k, v] : options.values) {
-    if (k == "max_outer") c.max_outer = count(k, v);
-    else if (k == "max_inner") c.max_inner = count(k, v);
-    else if (k == "constraint_tol") c.constraint_tol = positive(k, v);
-    else if (k == "dual_tol") c.dual_tol = positive(k, v);
-    else if (k == "penalty0") c.penalty0 = positive(k, v);
-    else if (k == "objective") {
-      if (v != "model" && v != "sqrt") throw InputError("ceres option 'objective' takes model or sqrt, got '" + v + "'");
+    if (k == "max_outer")
+      c.max_outer = count(k, v), c.outer_given = true;
+    else if (k == "max_inner")
+      c.max_inner = count(k, v);
+    else if (k == "constraint_tol")
+      c.constraint_tol = positive(k, v);
+    else if (k == "dual_tol")
+      c.dual_tol = positive(k, v);
+    else if (k == "penalty0")
+      c.penalty0 = positive(k, v);
+    else if (k == "qp_penalty")
+      c.qp_penalty = positive(k, v);
+    else if (k == "method") {
+      if (v != "al" && v != "sqp") throw InputError("ceres option 'method' takes al or sqp, got '" + v + "'");
+      c.sqp = v == "sqp";
+    } else if (k == "objective") {
+      if (v != "model" && v != "sqrt")
+        throw InputError("ceres option 'objective' takes model or sqrt, got '" + v + "'");
       c.model = v == "model";
     } else {
       throw InputError("unknown ceres option '" + k + "'; valid: " + join_names(option_keys()));
     }
   }
+  if (c.sqp && !c.model)
+    throw InputError(
+        "ceres option 'objective=sqrt' is for method=al; method=sqp uses the exact Hessian model");
+  if (c.sqp && !c.outer_given) c.max_outer = 500;  // one QP per iteration, not one subproblem
   return c;
 }
 
@@ -134,12 +157,18 @@ double inf_norm(const std::vector<double>& v) {
 class ModelBuilder {
  public:
   ModelBuilder(Nlp& nlp, std::vector<int> slack_of, int nz)
-      : nlp_(nlp), n_(nlp.num_variables()), m_(nlp.num_constraints()), nz_(nz), slack_of_(std::move(slack_of)) {}
+      : nlp_(nlp),
+        n_(nlp.num_variables()),
+        m_(nlp.num_constraints()),
+        nz_(nz),
+        slack_of_(std::move(slack_of)) {}
 
-  bool build(const std::vector<double>& z, const std::vector<double>& c, const std::vector<double>& lambda, double rho,
-             double delta, CeresLeastSquares::Model& out, NlpResult& timing) {
+  // hessian_mu: the multipliers of H if not lambda + rho c (method=sqp: the current estimate).
+  bool build(const std::vector<double>& z, const std::vector<double>& c, const std::vector<double>& lambda,
+             double rho, double delta, CeresLeastSquares::Model& out, NlpResult& timing,
+             const std::vector<double>* hessian_mu = nullptr) {
     std::vector<double> mu(m_);
-    for (int j = 0; j < m_; ++j) mu[j] = lambda[j] + rho * c[j];
+    for (int j = 0; j < m_; ++j) mu[j] = hessian_mu ? (*hessian_mu)[j] : lambda[j] + rho * c[j];
     std::vector<double> h(nlp_.hessian_nonzeros()), jv(nlp_.jacobian_nonzeros()), g(n_);
     const auto t = Clock::now();
     try {
@@ -179,12 +208,14 @@ class ModelBuilder {
       if ((ok = llt.info() == Eigen::Success)) break;
     }
     if (!ok) return false;
+    H_ = Sparse(H + delta * I);
     // P A P^T = L L^T, so d^T A d = |L^T P d|^2: R = L^T P, and R^T w = g for w = L^-1 P g.
     const Sparse L = llt.matrixL();
     const Sparse R = Sparse(L.transpose()) * llt.permutationP();
     Eigen::VectorXd gz = Eigen::VectorXd::Zero(nz_);
     for (int i = 0; i < n_; ++i)
       if (!fixed(i)) gz[i] = g[i];
+    gz_ = gz;
     const Eigen::VectorXd w = llt.matrixL().solve(llt.permutationP() * gz);
     out = {};
     out.center = z;
@@ -201,11 +232,17 @@ class ModelBuilder {
     return true;
   }
 
+  // Of the last model built: grad f^T d and d^T (H + delta I) d (H without sigma C^T C), and C d.
+  double gradient_dot(const Eigen::VectorXd& d) const { return gz_.dot(d); }
+  double curvature(const Eigen::VectorXd& d) const { return d.dot(H_.selfadjointView<Eigen::Lower>() * d); }
+  Eigen::VectorXd jacobian_times(const Eigen::VectorXd& d) const { return C_ * d; }
+
   // First-order multiplier estimate at z: the lambda minimising |grad f + C_F^T lambda| over the
   // free entries F of z (strictly inside their bounds), from (C_F C_F^T + eps I) lambda = -C_F g_F.
   // Starting the outer loop from zero multipliers instead makes the first subproblems trade
   // feasibility for objective (rho small), even from a feasible optimum.
-  std::vector<double> least_squares_multipliers(const std::vector<double>& z, const std::vector<double>& lower,
+  std::vector<double> least_squares_multipliers(const std::vector<double>& z,
+                                                const std::vector<double>& lower,
                                                 const std::vector<double>& upper, NlpResult& timing) {
     std::vector<double> jv(nlp_.jacobian_nonzeros()), g(n_);
     const auto t = Clock::now();
@@ -268,8 +305,261 @@ class ModelBuilder {
   Nlp& nlp_;
   int n_, m_, nz_;
   std::vector<int> slack_of_;
-  Eigen::SparseMatrix<double> C_;
+  Eigen::SparseMatrix<double> C_, H_;
+  Eigen::VectorXd gz_;
 };
+
+// method=sqp. Each iteration solves the stabilised QP  min g^T d + 1/2 d^T (H + delta I) d  subject
+// to C d + c = (lambda+ - lambda) / rho_qp and the bounds, H the Hessian of the Lagrangian at the
+// current multiplier estimate lambda, as one Ceres bound-constrained linear least-squares solve
+// (the model of ModelBuilder with rho = rho_qp), whose multipliers are lambda+ = lambda +
+// rho_qp (c + C d). delta is the smallest shift (after sigma C^T C, see ModelBuilder) that makes
+// the QP convex, searched from a third of the last one, as Ipopt's inertia correction. The step
+// is globalised by Ipopt's filter line search (Waechter & Biegler 2006) on the violation
+// theta = |c|_1 and the objective: a trial point is acceptable when it improves either enough
+// and is not dominated by the filter; Armijo on f when the step is mostly an objective step; a
+// second-order correction (least-norm dz with C dz = -c(z + d)) when the full step raises
+// theta. When the line search finds nothing, a restoration phase minimises |c|^2 within the
+// bounds with Ceres's Levenberg-Marquardt from the current point (the feasibility presolve's
+// problem), which is what Ceres does best. The multipliers move with the step,
+// lambda + alpha (lambda+ - lambda).
+NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
+                    const Config& cfg) {
+  NlpResult result;
+  const auto start = Clock::now();
+  InterruptScope interrupt;
+  const int m = nlp.num_constraints();
+  CeresLeastSquares ls(nlp, x0, LsObjective::model);
+  ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
+  const int nz = static_cast<int>(ls.state().size());
+  std::vector<double> lambda(m, 0.0);
+  {
+    std::vector<double> lo(nz), hi(nz);
+    ls.bounds(lo, hi);
+    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
+    for (size_t j = 0; j < estimate.size(); ++j) lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+  }
+  auto theta_of = [](const std::vector<double>& c) {
+    double t = 0;
+    for (double cj : c) t += std::abs(cj);
+    return t;
+  };
+  // (theta, f) at zz; theta infinite where the NLP cannot be evaluated.
+  auto measure = [&](const std::vector<double>& zz, double& th, double& f) {
+    ls.set_state(zz);
+    f = ls.objective();
+    th = std::isfinite(f) ? theta_of(ls.residual()) : INFINITY;
+    if (!std::isfinite(th)) f = INFINITY;
+  };
+  constexpr double kGammaTheta = 1e-5, kGammaF = 1e-5, kEta = 1e-4;
+  std::vector<std::pair<double, double>> filter;  // (theta, f) corners
+  auto in_filter = [&](double th, double f) {
+    for (const auto& [ft, ff] : filter)
+      if (th >= ft && f >= ff) return true;
+    return false;
+  };
+  double theta_max = INFINITY, delta = 0;
+  result.status = SolveStatus::iteration_limit;
+  std::string last = "no iteration";
+  double v = INFINITY, dual = INFINITY, alpha = 0;
+  int it = 0, restorations = 0, inner = 0;  // inner: Ceres iterations of the QPs and restorations
+  for (; it < cfg.max_outer; ++it) {
+    if (interrupt_requested()) {
+      result.status = SolveStatus::interrupted;
+      last = "interrupted";
+      break;
+    }
+    const std::vector<double> z = ls.state(), c = ls.residual();
+    const double f0 = ls.objective();
+    if (!std::isfinite(f0)) {
+      result.status = SolveStatus::failed;
+      last = "the NLP cannot be evaluated at the current point";
+      break;
+    }
+    const double theta0 = theta_of(c);
+    if (!std::isfinite(theta_max)) theta_max = 1e4 * std::max(1.0, theta0);
+    v = inf_norm(c);
+    dual = ls.projected_gradient(lambda);
+    // The QP's multipliers carry its solution's error times rho_qp; the least-squares estimate at
+    // z (min |grad f + C^T lambda| over the free variables) does not. Whichever certifies
+    // stationarity better is kept, for the test below and the next Hessian.
+    if (dual > cfg.dual_tol) {
+      std::vector<double> lo(nz), hi(nz);
+      ls.bounds(lo, hi);
+      std::vector<double> estimate = builder.least_squares_multipliers(z, lo, hi, result);
+      if (!estimate.empty()) {
+        for (double& e : estimate) e = std::clamp(e, -1e12, 1e12);
+        const double dual_ls = ls.projected_gradient(estimate);
+        if (dual_ls < dual) lambda = std::move(estimate), dual = dual_ls;
+      }
+    }
+    if (!options.quiet)
+      std::fprintf(stderr, "  sqp %4d  objective % .8e  violation %.2e  dual %.2e  step %.1e  delta %.1e\n",
+                   it, f0, v, dual, alpha, delta);
+    if (v <= cfg.constraint_tol && dual <= cfg.dual_tol) {
+      result.status = SolveStatus::optimal;
+      last = "converged";
+      break;
+    }
+    // The QP, convexified by the smallest shift found from a third of the last one. Where Ceres
+    // cannot solve it (its normal equations fail to factor: the QP's penalty squares the
+    // conditioning of the rows), a larger shift regularises it.
+    CeresLeastSquares::Inner qp;
+    double shift = delta > 0 ? std::max(1e-20, delta / 3) : 0;
+    bool built = false;
+    for (int attempt = 0; attempt < 12; ++attempt) {
+      CeresLeastSquares::Model model;
+      while (!(built = builder.build(z, c, lambda, cfg.qp_penalty, shift, model, result, &lambda)) &&
+             shift < 1e10)
+        shift = shift == 0 ? 1e-4 : 8 * shift;
+      if (!built) break;
+      ls.set_model(std::move(model));
+      qp = ls.solve(cfg.max_inner, 1e-12);
+      inner += std::max(1, qp.iterations);
+      if (qp.usable) break;
+      ls.set_state(z);
+      shift = shift == 0 ? 1e-4 : 8 * shift;
+    }
+    if (!built || !qp.usable) {
+      ls.set_state(z);
+      result.status = SolveStatus::failed;
+      last =
+          !built ? "no positive definite model of the Lagrangian's Hessian" : "QP not solved: " + qp.message;
+      break;
+    }
+    delta = shift;
+    const std::vector<double> zq = ls.state(), lin = ls.linearised_residual();
+    Eigen::VectorXd d(nz);
+    for (int k = 0; k < nz; ++k) d[k] = zq[k] - z[k];
+    std::vector<double> dlambda(m);
+    for (int j = 0; j < m; ++j) dlambda[j] = cfg.qp_penalty * lin[j];  // lambda+ - lambda
+    const double gd = builder.gradient_dot(d);
+    // Filter line search.
+    std::vector<double> zt(nz);
+    bool accepted = false, f_step = false;
+    double th_t = INFINITY, f_t = INFINITY;
+    alpha = 1;
+    for (int tries = 0; tries < 40 && !accepted; ++tries, alpha *= 0.5) {
+      for (int k = 0; k < nz; ++k) zt[k] = z[k] + alpha * d[k];
+      measure(zt, th_t, f_t);
+      // Comparisons allow for rounding, 10 machine epsilons of f (Waechter & Biegler, 3.9):
+      // otherwise, at a nearly optimal point, f's last bits refuse the steps that reduce the
+      // dual residual.
+      const double noise = 10 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(f0));
+      auto acceptable = [&](double th, double f, double a) {
+        if (!(th <= theta_max) || in_filter(th, f)) return false;
+        // Switching condition: a descent step for f on a nearly feasible point is an f-step.
+        f_step = gd < 0 && a * std::pow(-gd, 2.3) > std::pow(theta0, 1.1);
+        if (f_step) return f <= f0 + kEta * a * gd + noise;
+        return th <= (1 - kGammaTheta) * theta0 || f <= f0 - kGammaF * theta0 + noise;
+      };
+      if (acceptable(th_t, f_t, alpha)) {
+        accepted = true;
+        break;
+      }
+      if (tries == 0 && std::isfinite(th_t) && th_t >= theta0) {
+        const std::vector<double> dz = builder.correction(ls.residual());
+        if (!dz.empty()) {
+          std::vector<double> zs = zt;
+          for (int k = 0; k < nz; ++k) zs[k] += dz[k];
+          double th_s, f_s;
+          measure(zs, th_s, f_s);
+          if (acceptable(th_s, f_s, 1.0)) {
+            zt = ls.state(), th_t = th_s, f_t = f_s, accepted = true;
+            break;
+          }
+        }
+      }
+      if (alpha * d.lpNorm<Eigen::Infinity>() <
+          1e-14 * (1 + Eigen::Map<const Eigen::VectorXd>(z.data(), nz).lpNorm<Eigen::Infinity>()))
+        break;
+    }
+    if (!accepted) {
+      // Restoration: least-squares feasibility within the bounds from the current point.
+      ls.set_state(z);
+      CeresLeastSquares feas(nlp, ls.x(), LsObjective::none);
+      feas.rho = 1.0;
+      const auto restored = feas.solve(cfg.max_inner, 1e-14);
+      inner += restored.iterations;
+      ++restorations;
+      std::vector<double> zr = ls.state();
+      const std::vector<double> xr = feas.x();
+      std::copy(xr.begin(), xr.end(), zr.begin());
+      // The slacks: where the restoration left them.
+      const std::vector<double> fz = feas.state();
+      std::copy(fz.begin() + static_cast<long>(xr.size()), fz.end(),
+                zr.begin() + static_cast<long>(xr.size()));
+      double th_r, f_r;
+      measure(zr, th_r, f_r);
+      if (!restored.usable || !(th_r < theta0)) {
+        ls.set_state(z);
+        result.status = SolveStatus::failed;
+        last = "the line search failed and the restoration phase did not reduce the violation";
+        break;
+      }
+      filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
+      alpha = 0;
+      last = "restoration";
+      // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
+      // are a cycle, not progress: stop there and say so.
+      if (restorations > 20) {
+        result.status = SolveStatus::failed;
+        char why[160];
+        std::snprintf(
+            why, sizeof why,
+            "restoration cycle: the line search keeps failing near a point feasible to %.1e, dual residual "
+            "%.2e",
+            th_r, dual);
+        last = why;
+        break;
+      }
+      if (!options.quiet)
+        std::fprintf(stderr, "  sqp %4d  restoration: violation %.2e -> %.2e\n", it, theta0, th_r);
+      std::vector<double> lo(nz), hi(nz);
+      ls.bounds(lo, hi);
+      const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
+      for (size_t j = 0; j < estimate.size(); ++j) lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+      continue;
+    }
+    if (!f_step) filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
+    ls.set_state(zt);
+    for (int j = 0; j < m; ++j) lambda[j] = std::clamp(lambda[j] + alpha * dlambda[j], -1e12, 1e12);
+    last = qp.message;
+  }
+  {
+    int worst = -1;
+    ls.projected_gradient(lambda, &worst);
+    const int nvar = nlp.num_variables();
+    std::vector<double> lo(nz), hi(nz);
+    ls.bounds(lo, hi);
+    const std::vector<double> zz = ls.state();
+    if (worst >= 0 && !options.quiet)
+      std::fprintf(stderr, "  sqp: dual residual largest at %s (%g in [%g, %g])\n",
+                   worst < nvar ? nlp.variable_name(worst).c_str()
+                                : ("slack of row " + std::to_string(worst - nvar)).c_str(),
+                   zz[worst], lo[worst], hi[worst]);
+  }
+  result.iterations = it;
+  result.x = ls.x();
+  result.lambda = lambda;
+  result.objective = nlp.objective(result.x.data());
+  result.max_violation = max_violation(nlp, result.x);
+  result.function_evaluations = ls.evaluations();
+  result.eval_seconds += ls.eval_seconds();
+  result.derivative_seconds += ls.derivative_seconds();
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  char buf[240];
+  std::snprintf(
+      buf, sizeof buf,
+      "%d iterations (%d Ceres iterations, %d restorations), max |c| %.2e, dual %.2e, last shift %.1e (%s)",
+      it, inner, restorations, v, dual, delta, ls.linear_solver().c_str());
+  const char* what = result.status == SolveStatus::optimal           ? "converged"
+                     : result.status == SolveStatus::iteration_limit ? "max_outer reached"
+                     : result.status == SolveStatus::interrupted     ? "interrupted"
+                                                                     : "failed";
+  result.message = std::string("Ceres SQP (filter line search) ") + what + ", " + buf + "; last: " + last;
+  return result;
+}
 
 }  // namespace
 
@@ -277,6 +567,7 @@ void CeresSolver::check_options(const SolverOptions& options) const { parse(opti
 
 NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
   const Config cfg = parse(options);
+  if (cfg.sqp) return solve_sqp(nlp, x0, options, cfg);
   NlpResult result;
   const auto start = Clock::now();
   InterruptScope interrupt;
@@ -332,7 +623,8 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
         CeresLeastSquares::Model model;
         double shift = delta;
         bool built = false;
-        while (!(built = builder.build(ls.state(), c, ls.lambda, ls.rho, shift, model, result)) && shift < 1e8)
+        while (!(built = builder.build(ls.state(), c, ls.lambda, ls.rho, shift, model, result)) &&
+               shift < 1e8)
           shift *= 10;
         if (!built) {
           failed = true;
@@ -368,15 +660,20 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
             ls.set_state(z2);
             const double phi2 = ls.objective() + ls.penalty();
             const double ratio2 = std::isfinite(phi2) ? (phi0 - phi2) / pred : -1;
-            if (ratio2 > ratio) ratio = ratio2;
-            else ls.set_state(z1);
+            if (ratio2 > ratio)
+              ratio = ratio2;
+            else
+              ls.set_state(z1);
           }
         }
         // The weight actually used is shift (>= delta when positive definiteness needed more).
         if (ratio < 0.01) ls.set_state(z0);  // rejected
-        if (ratio > 0.75) delta = std::max(1e-10, shift / 3);
-        else if (ratio < 0.25) delta = std::min(1e20, shift * 4);
-        else delta = shift;
+        if (ratio > 0.75)
+          delta = std::max(1e-10, shift / 3);
+        else if (ratio < 0.25)
+          delta = std::min(1e20, shift * 4);
+        else
+          delta = shift;
       }
     }
     result.iterations += used;
@@ -395,8 +692,8 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     for (int j = 0; j < m; ++j) mu[j] = ls.lambda[j] + ls.rho * c[j];
     dual = ls.projected_gradient(mu);
     if (!options.quiet)
-      std::fprintf(stderr, "  outer %2d  inner %4d  objective % .8e  violation %.2e  dual %.2e  rho %.1e\n", outer,
-                   used, ls.objective(), v, dual, ls.rho);
+      std::fprintf(stderr, "  outer %2d  inner %4d  objective % .8e  violation %.2e  dual %.2e  rho %.1e\n",
+                   outer, used, ls.objective(), v, dual, ls.rho);
     const bool optimal = v <= cfg.constraint_tol && dual <= cfg.dual_tol;
     // Model mode: a subproblem left unfinished (inner budget spent) is continued by the next
     // outer iteration with the same lambda and rho; judging the penalty by an unfinished
@@ -423,18 +720,19 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   result.derivative_seconds += ls.derivative_seconds();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%d outer iterations, max |c| %.2e, dual %.2e, rho %.0e (%s)", outer, v, dual, ls.rho,
-                ls.linear_solver().c_str());
-  const char* what = result.status == SolveStatus::optimal          ? "converged"
+  std::snprintf(buf, sizeof buf, "%d outer iterations, max |c| %.2e, dual %.2e, rho %.0e (%s)", outer, v,
+                dual, ls.rho, ls.linear_solver().c_str());
+  const char* what = result.status == SolveStatus::optimal           ? "converged"
                      : result.status == SolveStatus::iteration_limit ? "max_outer reached"
                      : result.status == SolveStatus::interrupted     ? "interrupted"
                                                                      : "failed";
-  result.message = std::string("Ceres augmented Lagrangian (") + (cfg.model ? "model" : "sqrt") + " objective) " +
-                   what + ", " + buf + "; last subproblem: " + last;
+  result.message = std::string("Ceres augmented Lagrangian (") + (cfg.model ? "model" : "sqrt") +
+                   " objective) " + what + ", " + buf + "; last subproblem: " + last;
   return result;
 }
 
-LOBATTO_REGISTER_SOLVER("ceres", "augmented Lagrangian, Ceres least-squares subproblems (for comparison, not speed)",
+LOBATTO_REGISTER_SOLVER("ceres",
+                        "augmented Lagrangian, Ceres least-squares subproblems (for comparison, not speed)",
                         [] { return std::make_unique<CeresSolver>(); });
 
 }  // namespace lobatto

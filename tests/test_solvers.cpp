@@ -42,8 +42,14 @@ std::string input_error(F&& f) {
 struct Case {
   std::string solver, problem, transcription;
   int segments;
+  std::vector<std::pair<std::string, std::string>> options = {};
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.solver << "/" << c.problem << "/" << c.transcription; }
+std::string label(const Case& c) {
+  return c.options.empty() ? c.solver : c.solver + "-" + c.options[0].second;
+}
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << label(c) << "/" << c.problem << "/" << c.transcription;
+}
 
 class BackEndOptimum : public ::testing::TestWithParam<Case> {};
 
@@ -54,14 +60,14 @@ class BackEndOptimum : public ::testing::TestWithParam<Case> {};
 // meshes are kept small because NLopt's SLSQP is dense, O(n^3) per iteration.
 TEST_P(BackEndOptimum, ReachesThePublishedOptimum) {
   const Case c = GetParam();
-  const auto o = run(c.solver, c.problem, c.transcription, c.segments);
+  const auto o = run(c.solver, c.problem, c.transcription, c.segments, c.options);
   ASSERT_EQ(o.result.status, SolveStatus::optimal) << o.result.message;
   ASSERT_TRUE(o.problem.published_value());
   const double pub = *o.problem.published_value();
   const double rel = std::abs(o.objective - pub) / std::abs(pub);
-  std::printf("%s %s %s N=%d: %.9f vs %.8g (rel %.2e), %d iterations, %.3f s\n", c.solver.c_str(),
-              c.problem.c_str(), c.transcription.c_str(), c.segments, o.objective, pub, rel, o.result.iterations,
-              o.result.wall_seconds);
+  std::printf("%s %s %s N=%d: %.9f vs %.8g (rel %.2e), %d iterations, %.3f s\n", label(c).c_str(),
+              c.problem.c_str(), c.transcription.c_str(), c.segments, o.objective, pub, rel,
+              o.result.iterations, o.result.wall_seconds);
   EXPECT_LT(rel, 1e-3);
   EXPECT_LT(o.result.max_violation, 1e-6);
   // The same NLP solved by Ipopt: the back end found the same optimum. 1e-5 relative, because
@@ -74,22 +80,25 @@ TEST_P(BackEndOptimum, ReachesThePublishedOptimum) {
 
 std::vector<Case> cases() {
   std::vector<Case> r;
-  for (const char* s : {"nlopt", "ceres"}) {
-    r.push_back({s, "brachistochrone", "trapezoid", 20});
-    r.push_back({s, "brachistochrone", "hermite-simpson", 10});
-    r.push_back({s, "brachistochrone", "gauss-lobatto-7", 10});
-    r.push_back({s, "bryson-denham", "trapezoid", 100});
-    r.push_back({s, "bryson-denham", "hermite-simpson", 10});
-    r.push_back({s, "bryson-denham", "gauss-lobatto-7", 10});
-    r.push_back({s, "orbit-raising", "trapezoid", 40});
-    r.push_back({s, "orbit-raising", "hermite-simpson", 10});
-    r.push_back({s, "orbit-raising", "gauss-lobatto-7", 5});  // 10 segments: 9 s with SLSQP
+  // ceres twice: its augmented-Lagrangian default and its SQP (method=sqp).
+  const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> back_ends = {
+      {"nlopt", {}}, {"ceres", {}}, {"ceres", {{"method", "sqp"}}}};
+  for (const auto& [s, o] : back_ends) {
+    r.push_back({s, "brachistochrone", "trapezoid", 20, o});
+    r.push_back({s, "brachistochrone", "hermite-simpson", 10, o});
+    r.push_back({s, "brachistochrone", "gauss-lobatto-7", 10, o});
+    r.push_back({s, "bryson-denham", "trapezoid", 100, o});
+    r.push_back({s, "bryson-denham", "hermite-simpson", 10, o});
+    r.push_back({s, "bryson-denham", "gauss-lobatto-7", 10, o});
+    r.push_back({s, "orbit-raising", "trapezoid", 40, o});
+    r.push_back({s, "orbit-raising", "hermite-simpson", 10, o});
+    r.push_back({s, "orbit-raising", "gauss-lobatto-7", 5, o});  // 10 segments: 9 s with SLSQP
   }
   return r;
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, BackEndOptimum, ::testing::ValuesIn(cases()), [](const auto& info) {
-  std::string s = info.param.solver + "_" + info.param.problem + "_" + info.param.transcription;
+  std::string s = label(info.param) + "_" + info.param.problem + "_" + info.param.transcription;
   for (char& ch : s)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
   return s;
@@ -112,6 +121,11 @@ TEST(SolverOptions, UnknownKeysAreRefusedWithTheValidOnes) {
   EXPECT_NE(input_error([&] { ceres->check_options({{{"penalty0", "-1"}}}); }), "");
   m = input_error([&] { ceres->check_options({{{"objective", "exact"}}}); });
   EXPECT_NE(m.find("model or sqrt"), std::string::npos) << m;
+  m = input_error([&] { ceres->check_options({{{"method", "newton"}}}); });
+  EXPECT_NE(m.find("al or sqp"), std::string::npos) << m;
+  m = input_error([&] { ceres->check_options({{{"method", "sqp"}, {"objective", "sqrt"}}}); });
+  EXPECT_NE(m.find("method=al"), std::string::npos) << m;
+  EXPECT_EQ(input_error([&] { ceres->check_options({{{"method", "sqp"}, {"qp_penalty", "1e6"}}}); }), "");
 }
 
 TEST(SolverOptions, UnknownAlgorithmsAreRefusedWithTheValidOnes) {
@@ -154,6 +168,14 @@ TEST(SolverStatus, AnNloptRunCutShortIsNotOptimal) {
 TEST(SolverStatus, ACeresRunCutShortIsNotOptimal) {
   const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"max_outer", "1"}});
   EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
+}
+
+TEST(SolverStatus, ACeresSqpRunCutShortIsNotOptimal) {
+  const auto o =
+      run("ceres", "orbit-raising", "hermite-simpson", 10, {{"method", "sqp"}, {"max_outer", "2"}});
+  EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
+  EXPECT_EQ(o.result.iterations, 2);
+  EXPECT_GT(o.result.max_violation, 1e-6);
 }
 
 TEST(SolverPresolve, CeresFeasibilityReducesTheViolationOfTheDefaultGuess) {

@@ -116,6 +116,19 @@ else
   echo "FAIL bench tables:"; cat "$bench/bench.csv" "$bench/points.csv"; failures=$((failures + 1))
 fi
 check bench-bad-repeat 2 "--repeat" -- "$LOBATTO" bench --repeat 0
+# A back end with options of its own: two variants of one back end side by side.
+bench2=$work/bench2
+check bench-solver-spec 0 "done" -- "$LOBATTO" bench --problems brachistochrone --transcriptions trapezoid \
+  --segments 5 --repeat 1 --solvers ceres,ceres:method=sqp --out "$bench2"
+if grep -q '^brachistochrone,,trapezoid,ceres,augmented Lagrangian,' "$bench2/bench.csv" &&
+  grep -q '^brachistochrone,,trapezoid,ceres,SQP with filter line search,' "$bench2/bench.csv"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL bench solver spec rows:"; cat "$bench2/bench.csv"; failures=$((failures + 1))
+fi
+check bench-bad-solver-spec 2 "ceres option 'method' takes al or sqp" -- "$LOBATTO" bench --problems brachistochrone \
+  --solvers ceres:method=newton --out "$work/bench3"
+nothing_written "$work/bench3" "bench bad solver spec"
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
