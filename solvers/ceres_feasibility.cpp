@@ -516,6 +516,10 @@ double CeresLeastSquares::penalty() {
   return p;
 }
 
+std::vector<double> CeresLeastSquares::lagrangian_gradient(const std::vector<double>& mu) {
+  return impl_->gradient_z(mu, false);
+}
+
 double CeresLeastSquares::projected_gradient(const std::vector<double>& mu, int* worst_index) {
   Impl& d = *impl_;
   const std::vector<double> gz = d.gradient_z(mu, false);

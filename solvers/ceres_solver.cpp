@@ -164,9 +164,12 @@ class ModelBuilder {
         slack_of_(std::move(slack_of)) {}
 
   // hessian_mu: the multipliers of H if not lambda + rho c (method=sqp: the current estimate).
+  // pinned (method=sqp): entries of z on a bound the Lagrangian's gradient pushes against, whose
+  // curvature the QP does not need (a unit diagonal instead, as for fixed variables): without
+  // this their negative curvature would ask for a shift that damps the free directions too.
   bool build(const std::vector<double>& z, const std::vector<double>& c, const std::vector<double>& lambda,
              double rho, double delta, CeresLeastSquares::Model& out, NlpResult& timing,
-             const std::vector<double>* hessian_mu = nullptr) {
+             const std::vector<double>* hessian_mu = nullptr, const std::vector<char>* pinned = nullptr) {
     std::vector<double> mu(m_);
     for (int j = 0; j < m_; ++j) mu[j] = hessian_mu ? (*hessian_mu)[j] : lambda[j] + rho * c[j];
     std::vector<double> h(nlp_.hessian_nonzeros()), jv(nlp_.jacobian_nonzeros()), g(n_);
@@ -183,14 +186,15 @@ class ModelBuilder {
     timing.derivative_seconds += dt;
     using Sparse = Eigen::SparseMatrix<double>;
     auto fixed = [&](int i) { return i < n_ && nlp_.x_lower[i] == nlp_.x_upper[i]; };
+    auto flat = [&](int i) { return fixed(i) || (pinned && (*pinned)[i]); };
     std::vector<Eigen::Triplet<double>> tr;
     for (size_t k = 0; k < h.size(); ++k) {
       if (!std::isfinite(h[k])) return false;
-      if (!fixed(nlp_.hess_rows[k]) && !fixed(nlp_.hess_cols[k]))
+      if (!flat(nlp_.hess_rows[k]) && !flat(nlp_.hess_cols[k]))
         tr.emplace_back(nlp_.hess_rows[k], nlp_.hess_cols[k], h[k]);
     }
-    for (int i = 0; i < n_; ++i)
-      if (fixed(i)) tr.emplace_back(i, i, 1.0);
+    for (int i = 0; i < nz_; ++i)
+      if (flat(i)) tr.emplace_back(i, i, 1.0);
     Sparse H(nz_, nz_), I(nz_, nz_);
     H.setFromTriplets(tr.begin(), tr.end());
     for (double v : jv)
@@ -358,11 +362,22 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       if (th >= ft && f >= ff) return true;
     return false;
   };
+  int inner = 0;  // Ceres iterations of the QPs and restorations
+  // Least-squares feasibility within the bounds from the current point, into zr (variables and
+  // slacks where Ceres leaves them); false if Ceres returned nothing usable.
+  auto restore = [&](std::vector<double>& zr) {
+    CeresLeastSquares feas(nlp, ls.x(), LsObjective::none);
+    feas.rho = 1.0;
+    const auto r = feas.solve(cfg.max_inner, 1e-14);
+    inner += r.iterations;
+    zr = feas.state();
+    return r.usable;
+  };
   double theta_max = INFINITY, delta = 0;
   result.status = SolveStatus::iteration_limit;
   std::string last = "no iteration";
   double v = INFINITY, dual = INFINITY, alpha = 0;
-  int it = 0, restorations = 0, inner = 0;  // inner: Ceres iterations of the QPs and restorations
+  int it = 0, restorations = 0;
   for (; it < cfg.max_outer; ++it) {
     if (interrupt_requested()) {
       result.status = SolveStatus::interrupted;
@@ -404,12 +419,20 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     // The QP, convexified by the smallest shift found from a third of the last one. Where Ceres
     // cannot solve it (its normal equations fail to factor: the QP's penalty squares the
     // conditioning of the rows), a larger shift regularises it.
+    std::vector<char> pinned(nz, 0);
+    {
+      std::vector<double> lo(nz), hi(nz);
+      ls.bounds(lo, hi);
+      const std::vector<double> gl = ls.lagrangian_gradient(lambda);
+      for (int k = 0; k < nz; ++k)
+        pinned[k] = lo[k] < hi[k] && ((z[k] <= lo[k] && gl[k] > 0) || (z[k] >= hi[k] && gl[k] < 0));
+    }
     CeresLeastSquares::Inner qp;
     double shift = delta > 0 ? std::max(1e-20, delta / 3) : 0;
     bool built = false;
     for (int attempt = 0; attempt < 12; ++attempt) {
       CeresLeastSquares::Model model;
-      while (!(built = builder.build(z, c, lambda, cfg.qp_penalty, shift, model, result, &lambda)) &&
+      while (!(built = builder.build(z, c, lambda, cfg.qp_penalty, shift, model, result, &lambda, &pinned)) &&
              shift < 1e10)
         shift = shift == 0 ? 1e-4 : 8 * shift;
       if (!built) break;
@@ -477,21 +500,12 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     if (!accepted) {
       // Restoration: least-squares feasibility within the bounds from the current point.
       ls.set_state(z);
-      CeresLeastSquares feas(nlp, ls.x(), LsObjective::none);
-      feas.rho = 1.0;
-      const auto restored = feas.solve(cfg.max_inner, 1e-14);
-      inner += restored.iterations;
+      std::vector<double> zr;
+      const bool restored = restore(zr);
       ++restorations;
-      std::vector<double> zr = ls.state();
-      const std::vector<double> xr = feas.x();
-      std::copy(xr.begin(), xr.end(), zr.begin());
-      // The slacks: where the restoration left them.
-      const std::vector<double> fz = feas.state();
-      std::copy(fz.begin() + static_cast<long>(xr.size()), fz.end(),
-                zr.begin() + static_cast<long>(xr.size()));
       double th_r, f_r;
       measure(zr, th_r, f_r);
-      if (!restored.usable || !(th_r < theta0)) {
+      if (!restored || !(th_r < theta0)) {
         ls.set_state(z);
         result.status = SolveStatus::failed;
         last = "the line search failed and the restoration phase did not reduce the violation";

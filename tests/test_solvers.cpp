@@ -227,3 +227,27 @@ TEST(SolverStatus, CeresStartedAtAnOptimumStaysThere) {
   EXPECT_NEAR(ceres.objective, ipopt.objective, 1e-7 * ipopt.objective);
   EXPECT_LE(ceres.result.iterations, 5) << ceres.result.message;
 }
+
+// The flagship with the Ceres SQP from the paper's guess (the uncoupled spirals), on the default
+// mesh: it converges, to Ipopt's optimum (both reach TOF 33.7104 days; docs/solvers.md). About
+// 30 s, so the suite's name keeps it out of the sanitizer run like the other back-end solves.
+TEST(SolversLunar, CeresSqpSolvesCaseAFromThePapersGuess) {
+  SolveRequest r;
+  r.problem = "lunar-transfer";
+  r.case_name = "A";
+  r.verify = false;
+  r.solver_options.quiet = true;
+  const auto ipopt = solve(r);
+  ASSERT_EQ(ipopt.result.status, SolveStatus::optimal) << ipopt.result.message;
+  r.solver = "ceres";
+  r.solver_options.values = {{"method", "sqp"}};
+  const auto ceres = solve(r);
+  ASSERT_EQ(ceres.result.status, SolveStatus::optimal) << ceres.result.message;
+  // Optimal means the scaled rows within constraint_tol = 1e-8; the worst unscaled row is the
+  // link's position (about 4e-6 moon radii, 7 m: its scale factor is small).
+  EXPECT_LT(ceres.result.max_violation, 1e-5);
+  EXPECT_NEAR(ceres.objective, ipopt.objective, 1e-6 * ipopt.objective);
+  std::printf("ceres sqp: TOF %.6f days (ipopt %.6f), %d iterations, %.1f s\n",
+              ceres.summary["tof_days"].get<double>(), ipopt.summary["tof_days"].get<double>(),
+              ceres.result.iterations, ceres.result.wall_seconds);
+}
