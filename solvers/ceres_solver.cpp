@@ -362,7 +362,8 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       if (th >= ft && f >= ff) return true;
     return false;
   };
-  int inner = 0;  // Ceres iterations of the QPs and restorations
+  int inner = 0, restoration_evaluations = 0;  // Ceres iterations of the QPs and restorations
+  double restoration_seconds = 0;
   // Least-squares feasibility within the bounds from the current point, into zr (variables and
   // slacks where Ceres leaves them); false if Ceres returned nothing usable.
   auto restore = [&](std::vector<double>& zr) {
@@ -370,6 +371,9 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     feas.rho = 1.0;
     const auto r = feas.solve(cfg.max_inner, 1e-14);
     inner += r.iterations;
+    restoration_evaluations += feas.evaluations();
+    restoration_seconds += feas.eval_seconds();
+    result.derivative_seconds += feas.derivative_seconds();
     zr = feas.state();
     return r.usable;
   };
@@ -558,8 +562,8 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
   result.lambda = lambda;
   result.objective = nlp.objective(result.x.data());
   result.max_violation = max_violation(nlp, result.x);
-  result.function_evaluations = ls.evaluations();
-  result.eval_seconds += ls.eval_seconds();
+  result.function_evaluations = ls.evaluations() + restoration_evaluations;
+  result.eval_seconds += ls.eval_seconds() + restoration_seconds;
   result.derivative_seconds += ls.derivative_seconds();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   char buf[240];
