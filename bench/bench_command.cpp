@@ -101,7 +101,7 @@ const char* kBenchUsage = R"(usage: lobatto bench [options]
   --problems a,b           problems (default: orbit-raising)
   --transcriptions a,b     transcriptions (default: all)
   --solvers a,b            back ends (default: ipopt); a back end may carry its own options,
-                           NAME:KEY=VALUE[:KEY=VALUE...], e.g. ceres:method=sqp, so that one
+                           NAME:KEY=VALUE[:KEY=VALUE...], e.g. ceres:method=al, so that one
                            run compares variants of a back end
   --case NAME              a case of the problems (e.g. A for lunar-transfer)
   --solver-option K=V      passed to every back end of the run (repeatable)
@@ -238,12 +238,12 @@ int run_bench(const std::vector<std::string>& args) {
                                          spec.options.end());
         std::string algorithm = sname == "ipopt"   ? "interior point, exact Hessian"
                                 : sname == "nlopt" ? "LD_SLSQP"
-                                : sname == "ceres" ? "augmented Lagrangian"
+                                : sname == "ceres" ? "SQP with filter line search"
                                                    : sname;
         for (const auto& [k, v] : req.solver_options.values)
-          if (sname == "ceres" && k == "method" && v == "sqp")
-            algorithm = "SQP with filter line search";
-          else if (k == "algorithm" || k == "hessian" || k == "objective" || k == "method")
+          if (sname == "ceres" && k == "method")
+            algorithm = v == "al" ? "augmented Lagrangian" : "SQP with filter line search";
+          else if (k == "algorithm" || k == "hessian" || k == "objective")
             algorithm = k + "=" + v;
         std::vector<double> wall, eval_share, derivative_share;  // per run: the shares are medians too
         SolveOutcome last;

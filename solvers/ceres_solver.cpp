@@ -1,10 +1,10 @@
 // The ceres back end, two methods over the same least-squares machinery (option method=):
-//   al (default): an augmented-Lagrangian (AL) method, Conn-Gould-Toint / Birgin-Martinez style,
-//     whose subproblems Ceres Solver solves as bound-constrained nonlinear least squares;
-//   sqp: sequential quadratic programming whose QPs Ceres solves as bound-constrained linear
-//     least squares, globalised by a filter line search, with a Ceres least-squares restoration
-//     phase (see solve_sqp below). It is the one that solves the lunar transfer from the
-//     paper's guess (docs/solvers.md).
+//   sqp (default): sequential quadratic programming whose QPs Ceres solves as bound-constrained
+//     linear least squares, globalised by a filter line search, with a Ceres least-squares
+//     restoration phase (see solve_sqp below). It is the one that solves the lunar transfer
+//     from the paper's guess (docs/solvers.md);
+//   al: an augmented-Lagrangian (AL) method, Conn-Gould-Toint / Birgin-Martinez style, whose
+//     subproblems Ceres Solver solves as bound-constrained nonlinear least squares.
 //
 // method=al:
 // Problem: min f(x) s.t. g_l <= g(x) <= g_u, x_l <= x <= x_u. A ranged row (g_l < g_u) gets a
@@ -79,7 +79,7 @@ struct Config {
   int max_outer = 30, max_inner = 200;
   double constraint_tol = 1e-8, dual_tol = 1e-6, penalty0 = 10, qp_penalty = 1e7;
   bool model = true;
-  bool sqp = false;  // method=sqp
+  bool sqp = true;  // method=sqp (the default) or al
   bool outer_given = false;
 };
 
@@ -106,7 +106,10 @@ int count(const std::string& key, const std::string& v) {
 
 Config parse(const SolverOptions& options) {
   Config c;
+  std::vector<std::string> al_only, sqp_only;  // options given that only one method reads
   for (const auto& [k, v] : options.values) {
+    if (k == "penalty0" || k == "objective") al_only.push_back(k);
+    if (k == "qp_penalty") sqp_only.push_back(k);
     if (k == "max_outer")
       c.max_outer = count(k, v), c.outer_given = true;
     else if (k == "max_inner")
@@ -130,9 +133,12 @@ Config parse(const SolverOptions& options) {
       throw InputError("unknown ceres option '" + k + "'; valid: " + join_names(option_keys()));
     }
   }
-  if (c.sqp && !c.model)
+  if (c.sqp && !al_only.empty())
     throw InputError(
-        "ceres option 'objective=sqrt' is for method=al; method=sqp uses the exact Hessian model");
+        "ceres option '" + al_only[0] +
+        "' is for method=al (add --solver-option method=al); method=sqp, the default, does not read it");
+  if (!c.sqp && !sqp_only.empty())
+    throw InputError("ceres option '" + sqp_only[0] + "' is for method=sqp; method=al does not read it");
   if (c.sqp && !c.outer_given) c.max_outer = 500;  // one QP per iteration, not one subproblem
   return c;
 }
@@ -749,8 +755,10 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   return result;
 }
 
-LOBATTO_REGISTER_SOLVER("ceres",
-                        "augmented Lagrangian, Ceres least-squares subproblems (for comparison, not speed)",
-                        [] { return std::make_unique<CeresSolver>(); });
+LOBATTO_REGISTER_SOLVER(
+    "ceres",
+    "SQP with a filter line search (method=sqp, default) or augmented Lagrangian (method=al), "
+    "subproblems solved by Ceres least squares",
+    [] { return std::make_unique<CeresSolver>(); });
 
 }  // namespace lobatto

@@ -80,9 +80,9 @@ TEST_P(BackEndOptimum, ReachesThePublishedOptimum) {
 
 std::vector<Case> cases() {
   std::vector<Case> r;
-  // ceres twice: its augmented-Lagrangian default and its SQP (method=sqp).
+  // ceres twice: its SQP (the default) and its augmented Lagrangian (method=al).
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> back_ends = {
-      {"nlopt", {}}, {"ceres", {}}, {"ceres", {{"method", "sqp"}}}};
+      {"nlopt", {}}, {"ceres", {}}, {"ceres", {{"method", "al"}}}};
   for (const auto& [s, o] : back_ends) {
     r.push_back({s, "brachistochrone", "trapezoid", 20, o});
     r.push_back({s, "brachistochrone", "hermite-simpson", 10, o});
@@ -114,18 +114,24 @@ TEST(SolverOptions, UnknownKeysAreRefusedWithTheValidOnes) {
   auto ceres = make_solver("ceres");
   m = input_error([&] { ceres->check_options({{{"max_iter", "3"}}}); });
   EXPECT_NE(m.find("unknown ceres option 'max_iter'"), std::string::npos) << m;
-  for (const char* k : {"max_outer", "max_inner", "constraint_tol", "penalty0"})
+  for (const char* k : {"method", "max_outer", "max_inner", "constraint_tol", "penalty0", "qp_penalty"})
     EXPECT_NE(m.find(k), std::string::npos) << k << " missing from: " << m;
 
   EXPECT_NE(input_error([&] { nlopt->check_options({{{"maxeval", "abc"}}}); }), "");
-  EXPECT_NE(input_error([&] { ceres->check_options({{{"penalty0", "-1"}}}); }), "");
-  m = input_error([&] { ceres->check_options({{{"objective", "exact"}}}); });
+  EXPECT_NE(input_error([&] { ceres->check_options({{{"method", "al"}, {"penalty0", "-1"}}}); }), "");
+  m = input_error([&] { ceres->check_options({{{"method", "al"}, {"objective", "exact"}}}); });
   EXPECT_NE(m.find("model or sqrt"), std::string::npos) << m;
   m = input_error([&] { ceres->check_options({{{"method", "newton"}}}); });
   EXPECT_NE(m.find("al or sqp"), std::string::npos) << m;
-  m = input_error([&] { ceres->check_options({{{"method", "sqp"}, {"objective", "sqrt"}}}); });
-  EXPECT_NE(m.find("method=al"), std::string::npos) << m;
-  EXPECT_EQ(input_error([&] { ceres->check_options({{{"method", "sqp"}, {"qp_penalty", "1e6"}}}); }), "");
+  // An option the chosen method does not read is refused, not ignored.
+  m = input_error([&] { ceres->check_options({{{"objective", "sqrt"}}}); });
+  EXPECT_NE(m.find("is for method=al"), std::string::npos) << m;
+  m = input_error([&] { ceres->check_options({{{"penalty0", "100"}}}); });
+  EXPECT_NE(m.find("is for method=al"), std::string::npos) << m;
+  m = input_error([&] { ceres->check_options({{{"method", "al"}, {"qp_penalty", "1e6"}}}); });
+  EXPECT_NE(m.find("is for method=sqp"), std::string::npos) << m;
+  EXPECT_EQ(input_error([&] { ceres->check_options({{{"qp_penalty", "1e6"}}}); }), "");
+  EXPECT_EQ(input_error([&] { ceres->check_options({{{"method", "al"}, {"objective", "sqrt"}}}); }), "");
 }
 
 TEST(SolverOptions, UnknownAlgorithmsAreRefusedWithTheValidOnes) {
@@ -165,14 +171,13 @@ TEST(SolverStatus, AnNloptRunCutShortIsNotOptimal) {
   EXPECT_LE(o.result.iterations, 3);
 }
 
-TEST(SolverStatus, ACeresRunCutShortIsNotOptimal) {
-  const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"max_outer", "1"}});
+TEST(SolverStatus, ACeresAugmentedLagrangianRunCutShortIsNotOptimal) {
+  const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"method", "al"}, {"max_outer", "1"}});
   EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
 }
 
 TEST(SolverStatus, ACeresSqpRunCutShortIsNotOptimal) {
-  const auto o =
-      run("ceres", "orbit-raising", "hermite-simpson", 10, {{"method", "sqp"}, {"max_outer", "2"}});
+  const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"max_outer", "2"}});
   EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;
   EXPECT_EQ(o.result.iterations, 2);
   EXPECT_GT(o.result.max_violation, 1e-6);
@@ -207,8 +212,8 @@ TEST(SolverPresolve, UnknownPresolveIsRefusedWithTheValidOnes) {
 
 }  // namespace
 
-// The ceres back end starts from least-squares multipliers (min |grad f + C^T lambda| over the
-// free variables). Started at Ipopt's optimum of the lunar transfer (case A, 10 + 5 segments) it
+// The ceres augmented Lagrangian (method=al) starts from least-squares multipliers (min |grad f + C^T lambda|
+// over the free variables). Started at Ipopt's optimum of the lunar transfer (case A, 10 + 5 segments) it
 // must stay there: with zero multipliers its first, weakly penalised subproblems left that point
 // for an infeasible 0.8-day transfer.
 TEST(SolverStatus, CeresStartedAtAnOptimumStaysThere) {
@@ -221,6 +226,7 @@ TEST(SolverStatus, CeresStartedAtAnOptimumStaysThere) {
   const auto ipopt = solve(r);
   ASSERT_EQ(ipopt.result.status, SolveStatus::optimal) << ipopt.result.message;
   r.solver = "ceres";
+  r.solver_options.values = {{"method", "al"}};
   r.guess = ipopt.trajectory;
   const auto ceres = solve(r);
   EXPECT_EQ(ceres.result.status, SolveStatus::optimal) << ceres.result.message;
@@ -239,8 +245,7 @@ TEST(SolversLunar, CeresSqpSolvesCaseAFromThePapersGuess) {
   r.solver_options.quiet = true;
   const auto ipopt = solve(r);
   ASSERT_EQ(ipopt.result.status, SolveStatus::optimal) << ipopt.result.message;
-  r.solver = "ceres";
-  r.solver_options.values = {{"method", "sqp"}};
+  r.solver = "ceres";  // its default method, sqp
   const auto ceres = solve(r);
   ASSERT_EQ(ceres.result.status, SolveStatus::optimal) << ceres.result.message;
   // Optimal means the scaled rows within constraint_tol = 1e-8; the worst unscaled row is the

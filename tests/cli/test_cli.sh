@@ -119,7 +119,7 @@ check bench-bad-repeat 2 "--repeat" -- "$LOBATTO" bench --repeat 0
 # A back end with options of its own: two variants of one back end side by side.
 bench2=$work/bench2
 check bench-solver-spec 0 "done" -- "$LOBATTO" bench --problems brachistochrone --transcriptions trapezoid \
-  --segments 5 --repeat 1 --solvers ceres,ceres:method=sqp --out "$bench2"
+  --segments 5 --repeat 1 --solvers ceres,ceres:method=al --out "$bench2"
 if grep -q '^brachistochrone,,trapezoid,ceres,augmented Lagrangian,' "$bench2/bench.csv" &&
   grep -q '^brachistochrone,,trapezoid,ceres,SQP with filter line search,' "$bench2/bench.csv"; then
   passes=$((passes + 1))
