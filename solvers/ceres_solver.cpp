@@ -218,7 +218,6 @@ class ModelBuilder {
       if ((ok = llt.info() == Eigen::Success)) break;
     }
     if (!ok) return false;
-    H_ = Sparse(H + delta * I);
     // P A P^T = L L^T, so d^T A d = |L^T P d|^2: R = L^T P, and R^T w = g for w = L^-1 P g.
     const Sparse L = llt.matrixL();
     const Sparse R = Sparse(L.transpose()) * llt.permutationP();
@@ -242,10 +241,8 @@ class ModelBuilder {
     return true;
   }
 
-  // Of the last model built: grad f^T d and d^T (H + delta I) d (H without sigma C^T C), and C d.
+  // Of the last model built: grad f^T d.
   double gradient_dot(const Eigen::VectorXd& d) const { return gz_.dot(d); }
-  double curvature(const Eigen::VectorXd& d) const { return d.dot(H_.selfadjointView<Eigen::Lower>() * d); }
-  Eigen::VectorXd jacobian_times(const Eigen::VectorXd& d) const { return C_ * d; }
 
   // First-order multiplier estimate at z: the lambda minimising |grad f + C_F^T lambda| over the
   // free entries F of z (strictly inside their bounds), from (C_F C_F^T + eps I) lambda = -C_F g_F.
@@ -315,7 +312,7 @@ class ModelBuilder {
   Nlp& nlp_;
   int n_, m_, nz_;
   std::vector<int> slack_of_;
-  Eigen::SparseMatrix<double> C_, H_;
+  Eigen::SparseMatrix<double> C_;
   Eigen::VectorXd gz_;
 };
 
