@@ -80,9 +80,9 @@ class CeresLeastSquares {
   double objective();              // f at the current point
   std::vector<double> residual();  // c = g - t at the current point
   double penalty();                // lambda^T c + (rho/2) |c|^2 at the current point
-  // Largest component of the projected gradient of f + mu^T c over variables and slacks.
   // The gradient of f + mu^T c over variables and slacks at the current point.
   std::vector<double> lagrangian_gradient(const std::vector<double>& mu);
+  // Largest component of the projected gradient of f + mu^T c over variables and slacks;
   // *worst (if given): the index in state() where it is largest.
   double projected_gradient(const std::vector<double>& mu, int* worst = nullptr);
 

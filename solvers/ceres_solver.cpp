@@ -180,6 +180,7 @@ class ModelBuilder {
     for (int j = 0; j < m_; ++j) mu[j] = hessian_mu ? (*hessian_mu)[j] : lambda[j] + rho * c[j];
     std::vector<double> h(nlp_.hessian_nonzeros()), jv(nlp_.jacobian_nonzeros()), g(n_);
     const auto t = Clock::now();
+    evaluation_failed_ = true;  // until the derivatives are in and finite
     try {
       nlp_.hessian(z.data(), 1.0, mu.data(), h.data());
       nlp_.jacobian(z.data(), jv.data());
@@ -187,6 +188,11 @@ class ModelBuilder {
     } catch (const std::exception&) {
       return false;
     }
+    for (double v : h)
+      if (!std::isfinite(v)) return false;
+    for (double v : jv)
+      if (!std::isfinite(v)) return false;
+    evaluation_failed_ = false;
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     timing.eval_seconds += dt;
     timing.derivative_seconds += dt;
@@ -195,7 +201,6 @@ class ModelBuilder {
     auto flat = [&](int i) { return fixed(i) || (pinned && (*pinned)[i]); };
     std::vector<Eigen::Triplet<double>> tr;
     for (size_t k = 0; k < h.size(); ++k) {
-      if (!std::isfinite(h[k])) return false;
       if (!flat(nlp_.hess_rows[k]) && !flat(nlp_.hess_cols[k]))
         tr.emplace_back(nlp_.hess_rows[k], nlp_.hess_cols[k], h[k]);
     }
@@ -203,8 +208,6 @@ class ModelBuilder {
       if (flat(i)) tr.emplace_back(i, i, 1.0);
     Sparse H(nz_, nz_), I(nz_, nz_);
     H.setFromTriplets(tr.begin(), tr.end());
-    for (double v : jv)
-      if (!std::isfinite(v)) return false;
     const Sparse C = constraint_jacobian(jv, [&](int i) { return !fixed(i); });
     C_ = C;
     I.setIdentity();
@@ -243,6 +246,9 @@ class ModelBuilder {
 
   // Of the last model built: grad f^T d.
   double gradient_dot(const Eigen::VectorXd& d) const { return gz_.dot(d); }
+  // The last build() failed because the derivatives could not be evaluated (an exception or a
+  // non-finite value), not because no shift made the model positive definite.
+  bool evaluation_failed() const { return evaluation_failed_; }
 
   // First-order multiplier estimate at z: the lambda minimising |grad f + C_F^T lambda| over the
   // free entries F of z (strictly inside their bounds), from (C_F C_F^T + eps I) lambda = -C_F g_F.
@@ -314,6 +320,7 @@ class ModelBuilder {
   std::vector<int> slack_of_;
   Eigen::SparseMatrix<double> C_;
   Eigen::VectorXd gz_;
+  bool evaluation_failed_ = false;
 };
 
 // method=sqp. Each iteration solves the stabilised QP  min g^T d + 1/2 d^T (H + delta I) d  subject
@@ -380,7 +387,7 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     zr = feas.state();
     return r.usable;
   };
-  double theta_max = INFINITY, delta = 0;
+  double theta_max = INFINITY, theta_min = 0, delta = 0;
   result.status = SolveStatus::iteration_limit;
   std::string last = "no iteration";
   double v = INFINITY, dual = INFINITY, alpha = 0;
@@ -399,7 +406,8 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       break;
     }
     const double theta0 = theta_of(c);
-    if (!std::isfinite(theta_max)) theta_max = 1e4 * std::max(1.0, theta0);
+    if (!std::isfinite(theta_max))
+      theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
     v = inf_norm(c);
     dual = ls.projected_gradient(lambda);
     // The QP's multipliers carry its solution's error times rho_qp; the least-squares estimate at
@@ -440,7 +448,7 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     for (int attempt = 0; attempt < 12; ++attempt) {
       CeresLeastSquares::Model model;
       while (!(built = builder.build(z, c, lambda, cfg.qp_penalty, shift, model, result, &lambda, &pinned)) &&
-             shift < 1e10)
+             !builder.evaluation_failed() && shift < 1e10)
         shift = shift == 0 ? 1e-4 : 8 * shift;
       if (!built) break;
       ls.set_model(std::move(model));
@@ -453,8 +461,10 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     if (!built || !qp.usable) {
       ls.set_state(z);
       result.status = SolveStatus::failed;
-      last =
-          !built ? "no positive definite model of the Lagrangian's Hessian" : "QP not solved: " + qp.message;
+      last = built ? "QP not solved: " + qp.message
+             : builder.evaluation_failed()
+                 ? "the Hessian or Jacobian cannot be evaluated at the current point"
+                 : "no positive definite model of the Lagrangian's Hessian";
       break;
     }
     delta = shift;
@@ -478,8 +488,9 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       const double noise = 10 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(f0));
       auto acceptable = [&](double th, double f, double a) {
         if (!(th <= theta_max) || in_filter(th, f)) return false;
-        // Switching condition: a descent step for f on a nearly feasible point is an f-step.
-        f_step = gd < 0 && a * std::pow(-gd, 2.3) > std::pow(theta0, 1.1);
+        // Switching condition: a descent step for f on a nearly feasible point (theta0 <=
+        // theta_min) is an f-step.
+        f_step = theta0 <= theta_min && gd < 0 && a * std::pow(-gd, 2.3) > std::pow(theta0, 1.1);
         if (f_step) return f <= f0 + kEta * a * gd + noise;
         return th <= (1 - kGammaTheta) * theta0 || f <= f0 - kGammaF * theta0 + noise;
       };
@@ -521,25 +532,27 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
       alpha = 0;
       last = "restoration";
-      // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
-      // are a cycle, not progress: stop there and say so.
-      if (restorations > 20) {
-        result.status = SolveStatus::failed;
-        char why[160];
-        std::snprintf(
-            why, sizeof why,
-            "restoration cycle: the line search keeps failing near a point feasible to %.1e, dual residual "
-            "%.2e",
-            th_r, dual);
-        last = why;
-        break;
-      }
       if (!options.quiet)
         std::fprintf(stderr, "  sqp %4d  restoration: violation %.2e -> %.2e\n", it, theta0, th_r);
       std::vector<double> lo(nz), hi(nz);
       ls.bounds(lo, hi);
       const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
       for (size_t j = 0; j < estimate.size(); ++j) lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+      // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
+      // are a cycle, not progress: stop at the restored point (with its multipliers) and say so.
+      if (restorations > 20) {
+        v = inf_norm(ls.residual());
+        dual = ls.projected_gradient(lambda);
+        result.status = SolveStatus::failed;
+        char why[200];
+        std::snprintf(
+            why, sizeof why,
+            "stopped after %d restorations (the line search kept failing; the last restored point is "
+            "feasible to %.1e, dual residual %.2e)",
+            restorations, v, dual);
+        last = why;
+        break;
+      }
       continue;
     }
     if (!f_step) filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
@@ -548,8 +561,10 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     last = qp.message;
   }
   {
+    // The numbers reported are those of the returned point (after the last accepted step).
     int worst = -1;
-    ls.projected_gradient(lambda, &worst);
+    dual = ls.projected_gradient(lambda, &worst);
+    v = inf_norm(ls.residual());
     const int nvar = nlp.num_variables();
     std::vector<double> lo(nz), hi(nz);
     ls.bounds(lo, hi);
@@ -645,11 +660,13 @@ NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
         double shift = delta;
         bool built = false;
         while (!(built = builder.build(ls.state(), c, ls.lambda, ls.rho, shift, model, result)) &&
-               shift < 1e8)
+               !builder.evaluation_failed() && shift < 1e8)
           shift *= 10;
         if (!built) {
           failed = true;
-          last = "no positive definite model of the augmented Lagrangian's Hessian";
+          last = builder.evaluation_failed()
+                     ? "the Hessian or Jacobian cannot be evaluated at the current point"
+                     : "no positive definite model of the augmented Lagrangian's Hessian";
           break;
         }
         ++steps;
