@@ -346,13 +346,17 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
   CeresLeastSquares ls(nlp, x0, LsObjective::model);
   ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
   const int nz = static_cast<int>(ls.state().size());
-  std::vector<double> lambda(m, 0.0);
-  {
-    std::vector<double> lo(nz), hi(nz);
-    ls.bounds(lo, hi);
-    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
-    for (size_t j = 0; j < estimate.size(); ++j) lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
-  }
+  std::vector<double> lo(nz), hi(nz);  // the bounds of z, fixed for the solve
+  ls.bounds(lo, hi);
+  // The least-squares multipliers at zz (min |grad f + C^T lambda| over the free variables),
+  // safeguarded; empty if they cannot be computed.
+  auto estimate_multipliers = [&](const std::vector<double>& zz) {
+    std::vector<double> e = builder.least_squares_multipliers(zz, lo, hi, result);
+    for (double& v : e) v = std::clamp(v, -1e12, 1e12);
+    return e;
+  };
+  std::vector<double> lambda = estimate_multipliers(ls.state());
+  if (lambda.empty()) lambda.assign(m, 0.0);
   auto theta_of = [](const std::vector<double>& c) {
     double t = 0;
     for (double cj : c) t += std::abs(cj);
@@ -414,11 +418,8 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     // z (min |grad f + C^T lambda| over the free variables) does not. Whichever certifies
     // stationarity better is kept, for the test below and the next Hessian.
     if (dual > cfg.dual_tol) {
-      std::vector<double> lo(nz), hi(nz);
-      ls.bounds(lo, hi);
-      std::vector<double> estimate = builder.least_squares_multipliers(z, lo, hi, result);
+      std::vector<double> estimate = estimate_multipliers(z);
       if (!estimate.empty()) {
-        for (double& e : estimate) e = std::clamp(e, -1e12, 1e12);
         const double dual_ls = ls.projected_gradient(estimate);
         if (dual_ls < dual) lambda = std::move(estimate), dual = dual_ls;
       }
@@ -436,8 +437,6 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     // conditioning of the rows), a larger shift regularises it.
     std::vector<char> pinned(nz, 0);
     {
-      std::vector<double> lo(nz), hi(nz);
-      ls.bounds(lo, hi);
       const std::vector<double> gl = ls.lagrangian_gradient(lambda);
       for (int k = 0; k < nz; ++k)
         pinned[k] = lo[k] < hi[k] && ((z[k] <= lo[k] && gl[k] > 0) || (z[k] >= hi[k] && gl[k] < 0));
@@ -534,10 +533,8 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
       last = "restoration";
       if (!options.quiet)
         std::fprintf(stderr, "  sqp %4d  restoration: violation %.2e -> %.2e\n", it, theta0, th_r);
-      std::vector<double> lo(nz), hi(nz);
-      ls.bounds(lo, hi);
-      const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
-      for (size_t j = 0; j < estimate.size(); ++j) lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+      if (std::vector<double> estimate = estimate_multipliers(ls.state()); !estimate.empty())
+        lambda = std::move(estimate);
       // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
       // are a cycle, not progress: stop at the restored point (with its multipliers) and say so.
       if (restorations > 20) {
@@ -566,8 +563,6 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
     dual = ls.projected_gradient(lambda, &worst);
     v = inf_norm(ls.residual());
     const int nvar = nlp.num_variables();
-    std::vector<double> lo(nz), hi(nz);
-    ls.bounds(lo, hi);
     const std::vector<double> zz = ls.state();
     if (worst >= 0 && !options.quiet)
       std::fprintf(stderr, "  sqp: dual residual largest at %s (%g in [%g, %g])\n",
