@@ -7,6 +7,10 @@
 // 1 + N + N (N + 1) / 2 (66) and each operation is one pass of plain loops the compiler vectorises.
 // bench/ reports the Hessian cost per segment; tests/test_second_order_jet.cpp checks every
 // operation against the nested Jet.
+//
+// The operations are forced inline: at -O3 GCC calls them out of line (they are loops over 36 to
+// 66 numbers), and every call then returns its result through memory; inlined, a chain of them
+// keeps its temporaries in registers (the lunar dynamics' second derivatives 7% faster).
 #pragma once
 
 #include <cmath>
@@ -49,23 +53,23 @@ struct SecondOrderJet {
   SecondOrderJet& operator*=(double c) { return *this = *this * c; }
   SecondOrderJet& operator/=(double c) { return *this = *this / c; }
 
-  friend SecondOrderJet operator+(const SecondOrderJet& x) { return x; }
-  friend SecondOrderJet operator-(const SecondOrderJet& x) { return x * -1.0; }
+  [[gnu::always_inline]] friend SecondOrderJet operator+(const SecondOrderJet& x) { return x; }
+  [[gnu::always_inline]] friend SecondOrderJet operator-(const SecondOrderJet& x) { return x * -1.0; }
 
-  friend SecondOrderJet operator+(const SecondOrderJet& x, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet operator+(const SecondOrderJet& x, const SecondOrderJet& y) {
     SecondOrderJet r(x.a + y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] + y.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] + y.h[k];
     return r;
   }
-  friend SecondOrderJet operator-(const SecondOrderJet& x, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet operator-(const SecondOrderJet& x, const SecondOrderJet& y) {
     SecondOrderJet r(x.a - y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] - y.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] - y.h[k];
     return r;
   }
   // (x y)'' = x y'' + y x'' + x' y'^T + y' x'^T
-  friend SecondOrderJet operator*(const SecondOrderJet& x, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet operator*(const SecondOrderJet& x, const SecondOrderJet& y) {
     SecondOrderJet r(x.a * y.a, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.a * y.v[i] + y.a * x.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.a * y.h[k] + y.a * x.h[k];
@@ -73,7 +77,7 @@ struct SecondOrderJet {
     return r;
   }
   // q = x / y from x = q y: q' = (x' - q y') / y, q'' = (x'' - q y'' - q' y'^T - y' q'^T) / y
-  friend SecondOrderJet operator/(const SecondOrderJet& x, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet operator/(const SecondOrderJet& x, const SecondOrderJet& y) {
     const double inv = 1.0 / y.a;
     SecondOrderJet r(x.a * inv, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = (x.v[i] - r.a * y.v[i]) * inv;
@@ -82,33 +86,38 @@ struct SecondOrderJet {
     return r;
   }
 
-  friend SecondOrderJet operator+(const SecondOrderJet& x, double c) {
+  [[gnu::always_inline]] friend SecondOrderJet operator+(const SecondOrderJet& x, double c) {
     SecondOrderJet r = x;
     r.a += c;
     return r;
   }
-  friend SecondOrderJet operator+(double c, const SecondOrderJet& x) { return x + c; }
-  friend SecondOrderJet operator-(const SecondOrderJet& x, double c) { return x + (-c); }
-  friend SecondOrderJet operator-(double c, const SecondOrderJet& x) { return (x * -1.0) + c; }
-  friend SecondOrderJet operator*(const SecondOrderJet& x, double c) {
+  [[gnu::always_inline]] friend SecondOrderJet operator+(double c, const SecondOrderJet& x) { return x + c; }
+  [[gnu::always_inline]] friend SecondOrderJet operator-(const SecondOrderJet& x, double c) {
+    return x + (-c);
+  }
+  [[gnu::always_inline]] friend SecondOrderJet operator-(double c, const SecondOrderJet& x) {
+    return (x * -1.0) + c;
+  }
+  [[gnu::always_inline]] friend SecondOrderJet operator*(const SecondOrderJet& x, double c) {
     SecondOrderJet r(x.a * c, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = x.v[i] * c;
     for (int k = 0; k < kPacked; ++k) r.h[k] = x.h[k] * c;
     return r;
   }
-  friend SecondOrderJet operator*(double c, const SecondOrderJet& x) { return x * c; }
-  friend SecondOrderJet operator/(const SecondOrderJet& x, double c) {
+  [[gnu::always_inline]] friend SecondOrderJet operator*(double c, const SecondOrderJet& x) { return x * c; }
+  [[gnu::always_inline]] friend SecondOrderJet operator/(const SecondOrderJet& x, double c) {
     SecondOrderJet r = x * (1.0 / c);
     r.a = x.a / c;  // the value exactly as in double arithmetic
     return r;
   }
-  friend SecondOrderJet operator/(double c, const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet operator/(double c, const SecondOrderJet& x) {
     const double inv = 1.0 / x.a;
     return chain(x, c * inv, -c * inv * inv, 2.0 * c * inv * inv * inv);
   }
 
   // f(x) with f(x.a) = f0, f'(x.a) = f1, f''(x.a) = f2: (f o x)'' = f1 x'' + f2 x' x'^T
-  friend SecondOrderJet chain(const SecondOrderJet& x, double f0, double f1, double f2) {
+  [[gnu::always_inline]] friend SecondOrderJet chain(const SecondOrderJet& x, double f0, double f1,
+                                                     double f2) {
     SecondOrderJet r(f0, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = f1 * x.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = f1 * x.h[k];
@@ -116,8 +125,9 @@ struct SecondOrderJet {
     return r;
   }
   // f(x, y) with its partial derivatives at (x.a, y.a).
-  friend SecondOrderJet chain(const SecondOrderJet& x, const SecondOrderJet& y, double f0, double fx,
-                              double fy, double fxx, double fxy, double fyy) {
+  [[gnu::always_inline]] friend SecondOrderJet chain(const SecondOrderJet& x, const SecondOrderJet& y,
+                                                     double f0, double fx, double fy, double fxx, double fxy,
+                                                     double fyy) {
     SecondOrderJet r(f0, kNoInit);
     for (int i = 0; i < N; ++i) r.v[i] = fx * x.v[i] + fy * y.v[i];
     for (int k = 0; k < kPacked; ++k) r.h[k] = fx * x.h[k] + fy * y.h[k];
@@ -143,83 +153,89 @@ struct SecondOrderJet {
   friend bool operator>=(double c, const SecondOrderJet& x) { return c >= x.a; }
 
   // The elementary functions, found by argument-dependent lookup after `using std::sin;` etc.
-  friend SecondOrderJet sqrt(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet sqrt(const SecondOrderJet& x) {
     const double s = std::sqrt(x.a), d = 0.5 / s;
     return chain(x, s, d, -0.5 * d / x.a);
   }
-  friend SecondOrderJet cbrt(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet cbrt(const SecondOrderJet& x) {
     const double c = std::cbrt(x.a), d = c / (3.0 * x.a);
     return chain(x, c, d, -2.0 * d / (3.0 * x.a));
   }
-  friend SecondOrderJet sin(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet sin(const SecondOrderJet& x) {
     const double s = std::sin(x.a), c = std::cos(x.a);
     return chain(x, s, c, -s);
   }
-  friend SecondOrderJet cos(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet cos(const SecondOrderJet& x) {
     const double s = std::sin(x.a), c = std::cos(x.a);
     return chain(x, c, -s, -c);
   }
-  friend SecondOrderJet tan(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet tan(const SecondOrderJet& x) {
     const double t = std::tan(x.a), d = 1.0 + t * t;
     return chain(x, t, d, 2.0 * t * d);
   }
-  friend SecondOrderJet asin(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet asin(const SecondOrderJet& x) {
     const double w = 1.0 / (1.0 - x.a * x.a), d = std::sqrt(w);
     return chain(x, std::asin(x.a), d, x.a * d * w);
   }
-  friend SecondOrderJet acos(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet acos(const SecondOrderJet& x) {
     const double w = 1.0 / (1.0 - x.a * x.a), d = std::sqrt(w);
     return chain(x, std::acos(x.a), -d, -x.a * d * w);
   }
-  friend SecondOrderJet atan(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet atan(const SecondOrderJet& x) {
     const double d = 1.0 / (1.0 + x.a * x.a);
     return chain(x, std::atan(x.a), d, -2.0 * x.a * d * d);
   }
-  friend SecondOrderJet sinh(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet sinh(const SecondOrderJet& x) {
     const double s = std::sinh(x.a), c = std::cosh(x.a);
     return chain(x, s, c, s);
   }
-  friend SecondOrderJet cosh(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet cosh(const SecondOrderJet& x) {
     const double s = std::sinh(x.a), c = std::cosh(x.a);
     return chain(x, c, s, c);
   }
-  friend SecondOrderJet tanh(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet tanh(const SecondOrderJet& x) {
     const double t = std::tanh(x.a), d = 1.0 - t * t;
     return chain(x, t, d, -2.0 * t * d);
   }
-  friend SecondOrderJet exp(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet exp(const SecondOrderJet& x) {
     const double e = std::exp(x.a);
     return chain(x, e, e, e);
   }
-  friend SecondOrderJet log(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet log(const SecondOrderJet& x) {
     const double inv = 1.0 / x.a;
     return chain(x, std::log(x.a), inv, -inv * inv);
   }
-  friend SecondOrderJet log10(const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet log10(const SecondOrderJet& x) {
     const double inv = 1.0 / (x.a * std::numbers::ln10);
     return chain(x, std::log10(x.a), inv, -inv / x.a);
   }
-  friend SecondOrderJet fmax(const SecondOrderJet& x, const SecondOrderJet& y) { return x.a < y.a ? y : x; }
-  friend SecondOrderJet fmin(const SecondOrderJet& x, const SecondOrderJet& y) { return y.a < x.a ? y : x; }
-  friend SecondOrderJet abs(const SecondOrderJet& x) { return x.a < 0.0 ? -x : x; }
-  friend SecondOrderJet fabs(const SecondOrderJet& x) { return abs(x); }
-  friend SecondOrderJet pow(const SecondOrderJet& x, double p) {
+  [[gnu::always_inline]] friend SecondOrderJet fmax(const SecondOrderJet& x, const SecondOrderJet& y) {
+    return x.a < y.a ? y : x;
+  }
+  [[gnu::always_inline]] friend SecondOrderJet fmin(const SecondOrderJet& x, const SecondOrderJet& y) {
+    return y.a < x.a ? y : x;
+  }
+  [[gnu::always_inline]] friend SecondOrderJet abs(const SecondOrderJet& x) { return x.a < 0.0 ? -x : x; }
+  [[gnu::always_inline]] friend SecondOrderJet fabs(const SecondOrderJet& x) { return abs(x); }
+  [[gnu::always_inline]] friend SecondOrderJet pow(const SecondOrderJet& x, double p) {
     if (p == 0.0) return SecondOrderJet(1.0);
     const double f = std::pow(x.a, p), f1 = p * std::pow(x.a, p - 1.0);
     return chain(x, f, f1, (p - 1.0) * p * std::pow(x.a, p - 2.0));
   }
-  friend SecondOrderJet pow(double c, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet pow(double c, const SecondOrderJet& y) {
     const double f = std::pow(c, y.a), lc = std::log(c);
     return chain(y, f, f * lc, f * lc * lc);
   }
-  friend SecondOrderJet pow(const SecondOrderJet& x, const SecondOrderJet& y) { return exp(y * log(x)); }
-  friend SecondOrderJet atan2(const SecondOrderJet& y, const SecondOrderJet& x) {
+  [[gnu::always_inline]] friend SecondOrderJet pow(const SecondOrderJet& x, const SecondOrderJet& y) {
+    return exp(y * log(x));
+  }
+  [[gnu::always_inline]] friend SecondOrderJet atan2(const SecondOrderJet& y, const SecondOrderJet& x) {
     // d atan2 = (x dy - y dx) / r2
     const double r2 = x.a * x.a + y.a * y.a, inv = 1.0 / r2, inv2 = inv * inv;
     return chain(y, x, std::atan2(y.a, x.a), x.a * inv, -y.a * inv, -2.0 * x.a * y.a * inv2,
                  (y.a * y.a - x.a * x.a) * inv2, 2.0 * x.a * y.a * inv2);
   }
-  friend SecondOrderJet hypot(const SecondOrderJet& x, const SecondOrderJet& y) {
+  [[gnu::always_inline]] friend SecondOrderJet hypot(const SecondOrderJet& x, const SecondOrderJet& y) {
     const double r = std::hypot(x.a, y.a), inv = 1.0 / r, inv3 = inv * inv * inv;
     return chain(x, y, r, x.a * inv, y.a * inv, y.a * y.a * inv3, -x.a * y.a * inv3, x.a * x.a * inv3);
   }

@@ -542,6 +542,42 @@ TEST(ThirdBody, MatchesBarycentricAccelerations) {
   }
 }
 
+// The local-frame form the dynamics use (third_body_local_*) against the inertial accelerations
+// at the position of Eq. (24), resolved by Eqs. (29), (30), for spacecraft on every test orbit and
+// moons near and far (the moon phase's distances are in moon units, so the moon is far).
+TEST(ThirdBody, LocalFrameFormMatchesInertialAccelerationsResolved) {
+  const double muM = 0.0123000371;
+  const double moons[][3] = {{55.0, 20.0, -12.0}, {-40.0, 45.0, 3.0}, {1.2, -0.4, 0.9}};
+  for (const auto& c : test_orbits()) {
+    const auto x = equinoctial_from_classical(c);
+    const auto g = geometry(x.data(), 1.0);
+    double R[9], r[3];
+    rotation_R(x[4], x[5], R);
+    position(g, R, r);
+    for (const auto& rm : moons) {
+      double e[3];  // R^T r_EM
+      for (int j = 0; j < 3; ++j) e[j] = R[j] * rm[0] + R[3 + j] * rm[1] + R[6 + j] * rm[2];
+      const double rm2 = dot(rm, rm), inv3 = 1.0 / (rm2 * std::sqrt(rm2));
+      for (const bool earth_phase : {true, false}) {
+        const double mu = earth_phase ? muM : 1.0 / muM;
+        double inertial[3], expected[3], local[3];
+        if (earth_phase) {
+          third_body_on_spacecraft_earth_phase(r, rm, mu, inertial);
+          third_body_local_earth_phase(g.r, g.cosL, g.sinL, e, rm2, mu * inv3, mu, local);
+        } else {
+          third_body_on_spacecraft_moon_phase(r, rm, mu, inertial);
+          third_body_local_moon_phase(g.r, g.cosL, g.sinL, e, rm2, mu * inv3, mu, local);
+        }
+        to_local(g, x.data(), inertial, expected);
+        const double scale = norm(inertial);
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(local[k], expected[k], 1e-12 * scale)
+              << "a " << c.a << " e " << c.e << " moon " << rm[0] << " earth phase " << earth_phase;
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // AD: Jet derivatives of the dynamics' building blocks against finite differences
 // ---------------------------------------------------------------------------------------------

@@ -196,19 +196,18 @@ void position_velocity(const T* x, double mu, T r[3], T v[3]) {
 // a: R T; l: R T N; P1: R T N; P2: R T N; Q1: N; Q2: N.
 constexpr int kGaussEntries = 13;
 
+// The entries of B that depend on the orbit's shape and the position in it alone, (a, l, P1, P2):
+// the R and T columns of the rows a, l, P1, P2 (indices 0, 1, 2, 3, 5, 6, 8, 9).
 template <class T>
-void gauss_matrix(const Geometry<T>& g, const T* x, T B[kGaussEntries]) {
+void gauss_matrix_in_plane(const Geometry<T>& g, const T* x, T B[kGaussEntries]) {
   const T& a = x[0];
   const T& P1 = x[2];
   const T& P2 = x[3];
-  const T& Q1 = x[4];
-  const T& Q2 = x[5];
   const T& sL = g.sinL;
   const T& cL = g.cosL;
   const T& pr = g.p_over_r;
   const T& rh = g.r_over_h;
   const T one_pr = 1.0 + pr;
-  const T qn = Q1 * cL - Q2 * sL;
   const T aa_h = 2.0 * a * a / g.h;
   // (12)
   B[0] = aa_h * (P2 * sL - P1 * cL);
@@ -216,19 +215,36 @@ void gauss_matrix(const Geometry<T>& g, const T* x, T B[kGaussEntries]) {
   // (13), without the mean motion
   B[2] = -rh * (g.a_ab * pr * (P1 * sL + P2 * cL) + 2.0 * g.b / a);
   B[3] = -rh * (g.a_ab * one_pr * (P1 * cL - P2 * sL));
-  B[4] = -rh * qn;
   // (14)
   B[5] = -rh * (pr * cL);
   B[6] = rh * (P1 + one_pr * sL);
-  B[7] = -rh * (P2 * qn);
   // (15)
   B[8] = rh * (pr * sL);
   B[9] = rh * (P2 + one_pr * cL);
-  B[10] = rh * (P1 * qn);
-  // (16), (17)
-  const T q2 = 0.5 * (1.0 + Q1 * Q1 + Q2 * Q2) * rh;
-  B[11] = q2 * sL;
-  B[12] = q2 * cL;
+}
+
+// The N column (indices 4, 7, 10, 11, 12), from (r/h) cos L and (r/h) sin L and the elements:
+// with qn = Q1 cos L - Q2 sin L, (13)-(15) have -r/h qn times 1, P2 and -P1, and (16), (17)
+// (1 + Q1^2 + Q2^2) r/(2h) times sin L and cos L. Written as products of a function of
+// (a, l, P1, P2) and one of (P1, P2, Q1, Q2), so that each factor can be differentiated apart.
+template <class T>
+void gauss_matrix_normal(const T& rh_cosL, const T& rh_sinL, const T* x, T B[kGaussEntries]) {
+  const T& P1 = x[2];
+  const T& P2 = x[3];
+  const T& Q1 = x[4];
+  const T& Q2 = x[5];
+  B[4] = Q2 * rh_sinL - Q1 * rh_cosL;  // -r/h qn
+  B[7] = P2 * B[4];
+  B[10] = -(P1 * B[4]);
+  const T q = 0.5 * (1.0 + Q1 * Q1 + Q2 * Q2);
+  B[11] = q * rh_sinL;
+  B[12] = q * rh_cosL;
+}
+
+template <class T>
+void gauss_matrix(const Geometry<T>& g, const T* x, T B[kGaussEntries]) {
+  gauss_matrix_in_plane(g, x, B);
+  gauss_matrix_normal(g.r_over_h * g.cosL, g.r_over_h * g.sinL, x, B);
 }
 
 // dx[0..5] += B (AR, AT, AN)
@@ -425,6 +441,43 @@ void third_body_on_spacecraft_moon_phase(const T r_MS[3], const T r_EM[3], doubl
   const T k_ES = mu_E * detail::inv_norm3(r_ES);
   const T k_EM = mu_E * detail::inv_norm3(r_EM);
   for (int i = 0; i < 3; ++i) acc[i] = -(k_ES * r_ES[i] - k_EM * r_EM[i]);
+}
+
+// The same accelerations resolved along (radial, transverse, normal) directly, from the moon's
+// position on the spacecraft's equinoctial frame, e = R^T r_EM (Eq. 25; in MCNR for the moon
+// phase), and k = mu / |r_EM|^3: on the local frame the spacecraft is at (r, 0, 0), so the
+// third-body terms need e rotated by L and one distance, not the inertial position (Eq. 24) and
+// the rotation back (Eqs. 29, 30). Equal to to_local(third_body_on_spacecraft_*_phase(...)).
+// Earth phase, Eq. (22): r_MS = r_ES - r_EM.
+template <class T>
+void third_body_local_earth_phase(const T& r, const T& cosL, const T& sinL, const T e[3], const T& rm2,
+                                  const T& k_EM, double mu_M, T acc[3]) {
+  using std::sqrt;
+  const T m0 = cosL * e[0] + sinL * e[1];  // r_EM on the local frame
+  const T m1 = cosL * e[1] - sinL * e[0];
+  const T d0 = r - m0;  // r_MS on the local frame: (d0, -m1, -e[2])
+  const T d2 = r * (d0 - m0) + rm2;
+  const T k_MS = mu_M / (d2 * sqrt(d2));
+  const T k_diff = k_MS - k_EM;
+  acc[0] = -(k_MS * d0 + k_EM * m0);
+  acc[1] = k_diff * m1;
+  acc[2] = k_diff * e[2];
+}
+
+// Moon phase, Eq. (23): r_ES = r_EM + r_MS; k = mu_E / |r_EM|^3.
+template <class T>
+void third_body_local_moon_phase(const T& r, const T& cosL, const T& sinL, const T e[3], const T& rm2,
+                                 const T& k_EM, double mu_E, T acc[3]) {
+  using std::sqrt;
+  const T m0 = cosL * e[0] + sinL * e[1];
+  const T m1 = cosL * e[1] - sinL * e[0];
+  const T s0 = r + m0;  // r_ES on the local frame: (s0, m1, e[2])
+  const T d2 = r * (s0 + m0) + rm2;
+  const T k_ES = mu_E / (d2 * sqrt(d2));
+  const T k_diff = k_EM - k_ES;
+  acc[0] = k_EM * m0 - k_ES * s0;
+  acc[1] = k_diff * m1;
+  acc[2] = k_diff * e[2];
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -71,38 +71,53 @@ void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, dou
   dx[6] = x[6] * x[6] / exhaust;
 }
 
-// The orbit part of the dynamics for either phase: moon(t) is the moon's position at time t and
-// third_body(r, rm, acc) the third-body acceleration at position r with the moon at rm (both
-// inertial, on the phase's basis and in its units).
+// The orbit part of the dynamics for either phase: moon(t) is the moon's position at time t (on
+// the phase's basis and in its units) and third_body(r, cosL, sinL, e, |r_EM|^2, k_EM, acc) the
+// third-body acceleration on the local frame (lunar_model.h, third_body_local_*).
 template <class S, class Moon, class ThirdBody>
 std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body, const Moon& moon,
                                  const ThirdBody& third_body) {
-  std::array<S, 6 + 18> o;
-  // Within it, the geometry (with the Kepler solve) depends on (a, l, P1, P2) alone and R on
-  // (Q1, Q2): narrower again.
+  // Within it, narrower again: the geometry (with the Kepler solve) and B's in-plane entries
+  // depend on (a, l, P1, P2) alone; B's normal column is their product with functions of the
+  // other elements; the moon seen from the spacecraft's equinoctial frame depends on (Q1, Q2, t).
   const auto gv = on_input_subset(std::array<S, 4>{w[0], w[1], w[2], w[3]}, [](const auto& v) {
     const auto g = lunar::geometry(v.data(), 1.0);  // one Kepler solve per evaluation
-    return std::array{g.K, g.sinL, g.cosL, g.r, g.a_over_r, g.p_over_r, g.r_over_h, g.h, g.n, g.b, g.a_ab};
+    std::decay_t<decltype(v[0])> B[lunar::kGaussEntries];
+    lunar::gauss_matrix_in_plane(g, v.data(), B);
+    return std::array{
+        g.r,  g.cosL, g.sinL, g.n, g.r_over_h * g.cosL, g.r_over_h * g.sinL, B[0], B[1], B[2], B[3],
+        B[5], B[6],   B[8],   B[9]};
   });
-  const lunar::Geometry<S> g{gv[0], gv[1], gv[2], gv[3], gv[4], gv[5], gv[6], gv[7], gv[8], gv[9], gv[10]};
+  const S &r = gv[0], &cosL = gv[1], &sinL = gv[2];
   S B[lunar::kGaussEntries];
-  lunar::gauss_matrix(g, w.data(), B);
-  const S zero = g.n * 0.0;
+  constexpr int kInPlane[8] = {0, 1, 2, 3, 5, 6, 8, 9};
+  for (int e = 0; e < 8; ++e) B[kInPlane[e]] = gv[6 + e];
+  lunar::gauss_matrix_normal(gv[4], gv[5], w.data(), B);
+  std::array<S, 6 + 18> o;
+  const S zero = gv[3] * 0.0;
   for (auto& e : o) e = zero;
-  o[1] = g.n;
+  o[1] = gv[3];  // the mean motion
   if (with_third_body) {
-    const auto R = on_input_subset(std::array<S, 2>{w[4], w[5]}, [](const auto& v) {
-      std::array<std::decay_t<decltype(v[0])>, 9> R;
-      lunar::rotation_R(v[0], v[1], R.data());
-      return R;
+    // e = R^T r_EM (Eq. 25), |r_EM|^2 and |r_EM|^-3
+    const auto mv = on_input_subset(std::array<S, 3>{w[4], w[5], w[6]}, [&](const auto& v) {
+      using V = std::decay_t<decltype(v[0])>;
+      V R[9];
+      lunar::rotation_R(v[0], v[1], R);
+      const auto rm = on_input_subset(std::array<V, 1>{v[2]}, [&](const auto& t) {
+        using std::sqrt;
+        const auto p = moon(t[0]);
+        const auto p2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+        return std::array{p[0], p[1], p[2], p2, 1.0 / (p2 * sqrt(p2))};
+      });
+      std::array<V, 5> out;
+      for (int j = 0; j < 3; ++j) out[j] = R[j] * rm[0] + R[3 + j] * rm[1] + R[6 + j] * rm[2];
+      out[3] = rm[3];
+      out[4] = rm[4];
+      return out;
     });
-    S r[3], acc[3], local[3];
-    lunar::position(g, R.data(), r);
-    // the moon on the time alone
-    const auto rm = on_input_subset(std::array<S, 1>{w[6]}, [&](const auto& t) { return moon(t[0]); });
-    third_body(r, rm.data(), acc);
-    lunar::to_local_with_R(g, R.data(), acc, local);
-    lunar::add_gauss_matrix_times(B, local[0], local[1], local[2], o.data());
+    S acc[3];
+    third_body(r, cosL, sinL, mv.data(), mv[3], mv[4], acc);
+    lunar::add_gauss_matrix_times(B, acc[0], acc[1], acc[2], o.data());
   }
   // B's non-zero entries (lunar_model.h) in the dense 6 x 3 matrix.
   constexpr int kAt[lunar::kGaussEntries] = {0, 1, 3, 4, 5, 6, 7, 8, 9, 10, 11, 14, 17};
@@ -125,8 +140,10 @@ struct EarthDeparture {
                 lunar::moon_position(m->moon, m->S, t, rm.data());
                 return rm;
               },
-              [this](const auto* r, const auto* rm, auto* acc) {
-                lunar::third_body_on_spacecraft_earth_phase(r, rm, m->moon.mu_moon, acc);
+              [this](const auto& r, const auto& cL, const auto& sL, const auto* e, const auto& rm2,
+                     const auto& inv_rm3, auto* acc) {
+                const double mu = m->moon.mu_moon;
+                lunar::third_body_local_earth_phase(r, cL, sL, e, rm2, mu * inv_rm3, mu, acc);
               });
         },
         dx);
@@ -149,8 +166,10 @@ struct LunarArrival {
                 for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
                 return rm;
               },
-              [this](const auto* r, const auto* rm, auto* acc) {
-                lunar::third_body_on_spacecraft_moon_phase(r, rm, 1.0 / m->moon.mu_moon, acc);
+              [this](const auto& r, const auto& cL, const auto& sL, const auto* e, const auto& rm2,
+                     const auto& inv_rm3, auto* acc) {
+                const double mu = 1.0 / m->moon.mu_moon;
+                lunar::third_body_local_moon_phase(r, cL, sL, e, rm2, mu * inv_rm3, mu, acc);
               });
         },
         dx);
