@@ -46,25 +46,31 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
   const double lr = std::remainder(l, two_pi);  // exact, in [-pi, pi]
   const double offset = l - lr;
   const double e = std::hypot(P1, P2);
-  const auto F = [&](double K) { return K + P1 * std::cos(K) - P2 * std::sin(K) - lr; };
   double lo = lr - e - 1e-12;
   double hi = lr + e + 1e-12;
   // Starter: one fixed-point step K = lr - (P1 cos lr - P2 sin lr), clamped to the bracket.
   double K = lr - (P1 * std::cos(lr) - P2 * std::sin(lr));
   if (!(K > lo && K < hi)) K = 0.5 * (lo + hi);
+  // A Newton step d leaves an error of at most |F''| / (2 F') d^2 <= e / (2 (1 - e)) d^2: once that
+  // is below 1e-17 the step is the last (without it, one more iteration only confirmed it).
+  const double newton_error_factor = e < 1.0 ? e / (2.0 * (1.0 - e)) : HUGE_VAL;
   for (int it = 0; it < 200; ++it) {
-    const double f = F(K);
+    const double s = std::sin(K), c = std::cos(K);
+    const double f = K + P1 * c - P2 * s - lr;
     if (f == 0.0) break;
     if (f < 0.0)
       lo = K;
     else
       hi = K;
-    const double fp = 1.0 - P1 * std::sin(K) - P2 * std::cos(K);
-    double Kn = (fp > 0.0) ? K - f / fp : 0.5 * (lo + hi);
-    if (!(Kn > lo && Kn < hi)) Kn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    const double fp = 1.0 - P1 * s - P2 * c;
+    double Kn = (fp > 0.0) ? K - f / fp : lo;
+    const bool newton = Kn > lo && Kn < hi;
+    if (!newton) Kn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
     const double step = Kn - K;
     K = Kn;
-    if (std::abs(step) <= 1e-15 || hi - lo <= 4.0 * std::numeric_limits<double>::epsilon()) break;
+    if (std::abs(step) <= 1e-15 || (newton && newton_error_factor * step * step <= 1e-17) ||
+        hi - lo <= 4.0 * std::numeric_limits<double>::epsilon())
+      break;
   }
   return offset + K;
 }
