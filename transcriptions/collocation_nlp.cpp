@@ -29,6 +29,18 @@ struct PointEval {
   std::vector<double> Hp;  // nq packed lower triangles of m x m (SmoothFunction::hessians_packed)
 };
 
+// g = G^T w for a point's G (nq x m): a few dozen numbers, below what a general product pays off.
+void transposed_times(const Eigen::MatrixXd& G, const Eigen::VectorXd& w, Eigen::VectorXd& g) {
+  const int nq = static_cast<int>(G.rows()), m = static_cast<int>(G.cols());
+  g.resize(m);
+  for (int c = 0; c < m; ++c) {
+    const double* col = G.data() + static_cast<size_t>(c) * nq;
+    double sum = 0;
+    for (int q = 0; q < nq; ++q) sum += col[q] * w[q];
+    g[c] = sum;
+  }
+}
+
 // Hz = sum_q w_q H_q (m x m, both triangles) from the packed Hessians.
 void weighted_hessian(const PointEval& e, const double* w, int nq, int m, Eigen::MatrixXd& Hz) {
   const int np = m * (m + 1) / 2;
@@ -90,9 +102,11 @@ struct CollocationNlp::PhaseData {
   // seg_shared_values above).
   std::vector<double> seg_obj;
   std::vector<Eigen::RowVectorXd> seg_grad;
-  // Per segment and point: Zp = d z_j / d v and GZ = G_j Zp (eval_phase), kept from a Jacobian's
-  // pass for the Hessian's at the same x (chain_valid) instead of being formed twice.
-  std::vector<std::vector<RowMatrix>> seg_Zp, seg_GZ;
+  // Per segment and collocation point: Zx = d x_c / d v, the dense rows of d z / d v (eval_phase),
+  // kept from a Jacobian's pass for the Hessian's at the same x (chain_valid) instead of being
+  // formed twice. (The rest of the chain, G Zp, is the Jacobian's alone: the Hessian needs only
+  // row vectors of it, formed from G^T w; keeping it too tripled what the Hessian pass reads.)
+  std::vector<std::vector<RowMatrix>> seg_Zx;
   bool chain_valid = false;
   // segment-local offsets
   int lx(int node, int r) const { return node * nx + r; }
@@ -686,9 +700,10 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   }
 
   // Per segment: Zp[j] = d z_j / d v (segment-local variables v) and GZ[j] = G_j Zp[j], the
-  // derivative of point j's outputs, formed once per point and reused by every defect, path
-  // constraint and Hessian term. A node's Zp is a selection, so its GZ is a scatter of G's
-  // columns; only the collocation points (interpolated states) need matrix products.
+  // derivative of point j's outputs, formed once per point and reused by every defect and path
+  // constraint. A node's Zp is a selection, so its GZ is a scatter of G's columns; only the
+  // collocation points (interpolated states) need matrix products. The Hessian terms use Zx (the
+  // dense rows of a collocation point's Zp) and row vectors w^T G Zp formed from G^T w.
   // Segments run in parallel like the points: each writes its own constraint rows and Jacobian
   // entries, and leaves what it shares with others (objective, its gradient, Hessian entries) in
   // its own slot, summed below in segment order, so every thread count gives the same bits.
@@ -716,12 +731,9 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     double* kept = pd.seg_shared_values[s].data();
     for (const auto& t : pd.seg_hshared[s]) *kept++ = H[t.at];
   };
-  // Zp and GZ depend on x only: a Hessian right after a Jacobian at the same x reuses them.
+  // Zx depends on x only: a Hessian right after a Jacobian at the same x reuses it.
   const bool chain_known = level == 2 && reuse && pd.chain_valid;
-  if (level >= 1) {
-    pd.seg_Zp.resize(pd.S);
-    pd.seg_GZ.resize(pd.S);
-  }
+  if (level >= 1) pd.seg_Zx.resize(pd.S);
   parallel_for(pd.S, threads, [&](int s) {
     const int slot = direct ? 0 : s;
     thread_local Eigen::RowVectorXd dh, rr;
@@ -730,6 +742,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     thread_local Eigen::MatrixXd Hz;
     thread_local Eigen::VectorXd BF, EF;
     thread_local std::vector<Eigen::VectorXd> defect, alpha, wc;
+    thread_local std::vector<RowMatrix> GZ;  // G_j Zp_j: the Jacobian pass's, and Zx's inputs
+    thread_local Eigen::VectorXd gw;
     thread_local std::vector<const PointEval*> pe;
     const int base = s * (pd.P - 1);
     const double sigma_s = pd.seg_len[s];
@@ -767,9 +781,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       return;
     }
 
-    std::vector<RowMatrix>& Zp = pd.seg_Zp[s];
-    std::vector<RowMatrix>& GZ = pd.seg_GZ[s];
-    Zp.resize(pd.P);
+    std::vector<RowMatrix>& Zx_of = pd.seg_Zx[s];  // by collocation point
+    Zx_of.resize(pd.nc);
     GZ.resize(pd.P);
     dh.setZero(nv);  // d h / d v
     dh[pd.lt0()] = -sigma_s;
@@ -782,8 +795,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       }
     };
     // Point j's z = [x, u, p, t] in terms of the segment's variables v: x is a node's own state
-    // (nodes) or the interpolant (collocation points, Zp's dense rows); u and p select contiguous
-    // columns; t = (1 - tau) t0 + tau tf. A selection is a block copy, not a product.
+    // (nodes) or the interpolant (collocation points, Zp's dense rows Zx); u and p select
+    // contiguous columns; t = (1 - tau) t0 + tau tf. A selection is a block copy, not a product.
     struct Run {
       int z, v, n;  // z rows [z, z + n) select v columns [v, v + n)
     };
@@ -835,23 +848,19 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
     for (int ci = 0; ci < pd.nc && !chain_known; ++ci) {
       const int j = sc.colloc[ci];
-      RowMatrix& Z = Zp[j];
-      Z.setZero(m, nv);
-      const double tk = pd.tau[base + j];
-      for (int r = 0; r < nu; ++r) Z(nx + r, pd.lu(j, r)) = 1;
-      for (int q = 0; q < np; ++q) Z(nx + nu + q, pd.lp(q)) = 1;
-      Z(m - 1, pd.lt0()) = 1 - tk;
-      Z(m - 1, pd.ltf()) = tk;
+      RowMatrix& Z = Zx_of[ci];
+      Z.setZero(nx, nv);
       BF.setZero(nx);
       for (int i = 0; i < pd.nn; ++i) {
         const int jn = sc.nodes[i];
         Z.block(0, pd.lx(i, 0), nx, nx).diagonal().array() += sc.A(ci, i);
-        Z.topRows(nx) += (h * sc.B(ci, i)) * GZ[jn].topRows(nx);
+        Z += (h * sc.B(ci, i)) * GZ[jn].topRows(nx);
         BF += sc.B(ci, i) * pe[jn]->q.head(nx);
       }
-      Z.col(pd.lt0()).head(nx) -= sigma_s * BF;  // Z.topRows(nx) += BF * dh
-      Z.col(pd.ltf()).head(nx) += sigma_s * BF;
-      // GZ = G Z: the state rows of Z are dense, the others select columns.
+      Z.col(pd.lt0()) -= sigma_s * BF;  // Z += BF * dh
+      Z.col(pd.ltf()) += sigma_s * BF;
+      if (level == 2) continue;  // the Hessian needs Zx alone
+      // GZ = G Zp: Zx is dense, the other rows of Zp select columns.
       GZ[j].resize(pd.nq, nv);
       row_combination(col[ci].G.data(), pd.nq, pd.nq, nx, Z.data(), nv, GZ[j].data());
       add_rest_columns(GZ[j], col[ci].G, runs, runs_of(j, -1, runs), j);
@@ -916,7 +925,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       weighted_hessian(col[ci], omega.data(), pd.nq, m, Hz);
       // Hs += Zp^T Hz Zp with Zp = [Zx; Zr]: Zx (the state rows) is dense, Zr selects columns, so
       // Zx^T Hxx Zx is the one matrix product; the Zr terms are block additions.
-      const auto Zx = Zp[j].topRows(nx);
+      const RowMatrix& Zx = Zx_of[ci];
       W.resize(nx, nv);
       row_combination(Hz.data(), m, nx, nx, Zx.data(), nv, W.data());
       add_lower_xty(Zx.data(), W.data(), nx, nv, Hs.data());
@@ -934,7 +943,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         Hs.col(c) += w * C.row(m - 1 - nx).transpose();
       }
       add_selected(Hs, Hz, runs, k, j);  // Zr^T Hrr Zr
-      rr.noalias() = alpha[j].transpose() * GZ[j];
+      // rr = alpha^T G Zp = (G^T alpha)^T [Zx; Zr]
+      transposed_times(col[ci].G, alpha[j], gw);
+      rr.resize(nv);
+      row_combination(gw.data(), 1, 1, nx, Zx.data(), nv, rr.data());
+      add_rest_columns(rr, gw.transpose(), runs, k, j);
       add_dh_outer(Hs, rr);
     }
     for (int i = 0; i < pd.nn; ++i) {
@@ -943,8 +956,15 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
       omega = h * eta;
       weighted_hessian(*pe[j], omega.data(), pd.nq, m, Hz);
-      add_selected(Hs, Hz, runs, runs_of(j, i, runs), j);  // a node's Zp is a selection
-      rr.noalias() = eta.transpose() * GZ[j];
+      const int k = runs_of(j, i, runs);
+      add_selected(Hs, Hz, runs, k, j);  // a node's Zp is a selection
+      // rr = eta^T G Zp, a scatter of G^T eta
+      transposed_times(pe[j]->G, eta, gw);
+      rr.setZero(nv);
+      for (int p = 0; p < k; ++p)
+        rr.segment(runs[p].v, runs[p].n) = gw.segment(runs[p].z, runs[p].n).transpose();
+      rr[pd.lt0()] += (1 - pd.tau[base + j]) * gw[m - 1];
+      rr[pd.ltf()] += pd.tau[base + j] * gw[m - 1];
       add_dh_outer(Hs, rr);
     }
     add_hessian_block(s, Hs);
