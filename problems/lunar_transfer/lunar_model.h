@@ -142,13 +142,17 @@ Geometry<T> geometry(const T* x, double mu) {
   const T one_minus = 1.0 - P1 * sK - P2 * cK;
   g.r = a * one_minus;
   g.a_over_r = 1.0 / one_minus;
-  const T s = sqrt(1.0 - P1 * P1 - P2 * P2);
+  // (Common factors formed once: in a derivative type each product is a pass over its numbers.)
+  const T p11 = P1 * P1, p22 = P2 * P2, p12 = P1 * P2;
+  const T s = sqrt(1.0 - p11 - p22);
   g.b = a * s;
   g.a_ab = 1.0 / (1.0 + s);
-  g.sinL = g.a_over_r * ((1.0 - g.a_ab * P2 * P2) * sK + g.a_ab * P1 * P2 * cK - P1);
-  g.cosL = g.a_over_r * ((1.0 - g.a_ab * P1 * P1) * cK + g.a_ab * P1 * P2 * sK - P2);
-  g.n = sqrt(mu / (a * a * a));
-  g.h = g.n * a * g.b;
+  const T c12 = g.a_ab * p12;
+  g.sinL = g.a_over_r * ((1.0 - g.a_ab * p22) * sK + c12 * cK - P1);
+  g.cosL = g.a_over_r * ((1.0 - g.a_ab * p11) * cK + c12 * sK - P2);
+  const T na = sqrt(mu / a);  // n a
+  g.n = na / a;
+  g.h = na * g.b;
   g.p_over_r = 1.0 + P1 * g.sinL + P2 * g.cosL;
   g.r_over_h = g.h / (mu * g.p_over_r);
   return g;
@@ -160,14 +164,15 @@ template <class T>
 void rotation_R(const T& Q1, const T& Q2, T R[9]) {
   const T q11 = Q1 * Q1, q22 = Q2 * Q2, q12 = Q1 * Q2;
   const T s = 1.0 / (1.0 + q11 + q22);
+  const T s2 = 2.0 * s;
   R[0] = (1.0 - q11 + q22) * s;
-  R[1] = 2.0 * q12 * s;
-  R[2] = 2.0 * Q1 * s;
-  R[3] = 2.0 * q12 * s;
+  R[1] = q12 * s2;
+  R[2] = Q1 * s2;
+  R[3] = R[1];
   R[4] = (1.0 + q11 - q22) * s;
-  R[5] = -2.0 * Q2 * s;
-  R[6] = -2.0 * Q1 * s;
-  R[7] = 2.0 * Q2 * s;
+  R[5] = -(Q2 * s2);
+  R[6] = -R[2];
+  R[7] = -R[5];
   R[8] = (1.0 - q11 - q22) * s;
 }
 
@@ -215,12 +220,13 @@ void gauss_matrix_in_plane(const Geometry<T>& g, const T* x, T B[kGaussEntries])
   const T& rh = g.r_over_h;
   const T one_pr = 1.0 + pr;
   const T aa_h = 2.0 * a * a / g.h;
+  const T w = P2 * sL - P1 * cL;  // and P1 sin L + P2 cos L = p/r - 1
   // (12)
-  B[0] = aa_h * (P2 * sL - P1 * cL);
+  B[0] = aa_h * w;
   B[1] = aa_h * pr;
   // (13), without the mean motion
-  B[2] = -rh * (g.a_ab * pr * (P1 * sL + P2 * cL) + 2.0 * g.b / a);
-  B[3] = -rh * (g.a_ab * one_pr * (P1 * cL - P2 * sL));
+  B[2] = -rh * (g.a_ab * pr * (pr - 1.0) + 2.0 * g.b / a);
+  B[3] = rh * (g.a_ab * one_pr * w);
   // (14)
   B[5] = -rh * (pr * cL);
   B[6] = rh * (P1 + one_pr * sL);
