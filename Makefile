@@ -1,7 +1,11 @@
 # The two set-up commands of the README. Both install what is missing, configure and build.
 BUILD ?= build
-# ccache (if installed) hits across clones when paths are made relative to the checkout.
+# ccache (if installed) hits across clones when paths are made relative to the checkout, and, for
+# the builds with debug information (the sanitizer run's RelWithDebInfo), when the working
+# directory is left out of the hash: by default ccache hashes it whenever -g is given, so every
+# clone compiled the sanitizer build from scratch (15-20 of CI's minutes).
 export CCACHE_BASEDIR ?= $(CURDIR)
+export CCACHE_NOHASHDIR ?= 1
 JOBS ?= 2
 OUT ?= out
 
