@@ -176,8 +176,8 @@ void rotation_R(const T& Q1, const T& Q2, T R[9]) {
   R[8] = (1.0 - q11 - q22) * s;
 }
 
-// Eq. (24) alone, with the Geometry and R (Eq. 25) already computed for x: the dynamics need the
-// position, not the velocity, and share R with to_local_with_R.
+// Eq. (24) alone, with the Geometry and R (Eq. 25) already computed for x (the dynamics resolve the
+// third body on the local frame instead: third_body_local_*; tests check the two agree).
 template <class T>
 void position(const Geometry<T>& g, const T R[9], T r[3]) {
   const T X = g.r * g.cosL, Y = g.r * g.sinL;
