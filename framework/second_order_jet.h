@@ -13,6 +13,7 @@
 // keeps its temporaries in registers (the lunar dynamics' second derivatives 7% faster).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
@@ -250,20 +251,26 @@ struct SecondOrderJet {
 
   // h += c (u w^T + w u^T), one row of the triangle at a time.
   void add_symmetric_outer(const double* u, const double* w, double c) {
-    for (int i = 0; i < N; ++i) {
-      const double cu = c * u[i], cw = c * w[i];
-      double* row = h + packed(i, 0);
-      for (int j = 0; j <= i; ++j) row[j] += cu * w[j] + cw * u[j];
-    }
+    double ui[kPacked], wj[kPacked], wi[kPacked], uj[kPacked];
+#pragma GCC unroll 64
+    for (int k = 0; k < kPacked; ++k)
+      ui[k] = u[kRow[k]], wj[k] = w[kCol[k]], wi[k] = w[kRow[k]], uj[k] = u[kCol[k]];
+    for (int k = 0; k < kPacked; ++k) h[k] += c * (ui[k] * wj[k] + wi[k] * uj[k]);
   }
   // h += c u u^T
   void add_outer(const double* u, double c) {
-    for (int i = 0; i < N; ++i) {
-      const double cu = c * u[i];
-      double* row = h + packed(i, 0);
-      for (int j = 0; j <= i; ++j) row[j] += cu * u[j];
-    }
+    double ui[kPacked], uj[kPacked];
+#pragma GCC unroll 64
+    for (int k = 0; k < kPacked; ++k) ui[k] = u[kRow[k]], uj[k] = u[kCol[k]];
+    for (int k = 0; k < kPacked; ++k) h[k] += c * ui[k] * uj[k];
   }
+  static constexpr std::array<int, kPacked> packed_rows(bool row) {
+    std::array<int, kPacked> r{};
+    for (int i = 0, k = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k) r[k] = row ? i : j;
+    return r;
+  }
+  static constexpr std::array<int, kPacked> kRow = packed_rows(true), kCol = packed_rows(false);
 };
 
 template <int N>
