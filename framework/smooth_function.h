@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -82,14 +84,15 @@ class AutoDiffFunction final : public SmoothFunction {
     const int n = inputs(), m = outputs();
     detail::with_width(n, [&]<int N>() {
       // Reused per thread: these run once per collocation point and NLP evaluation.
-      thread_local std::vector<Jet1<N>> zj, oj;
-      zj.resize(n);
+      // Seeded once per thread, as in second_order below.
+      thread_local std::vector<Jet1<N>> zj = [] {
+        std::vector<Jet1<N>> seeds(N);
+        for (int a = 0; a < N; ++a) seeds[a] = Jet1<N>(0.0, a);
+        return seeds;
+      }();
+      thread_local std::vector<Jet1<N>> oj;
       oj.resize(m);
-      for (int a = 0; a < n; ++a) {
-        zj[a].a = z[a];
-        zj[a].v.setZero();
-        zj[a].v[a] = 1.0;
-      }
+      for (int a = 0; a < n; ++a) zj[a].a = z[a];
       for (auto& o : oj) o = Jet1<N>(0.0);
       f_(zj.data(), oj.data());
       for (int k = 0; k < m; ++k) {
@@ -105,7 +108,11 @@ class AutoDiffFunction final : public SmoothFunction {
       out[k] = o.a;
       for (int a = 0; a < n; ++a) J[k * n + a] = o.v[a];
       // The packed triangle of a jet wider than n inputs starts the same way: its first np entries.
-      std::copy(o.h, o.h + np, Hp + k * np);
+      constexpr int kAll = std::decay_t<decltype(o)>::kPacked;
+      if (np == kAll)
+        std::copy(o.h, o.h + kAll, Hp + k * np);  // a copy of known size
+      else
+        std::copy(o.h, o.h + np, Hp + k * np);
     });
   }
 
@@ -128,10 +135,19 @@ class AutoDiffFunction final : public SmoothFunction {
     const int n = inputs(), m = outputs();
     detail::with_width(n, [&]<int N>() {
       using S = SecondOrderJet<N>;
-      thread_local std::vector<S> zj, oj;
-      zj.resize(n);
-      oj.assign(m, S(0.0));
-      for (int a = 0; a < n; ++a) zj[a] = S::variable(z[a], a);
+      static_assert(std::is_trivially_copyable_v<S>);
+      // The inputs' gradients (unit vectors) and second derivatives (zero) are the same at every
+      // point: set once per thread, only the values change. (Seeding them anew, and zeroing the
+      // outputs by copying a zero jet into each, was a tenth of the lunar points' cost.)
+      thread_local std::vector<S> zj = [] {
+        std::vector<S> seeds(N);
+        for (int a = 0; a < N; ++a) seeds[a] = S::variable(0.0, a);
+        return seeds;
+      }();
+      thread_local std::vector<S> oj;
+      for (int a = 0; a < n; ++a) zj[a].a = z[a];
+      oj.resize(m);
+      std::memset(static_cast<void*>(oj.data()), 0, sizeof(S) * m);  // all-zero bits: the jet 0
       f_(zj.data(), oj.data());
       for (int k = 0; k < m; ++k) write(k, oj[k]);
     });
