@@ -24,14 +24,22 @@
 // functions of other inputs (a thrust acceleration of the controls and the mass, say):
 // y = c(wa) + M(wa) g(wb), each part differentiated on its own subset, the product rule across
 // them done once per output instead of in full-width arithmetic for every product.
+//
+// Both also take their arguments by address, input_refs(z[4], z[2], ...), and affine_on_input_subsets
+// can write its outputs in place (a last argument T* out): a ten-input SecondOrderJet is 66 numbers,
+// and copying them in and out cost about as much as a tenth of the lunar points' derivatives. An
+// argument that is the very input jet the framework passed in (AutoDiffFunction's, or a narrowed
+// evaluation's own) is then recognised as a seed by its address, without reading its numbers.
 #pragma once
 
 #include <ceres/jet.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <type_traits>
 #include <utility>
 
@@ -43,6 +51,70 @@ namespace lobatto {
 template <class T, std::size_t K, class F>
 auto on_input_subset(const std::array<T, K>& w, F&& f) {
   return f(w);
+}
+
+// The addresses of a function's arguments, for the by-address forms below.
+template <class T, class... R>
+std::array<const T*, 1 + sizeof...(R)> input_refs(const T& first, const R&... rest) {
+  static_assert((std::is_same_v<T, R> && ...), "arguments of one scalar type");
+  return {&first, &rest...};
+}
+
+namespace detail {
+template <class T, std::size_t K>
+std::array<T, K> values(const std::array<const T*, K>& w) {
+  std::array<T, K> v;
+  for (std::size_t k = 0; k < K; ++k) v[k] = *w[k];
+  return v;
+}
+template <class T, std::size_t K>
+std::array<const T*, K> addresses(const std::array<T, K>& w) {
+  std::array<const T*, K> p;
+  for (std::size_t k = 0; k < K; ++k) p[k] = &w[k];
+  return p;
+}
+
+// The seeds of the innermost evaluation on this thread that made them (count inputs of width N,
+// consecutive from begin): a jet at one of those addresses is that input, without looking at it.
+template <int N>
+struct KnownSeeds {
+  static inline thread_local const SecondOrderJet<N>* begin = nullptr;
+  static inline thread_local int count = 0;
+};
+// Declares seeds[0, count) for the scope's lifetime, then restores the enclosing scope's.
+template <int N>
+class SeedScope {
+ public:
+  SeedScope(const SecondOrderJet<N>* seeds, int count)
+      : begin_(KnownSeeds<N>::begin), count_(KnownSeeds<N>::count) {
+    KnownSeeds<N>::begin = seeds;
+    KnownSeeds<N>::count = count;
+  }
+  ~SeedScope() {
+    KnownSeeds<N>::begin = begin_;
+    KnownSeeds<N>::count = count_;
+  }
+  SeedScope(const SeedScope&) = delete;
+  SeedScope& operator=(const SeedScope&) = delete;
+
+ private:
+  const SecondOrderJet<N>* begin_;
+  int count_;
+};
+template <int N>
+int known_seed_index(const SecondOrderJet<N>* x) {
+  const SecondOrderJet<N>* b = KnownSeeds<N>::begin;
+  // std::less: a total order on pointers, also into different arrays.
+  const std::less<const SecondOrderJet<N>*> before;
+  if (b == nullptr || before(x, b) || !before(x, b + KnownSeeds<N>::count)) return -1;
+  return static_cast<int>(x - b);
+}
+}  // namespace detail
+
+// By address, for any scalar type but SecondOrderJet (below): the values, as above.
+template <class T, std::size_t K, class F>
+auto on_input_subset(const std::array<const T*, K>& w, F&& f) {
+  return on_input_subset(detail::values(w), std::forward<F>(f));
 }
 
 namespace detail {
@@ -70,6 +142,20 @@ auto affine_combine(const A& a, const G& g) {
 template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
 auto affine_on_input_subsets(const std::array<T, KA>& wa, FA&& fa, const std::array<T, KB>& wb, FB&& fb) {
   return detail::affine_combine<T>(fa(wa), fb(wb));
+}
+// By address (any scalar type but SecondOrderJet, below): the values, as above.
+template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
+                             FB&& fb) {
+  return affine_on_input_subsets(detail::values(wa), std::forward<FA>(fa), detail::values(wb),
+                                 std::forward<FB>(fb));
+}
+// The same, written to out[0, R) (R outputs).
+template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
+void affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
+                             FB&& fb, T* out) {
+  const auto y = affine_on_input_subsets(wa, std::forward<FA>(fa), wb, std::forward<FB>(fb));
+  for (std::size_t i = 0; i < y.size(); ++i) out[i] = y[i];
 }
 
 namespace detail {
@@ -103,6 +189,18 @@ template <class T, std::size_t K>
 bool seed_indices(const std::array<T, K>& w, int (&idx)[K]) {
   for (std::size_t k = 0; k < K; ++k) {
     idx[k] = seed_index(w[k]);
+    if (idx[k] < 0) return false;
+    for (std::size_t l = 0; l < k; ++l)
+      if (idx[l] == idx[k]) return false;
+  }
+  return true;
+}
+// The same for arguments by address: a known seed by its address, anything else by its numbers.
+template <int N, std::size_t K>
+bool seed_indices(const std::array<const SecondOrderJet<N>*, K>& w, int (&idx)[K]) {
+  for (std::size_t k = 0; k < K; ++k) {
+    idx[k] = known_seed_index(w[k]);
+    if (idx[k] < 0) idx[k] = seed_index(*w[k]);
     if (idx[k] < 0) return false;
     for (std::size_t l = 0; l < k; ++l)
       if (idx[l] == idx[k]) return false;
@@ -151,25 +249,38 @@ auto affine_row_on_each_subset(const A& a, const G& g, std::size_t i) {
 }
 }  // namespace detail
 
-template <int N, std::size_t K, class F>
-auto on_input_subset(const std::array<SecondOrderJet<N>, K>& w, F&& f) {
+namespace detail {
+// on_input_subset for SecondOrderJet arguments by address; fallback() when they are not seeds.
+template <int N, std::size_t K, class F, class Fallback>
+auto narrowed(const std::array<const SecondOrderJet<N>*, K>& w, F& f, Fallback&& fallback) {
   using Narrow = SecondOrderJet<static_cast<int>(K)>;
-  using Result = decltype(f(w));
+  using Result = decltype(fallback());
   int idx[K];
-  if (!detail::seed_indices(w, idx)) return f(w);
+  if (!seed_indices(w, idx)) return fallback();
   std::array<Narrow, K> n;
-  for (std::size_t k = 0; k < K; ++k) n[k] = Narrow::variable(w[k].a, static_cast<int>(k));
+  for (std::size_t k = 0; k < K; ++k) n[k] = Narrow::variable(w[k]->a, static_cast<int>(k));
+  const SeedScope<static_cast<int>(K)> scope(n.data(), static_cast<int>(K));
   const auto r = f(n);
   static_assert(std::tuple_size_v<std::decay_t<decltype(r)>> == std::tuple_size_v<Result>,
                 "the callable returns as many values for either scalar type");
   int to_wide[Narrow::kPacked];
-  detail::packed_map<N>(idx, to_wide);
+  packed_map<N>(idx, to_wide);
   Result out;  // zero-filled by the default constructor
   for (std::size_t m = 0; m < r.size(); ++m) {
     out[m].a = r[m].a;
-    detail::scatter(r[m], idx, to_wide, out[m]);
+    scatter(r[m], idx, to_wide, out[m]);
   }
   return out;
+}
+}  // namespace detail
+
+template <int N, std::size_t K, class F>
+auto on_input_subset(const std::array<SecondOrderJet<N>, K>& w, F&& f) {
+  return detail::narrowed(detail::addresses(w), f, [&] { return f(w); });
+}
+template <int N, std::size_t K, class F>
+auto on_input_subset(const std::array<const SecondOrderJet<N>*, K>& w, F&& f) {
+  return detail::narrowed(w, f, [&] { return f(detail::values(w)); });
 }
 
 template <int N, std::size_t K, class F>
@@ -192,34 +303,47 @@ auto on_input_subset(const std::array<ceres::Jet<double, N>, K>& w, F&& f) {
   return out;
 }
 
+namespace detail {
+// y = c(wa) + M(wa) g(wb) for SecondOrderJet arguments by address, written to y[0, R).
 template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
-auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& fa,
-                             const std::array<SecondOrderJet<N>, KB>& wb, FB&& fb) {
+void affine_into(const std::array<const SecondOrderJet<N>*, KA>& wa, FA& fa,
+                 const std::array<const SecondOrderJet<N>*, KB>& wb, FB& fb, SecondOrderJet<N>* y) {
   using Wide = SecondOrderJet<N>;
   using NA = SecondOrderJet<static_cast<int>(KA)>;
   using NB = SecondOrderJet<static_cast<int>(KB)>;
   int ia[KA], ib[KB];
-  if (!detail::disjoint_seed_indices(wa, ia, wb, ib)) return detail::affine_combine<Wide>(fa(wa), fb(wb));
+  if (!disjoint_seed_indices(wa, ia, wb, ib)) {
+    const auto r = affine_combine<Wide>(fa(values(wa)), fb(values(wb)));
+    std::copy(r.begin(), r.end(), y);
+    return;
+  }
   std::array<NA, KA> na;
   std::array<NB, KB> nb;
-  for (std::size_t k = 0; k < KA; ++k) na[k] = NA::variable(wa[k].a, static_cast<int>(k));
-  for (std::size_t k = 0; k < KB; ++k) nb[k] = NB::variable(wb[k].a, static_cast<int>(k));
-  const auto a = fa(na);
-  const auto g = fb(nb);
-  constexpr std::size_t R = detail::affine_rows<std::decay_t<decltype(a)>, std::decay_t<decltype(g)>>();
+  for (std::size_t k = 0; k < KA; ++k) na[k] = NA::variable(wa[k]->a, static_cast<int>(k));
+  for (std::size_t k = 0; k < KB; ++k) nb[k] = NB::variable(wb[k]->a, static_cast<int>(k));
+  const auto a = [&] {
+    const SeedScope<static_cast<int>(KA)> scope(na.data(), static_cast<int>(KA));
+    return fa(na);
+  }();
+  const auto g = [&] {
+    const SeedScope<static_cast<int>(KB)> scope(nb.data(), static_cast<int>(KB));
+    return fb(nb);
+  }();
+  constexpr std::size_t R = affine_rows<std::decay_t<decltype(a)>, std::decay_t<decltype(g)>>();
   constexpr std::size_t C = std::tuple_size_v<std::decay_t<decltype(g)>>;
   int aa[NA::kPacked], bb[NB::kPacked], ab[KA * KB];
-  detail::packed_map<N>(ia, aa);
-  detail::packed_map<N>(ib, bb);
+  packed_map<N>(ia, aa);
+  packed_map<N>(ib, bb);
   for (std::size_t p = 0; p < KA; ++p)
-    for (std::size_t q = 0; q < KB; ++q) ab[p * KB + q] = detail::wide_packed<N>(ia[p], ib[q]);
-  std::array<Wide, R> y;  // zero-filled by the default constructor
+    for (std::size_t q = 0; q < KB; ++q) ab[p * KB + q] = wide_packed<N>(ia[p], ib[q]);
   for (std::size_t i = 0; i < R; ++i) {
-    const auto [ya, yb] = detail::affine_row_on_each_subset<R, C>(a, g, i);
+    const auto [ya, yb] = affine_row_on_each_subset<R, C>(a, g, i);
     Wide& o = y[i];
+    // Every entry is written below when the subsets cover all N inputs; otherwise the rest are 0.
+    if (KA + KB < static_cast<std::size_t>(N)) std::memset(static_cast<void*>(&o), 0, sizeof(Wide));
     o.a = ya.a;
-    detail::scatter(ya, ia, aa, o);
-    detail::scatter(yb, ib, bb, o);
+    scatter(ya, ia, aa, o);
+    scatter(yb, ib, bb, o);
     for (std::size_t p = 0; p < KA; ++p)
       for (std::size_t q = 0; q < KB; ++q) {
         double cross = 0.0;
@@ -227,7 +351,35 @@ auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& f
         o.h[ab[p * KB + q]] = cross;
       }
   }
+}
+template <class FA, class FB, class S, std::size_t KA, std::size_t KB>
+constexpr std::size_t affine_outputs() {
+  using A = std::invoke_result_t<FA&, const std::array<S, KA>&>;
+  using G = std::invoke_result_t<FB&, const std::array<S, KB>&>;
+  return affine_rows<A, G>();
+}
+}  // namespace detail
+
+template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<SecondOrderJet<N>, KA>& wa, FA&& fa,
+                             const std::array<SecondOrderJet<N>, KB>& wb, FB&& fb) {
+  constexpr std::size_t R = detail::affine_outputs<FA, FB, SecondOrderJet<N>, KA, KB>();
+  std::array<SecondOrderJet<N>, R> y;
+  detail::affine_into(detail::addresses(wa), fa, detail::addresses(wb), fb, y.data());
   return y;
+}
+template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<const SecondOrderJet<N>*, KA>& wa, FA&& fa,
+                             const std::array<const SecondOrderJet<N>*, KB>& wb, FB&& fb) {
+  constexpr std::size_t R = detail::affine_outputs<FA, FB, SecondOrderJet<N>, KA, KB>();
+  std::array<SecondOrderJet<N>, R> y;
+  detail::affine_into(wa, fa, wb, fb, y.data());
+  return y;
+}
+template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
+void affine_on_input_subsets(const std::array<const SecondOrderJet<N>*, KA>& wa, FA&& fa,
+                             const std::array<const SecondOrderJet<N>*, KB>& wb, FB&& fb, SecondOrderJet<N>* out) {
+  detail::affine_into(wa, fa, wb, fb, out);
 }
 
 template <int N, std::size_t KA, std::size_t KB, class FA, class FB>

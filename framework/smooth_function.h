@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "framework/autodiff.h"
+#include "framework/input_subset.h"
 #include "framework/second_order_jet.h"
 
 namespace lobatto {
@@ -148,6 +149,7 @@ class AutoDiffFunction final : public SmoothFunction {
       for (int a = 0; a < n; ++a) zj[a].a = z[a];
       oj.resize(m);
       std::memset(static_cast<void*>(oj.data()), 0, sizeof(S) * m);  // all-zero bits: the jet 0
+      const detail::SeedScope<N> seeds(zj.data(), n);  // on_input_subset knows them by address
       f_(zj.data(), oj.data());
       for (int k = 0; k < m; ++k) write(k, oj[k]);
     });

@@ -144,5 +144,83 @@ TEST(InputSubset, AffineCombinationHasTheFullWidthDerivatives) {
   EXPECT_EQ(affine_whole(d, true)[0], affine_whole(d, false)[0]);
 }
 
+// By address: the same results as by value (to rounding, as above), narrowed or not, inside a
+// scope of known seeds or not.
+template <class T>
+std::array<T, 3> whole_by_address(const T* z) {
+  const auto p = on_input_subset(input_refs(z[4], z[1], z[3]), [](const auto& v) { return part(v); });
+  return {p[0] * z[0] + z[2], p[1] * z[5] * z[5], p[2] * z[0] * z[2]};
+}
+template <class T>
+std::array<T, 2> affine_by_address(const T* z, int second_b = 0) {
+  std::array<T, 2> y;
+  affine_on_input_subsets(
+      input_refs(z[4], z[1]), [](const auto& w) { return affine_a(w); }, input_refs(z[3], z[second_b]),
+      [](const auto& w) { return affine_g(w); }, y.data());
+  return y;
+}
+
+TEST(InputSubset, ByAddressGivesTheSameAsByValue) {
+  S z[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k);
+  auto check = [&](const char* where) {
+    const auto a = whole_by_address(z), b = whole(z, true);
+    for (int m = 0; m < 3; ++m) {
+      SCOPED_TRACE(where);
+      expect_same(a[m].a, b[m].a, "value", m, 0);
+      for (int i = 0; i < N; ++i) expect_same(a[m].v[i], b[m].v[i], "gradient", m, i);
+      for (int k = 0; k < S::kPacked; ++k) expect_same(a[m].h[k], b[m].h[k], "Hessian", m, k);
+    }
+    for (int second_b : {0, 1}) {
+      const auto c = affine_by_address(z, second_b), d = affine_whole(z, true, second_b);
+      for (int m = 0; m < 2; ++m) {
+        SCOPED_TRACE(where);
+        expect_same(c[m].a, d[m].a, "value", m, 0);
+        for (int i = 0; i < N; ++i) expect_same(c[m].v[i], d[m].v[i], "gradient", m, i);
+        for (int k = 0; k < S::kPacked; ++k) expect_same(c[m].h[k], d[m].h[k], "Hessian", m, k);
+      }
+    }
+  };
+  check("seeds found by their numbers");
+  {
+    const detail::SeedScope<N> scope(z, N);
+    check("seeds known by address");
+  }
+  const double d[N] = {kAt[0], kAt[1], kAt[2], kAt[3], kAt[4], kAt[5]};
+  expect_same(whole_by_address(d)[1], whole(d, false)[1], "value", 1, 0);
+  expect_same(affine_by_address(d)[0], affine_whole(d, false)[0], "value", 0, 0);
+  J zj[N];
+  for (int k = 0; k < N; ++k) zj[k] = J(kAt[k], k);
+  expect_same(whole_by_address(zj)[2].v[3], whole(zj, false)[2].v[3], "first-order gradient", 2, 3);
+}
+
+// Known seeds are recognised by address only at their own addresses; scopes nest.
+TEST(InputSubset, KnownSeedsAreTheirAddressesOnly) {
+  S z[N], other[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k), other[k] = z[k];
+  EXPECT_EQ(detail::known_seed_index(&z[2]), -1);  // no scope
+  {
+    const detail::SeedScope<N> outer(z, N);
+    EXPECT_EQ(detail::known_seed_index(&z[0]), 0);
+    EXPECT_EQ(detail::known_seed_index(&z[5]), 5);
+    EXPECT_EQ(detail::known_seed_index(&other[3]), -1);  // a copy: found by its numbers instead
+    {
+      const detail::SeedScope<N> inner(other + 1, 2);
+      EXPECT_EQ(detail::known_seed_index(&other[2]), 1);
+      EXPECT_EQ(detail::known_seed_index(&other[3]), -1);
+      EXPECT_EQ(detail::known_seed_index(&z[0]), -1);
+    }
+    EXPECT_EQ(detail::known_seed_index(&z[4]), 4);
+    // A composed argument passed by address is not a seed: the full-width result.
+    const S composed = z[4] * z[0];
+    const auto f = [](const auto& v) { return part(v); };
+    const auto r = on_input_subset(input_refs(composed, z[1], z[3]), f);
+    const auto ref = part(std::array<S, 3>{composed, z[1], z[3]});
+    for (int m = 0; m < 3; ++m)
+      for (int k = 0; k < S::kPacked; ++k) EXPECT_EQ(r[m].h[k], ref[m].h[k]);
+  }
+  EXPECT_EQ(detail::known_seed_index(&z[0]), -1);
+}
+
 }  // namespace
 }  // namespace lobatto

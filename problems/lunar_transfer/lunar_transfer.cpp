@@ -60,14 +60,14 @@ std::array<S, 3> thrust_of_unit_vector(const std::array<S, 4>& w) {
 template <class T, class OrbitPart>
 void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, double exhaust,
                          const OrbitPart& orbit_part, T* dx) {
-  const std::array<T, 7> orbit_and_time{x[0], x[1], x[2], x[3], x[4], x[5], t};
-  const auto rates =
-      m.control == ControlKind::unit_vector
-          ? affine_on_input_subsets(orbit_and_time, orbit_part, std::array<T, 4>{x[6], u[0], u[1], u[2]},
-                                    [](const auto& w) { return thrust_of_unit_vector(w); })
-          : affine_on_input_subsets(orbit_and_time, orbit_part, std::array<T, 3>{x[6], u[0], u[1]},
-                                    [](const auto& w) { return thrust_of_angles(w); });
-  for (int i = 0; i < 6; ++i) dx[i] = rates[i];
+  // By address, the rates written in place: no copies of the (for second derivatives 66-number) jets.
+  const auto orbit_and_time = input_refs(x[0], x[1], x[2], x[3], x[4], x[5], t);
+  if (m.control == ControlKind::unit_vector)
+    affine_on_input_subsets(orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1], u[2]),
+                            [](const auto& w) { return thrust_of_unit_vector(w); }, dx);
+  else
+    affine_on_input_subsets(orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1]),
+                            [](const auto& w) { return thrust_of_angles(w); }, dx);
   dx[6] = x[6] * x[6] / exhaust;
 }
 
@@ -80,7 +80,7 @@ std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body
   // Within it, narrower again: the geometry (with the Kepler solve) and B's in-plane entries
   // depend on (a, l, P1, P2) alone; B's normal column is their product with functions of the
   // other elements; the moon seen from the spacecraft's equinoctial frame depends on (Q1, Q2, t).
-  const auto gv = on_input_subset(std::array<S, 4>{w[0], w[1], w[2], w[3]}, [](const auto& v) {
+  const auto gv = on_input_subset(input_refs(w[0], w[1], w[2], w[3]), [](const auto& v) {
     const auto g = lunar::geometry(v.data(), 1.0);  // one Kepler solve per evaluation
     std::decay_t<decltype(v[0])> B[lunar::kGaussEntries];
     lunar::gauss_matrix_in_plane(g, v.data(), B);
@@ -99,11 +99,11 @@ std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body
   o[1] = gv[3];  // the mean motion
   if (with_third_body) {
     // e = R^T r_EM (Eq. 25), |r_EM|^2 and |r_EM|^-3
-    const auto mv = on_input_subset(std::array<S, 3>{w[4], w[5], w[6]}, [&](const auto& v) {
+    const auto mv = on_input_subset(input_refs(w[4], w[5], w[6]), [&](const auto& v) {
       using V = std::decay_t<decltype(v[0])>;
       V R[9];
       lunar::rotation_R(v[0], v[1], R);
-      const auto rm = on_input_subset(std::array<V, 1>{v[2]}, [&](const auto& t) {
+      const auto rm = on_input_subset(input_refs(v[2]), [&](const auto& t) {
         using std::sqrt;
         const auto p = moon(t[0]);
         const auto p2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
@@ -190,10 +190,10 @@ struct PhaseLink {
       lunar::position_velocity(w.data(), 1.0, rv.data(), rv.data() + 3);
       return rv;
     };
-    const auto earth = on_input_subset(std::array<T, 6>{xe[0], xe[1], xe[2], xe[3], xe[4], xe[5]}, state);
+    const auto earth = on_input_subset(input_refs(xe[0], xe[1], xe[2], xe[3], xe[4], xe[5]), state);
     // The moon-centred state on the ECI basis, in Earth units.
     const auto moon_centred = on_input_subset(
-        std::array<T, 6>{xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]}, [this, &state](const auto& w) {
+        input_refs(xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]), [this, &state](const auto& w) {
           const auto rv = state(w);
           auto eci = rv;
           const double* S = m->S;
@@ -204,7 +204,7 @@ struct PhaseLink {
           }
           return eci;
         });
-    const auto moon = on_input_subset(std::array<T, 1>{te}, [this](const auto& w) {
+    const auto moon = on_input_subset(input_refs(te), [this](const auto& w) {
       using S = std::decay_t<decltype(w[0])>;
       std::array<S, 6> rv;
       lunar::moon_state(m->moon, w[0], rv.data(), rv.data() + 3);
