@@ -111,11 +111,6 @@ int known_seed_index(const SecondOrderJet<N>* x) {
 }
 }  // namespace detail
 
-// By address, for any scalar type but SecondOrderJet (below): the values, as above.
-template <class T, std::size_t K, class F>
-auto on_input_subset(const std::array<const T*, K>& w, F&& f) {
-  return on_input_subset(detail::values(w), std::forward<F>(f));
-}
 
 namespace detail {
 // R, the number of outputs, from fa's R (1 + C) and fb's C values.
@@ -142,20 +137,6 @@ auto affine_combine(const A& a, const G& g) {
 template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
 auto affine_on_input_subsets(const std::array<T, KA>& wa, FA&& fa, const std::array<T, KB>& wb, FB&& fb) {
   return detail::affine_combine<T>(fa(wa), fb(wb));
-}
-// By address (any scalar type but SecondOrderJet, below): the values, as above.
-template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
-auto affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
-                             FB&& fb) {
-  return affine_on_input_subsets(detail::values(wa), std::forward<FA>(fa), detail::values(wb),
-                                 std::forward<FB>(fb));
-}
-// The same, written to out[0, R) (R outputs).
-template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
-void affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
-                             FB&& fb, T* out) {
-  const auto y = affine_on_input_subsets(wa, std::forward<FA>(fa), wb, std::forward<FB>(fb));
-  for (std::size_t i = 0; i < y.size(); ++i) out[i] = y[i];
 }
 
 namespace detail {
@@ -407,6 +388,28 @@ auto affine_on_input_subsets(const std::array<ceres::Jet<double, N>, KA>& wa, FA
     for (std::size_t p = 0; p < KB; ++p) y[i].v[ib[p]] = yb.v[p];
   }
   return y;
+}
+
+// By address for any other scalar type (double, ceres::Jet): the values, by the forms above.
+// (Defined after all of them: a call from a template finds overloads in namespace lobatto by
+// argument-dependent lookup only for lobatto's own types, so the ceres::Jet forms must be visible
+// here, or Jets would silently take the unnarrowed path.)
+template <class T, std::size_t K, class F>
+auto on_input_subset(const std::array<const T*, K>& w, F&& f) {
+  return on_input_subset(detail::values(w), std::forward<F>(f));
+}
+template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
+auto affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
+                             FB&& fb) {
+  return affine_on_input_subsets(detail::values(wa), std::forward<FA>(fa), detail::values(wb),
+                                 std::forward<FB>(fb));
+}
+// The same, written to out[0, R) (R outputs).
+template <class T, std::size_t KA, std::size_t KB, class FA, class FB>
+void affine_on_input_subsets(const std::array<const T*, KA>& wa, FA&& fa, const std::array<const T*, KB>& wb,
+                             FB&& fb, T* out) {
+  const auto y = affine_on_input_subsets(wa, std::forward<FA>(fa), wb, std::forward<FB>(fb));
+  for (std::size_t i = 0; i < y.size(); ++i) out[i] = y[i];
 }
 
 }  // namespace lobatto

@@ -194,6 +194,53 @@ TEST(InputSubset, ByAddressGivesTheSameAsByValue) {
   expect_same(whole_by_address(zj)[2].v[3], whole(zj, false)[2].v[3], "first-order gradient", 2, 3);
 }
 
+// The narrow type is the one evaluated, by address as by value, for either derivative type (a
+// by-address form that lost the narrowing would still give the right numbers, only slowly).
+template <class T>
+struct Width {
+  static constexpr int value = 0;
+};
+template <int K>
+struct Width<SecondOrderJet<K>> {
+  static constexpr int value = K;
+};
+template <int K>
+struct Width<ceres::Jet<double, K>> {
+  static constexpr int value = K;
+};
+TEST(InputSubset, ByAddressEvaluatesInTheNarrowType) {
+  S z[N];
+  J zj[N];
+  for (int k = 0; k < N; ++k) z[k] = S::variable(kAt[k], k), zj[k] = J(kAt[k], k);
+  int seen = -1;
+  const auto f = [&](const auto& v) {
+    seen = Width<std::decay_t<decltype(v[0])>>::value;
+    return part(v);
+  };
+  on_input_subset(input_refs(z[4], z[1], z[3]), f);
+  EXPECT_EQ(seen, 3);
+  on_input_subset(input_refs(zj[4], zj[1], zj[3]), f);
+  EXPECT_EQ(seen, 3);
+  int seen_a = -1, seen_b = -1;
+  const auto fa = [&](const auto& w) {
+    seen_a = Width<std::decay_t<decltype(w[0])>>::value;
+    return affine_a(w);
+  };
+  const auto fb = [&](const auto& w) {
+    seen_b = Width<std::decay_t<decltype(w[0])>>::value;
+    return affine_g(w);
+  };
+  S y[2];
+  affine_on_input_subsets(input_refs(z[4], z[1]), fa, input_refs(z[3], z[0]), fb, y);
+  EXPECT_EQ(seen_a, 2);
+  EXPECT_EQ(seen_b, 2);
+  J yj[2];
+  seen_a = seen_b = -1;
+  affine_on_input_subsets(input_refs(zj[4], zj[1]), fa, input_refs(zj[3], zj[0]), fb, yj);
+  EXPECT_EQ(seen_a, 2);
+  EXPECT_EQ(seen_b, 2);
+}
+
 // Known seeds are recognised by address only at their own addresses; scopes nest.
 TEST(InputSubset, KnownSeedsAreTheirAddressesOnly) {
   S z[N], other[N];
