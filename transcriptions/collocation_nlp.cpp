@@ -83,6 +83,16 @@ struct CollocationNlp::PhaseData {
     int entry;  // in the NLP's Hessian values
   };
   std::vector<std::vector<HessianTerm>> seg_hown, seg_hshared;
+  // Most of a segment's own terms are one run of consecutive Hessian entries, in the order of the
+  // block's lower triangle (finish_structure numbers them so): hess[first + k] += H[at[k]], with
+  // at[] a pattern that segments alike share. seg_hown holds the others (entries that existed
+  // before, e.g. parameters' of an earlier phase). The pass then streams the Hessian's values
+  // instead of reading an index per term (half a megabyte for the lunar mesh).
+  struct OwnRun {
+    int pattern = -1, first = 0;
+  };
+  std::vector<OwnRun> seg_own_run;
+  std::vector<std::vector<int>> own_patterns;
   std::vector<std::vector<double>> seg_shared_values;
   std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
   std::vector<Block> boundary;
@@ -520,7 +530,6 @@ void CollocationNlp::finish_structure() {
           for (int r = 0; r < pd.nu; ++r) uses[j][pd.lu(c, r)] = false;
     pd.defect_jidx.assign(pd.S, std::vector<int>(pd.ndef * pd.nx * pd.nv, -1));
     pd.cpath_jidx.assign(pd.S, std::vector<int>(pd.nc * pd.npath * pd.nv, -1));
-    std::vector<std::vector<int>> seg_hidx(pd.S, std::vector<int>(pd.nv * pd.nv, -1));
     for (int s = 0; s < pd.S; ++s) {
       const auto& sv = pd.seg_vars[s];
       for (int j = 0; j < pd.ndef; ++j)
@@ -542,24 +551,45 @@ void CollocationNlp::finish_structure() {
           }
         }
       }
-      for (int a = 0; a < pd.nv; ++a)
-        for (int b = 0; b <= a; ++b) seg_hidx[s][a * pd.nv + b] = hess_index(sv[a], sv[b]);
     }
-    std::unordered_map<int, int> touched_by;  // Hessian entry -> its one segment, or -1: several
+    // Hessian entries of the segment blocks: which (row, col) only one segment adds to (own).
+    auto key = [](int a, int b) { return std::pair{std::max(a, b), std::min(a, b)}; };
+    std::unordered_map<std::pair<int, int>, int, PairHash> touched_by;  // -> its one segment, or -1
     for (int s = 0; s < pd.S; ++s)
       for (int a = 0; a < pd.nv; ++a)
         for (int b = 0; b <= a; ++b) {
-          const auto [it, first] = touched_by.try_emplace(seg_hidx[s][a * pd.nv + b], s);
+          const auto [it, first] = touched_by.try_emplace(key(pd.seg_vars[s][a], pd.seg_vars[s][b]), s);
           if (!first && it->second != s) it->second = -1;
         }
+    // Per segment, its own entries first (numbered consecutively when new), then the shared ones.
     pd.seg_hown.assign(pd.S, {});
     pd.seg_hshared.assign(pd.S, {});
-    for (int s = 0; s < pd.S; ++s)
+    pd.seg_own_run.assign(pd.S, {});
+    pd.own_patterns.clear();
+    for (int s = 0; s < pd.S; ++s) {
+      const auto& sv = pd.seg_vars[s];
+      std::vector<int> at;
+      int first = -1;
       for (int a = 0; a < pd.nv; ++a)
         for (int b = 0; b <= a; ++b) {
-          const int entry = seg_hidx[s][a * pd.nv + b];
-          (touched_by.at(entry) == s ? pd.seg_hown : pd.seg_hshared)[s].push_back({a + b * pd.nv, entry});
+          if (touched_by.at(key(sv[a], sv[b])) != s) continue;
+          const int next = static_cast<int>(hess_rows.size());
+          const int entry = hess_index(sv[a], sv[b]);
+          if (entry == next && (first < 0 || entry == first + static_cast<int>(at.size()))) {
+            if (first < 0) first = entry;
+            at.push_back(a + b * pd.nv);
+          } else {
+            pd.seg_hown[s].push_back({a + b * pd.nv, entry});
+          }
         }
+      for (int a = 0; a < pd.nv; ++a)
+        for (int b = 0; b <= a; ++b)
+          if (touched_by.at(key(sv[a], sv[b])) != s)
+            pd.seg_hshared[s].push_back({a + b * pd.nv, hess_index(sv[a], sv[b])});
+      if (at.empty()) continue;
+      if (pd.own_patterns.empty() || pd.own_patterns.back() != at) pd.own_patterns.push_back(std::move(at));
+      pd.seg_own_run[s] = {static_cast<int>(pd.own_patterns.size()) - 1, first};
+    }
     pd.seg_shared_values.assign(pd.S, {});
     for (int s = 0; s < pd.S; ++s) pd.seg_shared_values[s].resize(pd.seg_hshared[s].size());
     // Node points: path constraints on [X, U, t0, tf, p].
@@ -723,6 +753,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // one-thread bits), the shared ones' values kept for the sum in segment order below.
   auto add_hessian_block = [&](int s, const Eigen::MatrixXd& Hs) {
     const double* H = Hs.data();
+    if (const auto& run = pd.seg_own_run[s]; run.pattern >= 0) {
+      const std::vector<int>& at = pd.own_patterns[run.pattern];
+      double* out = hess + run.first;
+      for (size_t k = 0; k < at.size(); ++k) out[k] += H[at[k]];
+    }
     for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
     if (direct) {
       for (const auto& t : pd.seg_hshared[s]) hess[t.entry] += H[t.at];
