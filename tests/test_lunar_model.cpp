@@ -110,6 +110,51 @@ TEST(AugmentedKepler, NearParabolicPericenterNeedsTheSafeguard) {
     }
 }
 
+// The solver's sine and cosine of its root (carried over from its last iterate) are those of K.
+TEST(AugmentedKepler, RootCarriesItsSineAndCosine) {
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  for (double e : {0.0, 0.0549, 0.3, 0.9, 0.999})
+    for (double l = -60.0; l <= 60.0; l += 0.0917) {
+      const double w = angle(rng);
+      const double P1 = e * std::sin(w), P2 = e * std::cos(w);
+      const KeplerRoot root = solve_eccentric_longitude_sc(l, P1, P2);
+      ASSERT_EQ(root.K, solve_eccentric_longitude(l, P1, P2));
+      // |K| <= 61: its own rounding (7e-15) bounds how far sin of the double K can be from the
+      // sine of the reduced root the solver iterated on.
+      ASSERT_NEAR(root.s, std::sin(root.K), 2e-14) << l << " " << e;
+      ASSERT_NEAR(root.c, std::cos(root.K), 2e-14) << l << " " << e;
+    }
+}
+
+// sin_cos_near gives sin and cos of a derivative type, value and derivatives, from the sine and
+// cosine of a number within rounding of its value (and takes them anew beyond that).
+TEST(AugmentedKepler, SineAndCosineNearAKnownAngle) {
+  using S = SecondOrderJet<3>;
+  const S a = S::variable(0.7, 0), b = S::variable(-1.3, 1), c = S::variable(2.1, 2);
+  const S x = a * b + sin(c) * a + 0.3 * b * b;  // curvature in every pair
+  for (double offset : {0.0, 3e-16, -2e-15, 1e-3}) {
+    const double x0 = x.a + offset;
+    S sx, cx;
+    sin_cos_near(x, x0, std::sin(x0), std::cos(x0), sx, cx);
+    const S sr = sin(x), cr = cos(x);
+    EXPECT_NEAR(sx.a, sr.a, 1e-15) << offset;
+    EXPECT_NEAR(cx.a, cr.a, 1e-15) << offset;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(sx.v[i], sr.v[i], 1e-14) << offset;
+      EXPECT_NEAR(cx.v[i], cr.v[i], 1e-14) << offset;
+    }
+    for (int k = 0; k < S::kPacked; ++k) {
+      EXPECT_NEAR(sx.h[k], sr.h[k], 1e-14) << offset;
+      EXPECT_NEAR(cx.h[k], cr.h[k], 1e-14) << offset;
+    }
+  }
+  double sd, cd;
+  sin_cos_near(0.4, 0.4, std::sin(0.4), std::cos(0.4), sd, cd);
+  EXPECT_EQ(sd, std::sin(0.4));
+  EXPECT_EQ(cd, std::cos(0.4));
+}
+
 TEST(AugmentedKepler, HugeMeanLongitudeStaysOnBranch) {
   for (double l : {1e4, -3.3e6, 7.77e9}) {
     const double P1 = 0.5, P2 = -0.4;

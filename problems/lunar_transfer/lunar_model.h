@@ -39,9 +39,15 @@ namespace lobatto::lunar {
 // lies in [lr - e, lr + e]. Safeguarded Newton inside that bracket (bisection whenever a Newton
 // step leaves it). Requires e = sqrt(P1^2 + P2^2) < 1; for e >= 1 the result is still finite but
 // may not be the (then non-unique) root. NaN in, NaN out.
-inline double solve_eccentric_longitude(double l, double P1, double P2) {
-  if (!std::isfinite(l) || !std::isfinite(P1) || !std::isfinite(P2))
-    return std::numeric_limits<double>::quiet_NaN();
+// The root K with sin K and cos K. Each iteration takes the sine and cosine of its iterate; the
+// root's are formed from the last ones over the final step d (below 1e-4: the angle-sum formula
+// with sin d, cos d to O(d^5), exact in double) instead of being taken anew.
+struct KeplerRoot {
+  double K, s, c;
+};
+inline KeplerRoot solve_eccentric_longitude_sc(double l, double P1, double P2) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(l) || !std::isfinite(P1) || !std::isfinite(P2)) return {nan, nan, nan};
   constexpr double two_pi = 2.0 * std::numbers::pi;
   const double lr = std::remainder(l, two_pi);  // exact, in [-pi, pi]
   const double offset = l - lr;
@@ -54,8 +60,11 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
   // A Newton step d leaves an error of at most |F''| / (2 F') d^2 <= e / (2 (1 - e)) d^2: once that
   // is below 1e-17 the step is the last (without it, one more iteration only confirmed it).
   const double newton_error_factor = e < 1.0 ? e / (2.0 * (1.0 - e)) : HUGE_VAL;
+  double s = nan, c = nan, step = nan;  // s, c: of K - step
   for (int it = 0; it < 200; ++it) {
-    const double s = std::sin(K), c = std::cos(K);
+    s = std::sin(K);
+    c = std::cos(K);
+    step = 0.0;
     const double f = K + P1 * c - P2 * s - lr;
     if (f == 0.0) break;
     if (f < 0.0)
@@ -66,13 +75,48 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
     double Kn = (fp > 0.0) ? K - f / fp : lo;
     const bool newton = Kn > lo && Kn < hi;
     if (!newton) Kn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
-    const double step = Kn - K;
+    step = Kn - K;
     K = Kn;
     if (std::abs(step) <= 1e-15 || (newton && newton_error_factor * step * step <= 1e-17) ||
         hi - lo <= 4.0 * std::numeric_limits<double>::epsilon())
       break;
   }
-  return offset + K;
+  if (step != 0.0) {
+    if (std::abs(step) < 1e-4) {
+      const double d2 = step * step;
+      const double sd = step * (1.0 - d2 / 6.0), cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+      const double s1 = s * cd + c * sd, c1 = c * cd - s * sd;
+      s = s1;
+      c = c1;
+    } else {
+      s = std::sin(K);
+      c = std::cos(K);
+    }
+  }
+  return {offset + K, s, c};
+}
+inline double solve_eccentric_longitude(double l, double P1, double P2) {
+  return solve_eccentric_longitude_sc(l, P1, P2).K;
+}
+
+// sin x and cos x of a derivative type whose value lies within a few rounding errors of x0, from
+// s0 = sin x0 and c0 = cos x0: the value by sin(x0 + d) = s0 + c0 d (d^2 below rounding; beyond
+// 1e-6 they are taken anew), the derivatives by the chain rule through e = x - value(x), a number
+// of value 0 whose square carries only the second-order term: (sin x)'' = cos x x'' - sin x x'x'^T.
+template <class T>
+void sin_cos_near(const T& x, double x0, double s0, double c0, T& sx, T& cx) {
+  const double xv = lobatto::value_of(x), d = xv - x0;
+  double s = s0 + c0 * d, c = c0 - s0 * d;
+  if (!(std::abs(d) <= 1e-6)) s = std::sin(xv), c = std::cos(xv);
+  if constexpr (requires { chain(x, s, c, -s); }) {  // SecondOrderJet: its one-pass chain rule
+    sx = chain(x, s, c, -s);
+    cx = chain(x, c, -s, -c);
+  } else {
+    const T e = x - xv;
+    const T e2 = e * e;
+    sx = s + c * e - (0.5 * s) * e2;
+    cx = c - s * e - (0.5 * c) * e2;
+  }
 }
 
 // Eccentric longitude with exact derivatives (any T), by the implicit-function theorem, not by
@@ -83,15 +127,19 @@ inline double solve_eccentric_longitude(double l, double P1, double P2) {
 // O(|dp|^3), so values, first and second derivatives are exact (what Jets and SecondOrderJet
 // carry), and sin, cos are taken of the number K0 only: no sine of a derivative type.
 template <class T>
-T eccentric_longitude(const T& l, const T& P1, const T& P2) {
-  const double K0 =
-      solve_eccentric_longitude(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2));
-  const double s = std::sin(K0), c = std::cos(K0);
+T eccentric_longitude(const T& l, const T& P1, const T& P2, KeplerRoot& root) {
+  root = solve_eccentric_longitude_sc(lobatto::value_of(l), lobatto::value_of(P1), lobatto::value_of(P2));
+  const double K0 = root.K, s = root.s, c = root.c;
   const T F = (K0 - l) + P1 * c - P2 * s;
   const T F1 = 1.0 - P1 * s - P2 * c;
   const T F2 = P2 * s - P1 * c;
   const T q = F / F1;
   return K0 - q - 0.5 * F2 * q * q / F1;
+}
+template <class T>
+T eccentric_longitude(const T& l, const T& P1, const T& P2) {
+  KeplerRoot root;
+  return eccentric_longitude(l, P1, P2, root);
 }
 
 // Kepler's equation (28), M = E - e sin E, robust for any M and 0 <= e < 1. It is Eq. (5) with
@@ -101,12 +149,24 @@ inline double solve_kepler(double M, double e) { return solve_eccentric_longitud
 // Eccentric anomaly with exact derivatives wrt M (the same Halley step from the root; F' and F''
 // are numbers here, so this costs a few operations of T).
 template <class T>
-T eccentric_anomaly(const T& M, double e) {
-  const double E0 = solve_kepler(lobatto::value_of(M), e);
-  const double s = std::sin(E0), c = std::cos(E0);
+T eccentric_anomaly(const T& M, double e, KeplerRoot& root) {
+  root = solve_eccentric_longitude_sc(lobatto::value_of(M), 0.0, e);
+  const double E0 = root.K, s = root.s, c = root.c;
   const double F1 = 1.0 - e * c, F2 = e * s;
   const T q = ((E0 - e * s) - M) / F1;
   return E0 - q - (0.5 * F2 / F1) * q * q;
+}
+template <class T>
+T eccentric_anomaly(const T& M, double e) {
+  KeplerRoot root;
+  return eccentric_anomaly(M, e, root);
+}
+// E(M) with sin E and cos E (the root's, carried over: sin_cos_near).
+template <class T>
+void eccentric_anomaly_sin_cos(const T& M, double e, T& sE, T& cE) {
+  KeplerRoot root;
+  const T E = eccentric_anomaly(M, e, root);
+  sin_cos_near(E, root.K, root.s, root.c, sE, cE);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -137,8 +197,10 @@ Geometry<T> geometry(const T* x, double mu) {
   const T& P1 = x[2];
   const T& P2 = x[3];
   Geometry<T> g;
-  g.K = eccentric_longitude(l, P1, P2);
-  const T sK = sin(g.K), cK = cos(g.K);
+  KeplerRoot root;
+  g.K = eccentric_longitude(l, P1, P2, root);
+  T sK, cK;
+  sin_cos_near(g.K, root.K, root.s, root.c, sK, cK);  // the root's sine and cosine carried over
   const T one_minus = 1.0 - P1 * sK - P2 * cK;
   g.r = a * one_minus;
   g.a_over_r = 1.0 / one_minus;
@@ -372,8 +434,9 @@ template <class T>
 void moon_position_mcnr(const MoonOrbit& m, const T& t, T r[3]) {
   using std::cos;
   using std::sin;
-  const T E = eccentric_anomaly(m.n * t, m.e);
-  moon_position_mcnr(m, sin(E), cos(E), r);
+  T sE, cE;
+  eccentric_anomaly_sin_cos(m.n * t, m.e, sE, cE);
+  moon_position_mcnr(m, sE, cE, r);
 }
 
 // Moon position and velocity relative to Earth on the MCNR basis, Eqs. (26a), (34) without S.
@@ -383,8 +446,8 @@ void moon_state_mcnr(const MoonOrbit& m, const T& t, T r[3], T v[3]) {
   using std::sin;
   const double e = m.e;
   const double se = std::sqrt(1.0 - e * e);
-  const T E = eccentric_anomaly(m.n * t, e);
-  const T sE = sin(E), cE = cos(E);
+  T sE, cE;
+  eccentric_anomaly_sin_cos(m.n * t, e, sE, cE);
   moon_position_mcnr(m, sE, cE, r);
   const double hM = std::sqrt(m.mu_orbit * m.a * (1.0 - e * e));
   const double muh = m.mu_orbit / hM;
