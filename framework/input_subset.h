@@ -26,10 +26,10 @@
 // them done once per output instead of in full-width arithmetic for every product.
 //
 // Both also take their arguments by address, input_refs(z[4], z[2], ...), and affine_on_input_subsets
-// can write its outputs in place (a last argument T* out): a ten-input SecondOrderJet is 66 numbers,
-// and copying them in and out cost about as much as a tenth of the lunar points' derivatives. An
-// argument that is the very input jet the framework passed in (AutoDiffFunction's, or a narrowed
-// evaluation's own) is then recognised as a seed by its address, without reading its numbers.
+// can write its outputs in place (a last argument T* out): a ten-input SecondOrderJet is 66 numbers.
+// An argument that is the very input jet the framework passed in (AutoDiffFunction's, or a narrowed
+// evaluation's own) is then recognised as a seed by its address, without reading its numbers. (The
+// copies and the scans were a tenth of the lunar Jacobian pass.)
 #pragma once
 
 #include <ceres/jet.h>
@@ -110,7 +110,6 @@ int known_seed_index(const SecondOrderJet<N>* x) {
   return static_cast<int>(x - b);
 }
 }  // namespace detail
-
 
 namespace detail {
 // R, the number of outputs, from fa's R (1 + C) and fb's C values.
@@ -359,7 +358,8 @@ auto affine_on_input_subsets(const std::array<const SecondOrderJet<N>*, KA>& wa,
 }
 template <int N, std::size_t KA, std::size_t KB, class FA, class FB>
 void affine_on_input_subsets(const std::array<const SecondOrderJet<N>*, KA>& wa, FA&& fa,
-                             const std::array<const SecondOrderJet<N>*, KB>& wb, FB&& fb, SecondOrderJet<N>* out) {
+                             const std::array<const SecondOrderJet<N>*, KB>& wb, FB&& fb,
+                             SecondOrderJet<N>* out) {
   detail::affine_into(wa, fa, wb, fb, out);
 }
 

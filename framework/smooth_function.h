@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cstring>
-#include <type_traits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "framework/autodiff.h"
@@ -139,7 +139,7 @@ class AutoDiffFunction final : public SmoothFunction {
       static_assert(std::is_trivially_copyable_v<S>);
       // The inputs' gradients (unit vectors) and second derivatives (zero) are the same at every
       // point: set once per thread, only the values change. (Seeding them anew, and zeroing the
-      // outputs by copying a zero jet into each, was a tenth of the lunar points' cost.)
+      // outputs by copying a zero jet into each, cost the lunar Jacobian pass 5%.)
       thread_local std::vector<S> zj = [] {
         std::vector<S> seeds(N);
         for (int a = 0; a < N; ++a) seeds[a] = S::variable(0.0, a);
@@ -149,7 +149,7 @@ class AutoDiffFunction final : public SmoothFunction {
       for (int a = 0; a < n; ++a) zj[a].a = z[a];
       oj.resize(m);
       std::memset(static_cast<void*>(oj.data()), 0, sizeof(S) * m);  // all-zero bits: the jet 0
-      const detail::SeedScope<N> seeds(zj.data(), n);  // on_input_subset knows them by address
+      const detail::SeedScope<N> seeds(zj.data(), n);                // on_input_subset knows them by address
       f_(zj.data(), oj.data());
       for (int k = 0; k < m; ++k) write(k, oj[k]);
     });

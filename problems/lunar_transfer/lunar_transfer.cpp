@@ -63,11 +63,13 @@ void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, dou
   // By address, the rates written in place: no copies of the (for second derivatives 66-number) jets.
   const auto orbit_and_time = input_refs(x[0], x[1], x[2], x[3], x[4], x[5], t);
   if (m.control == ControlKind::unit_vector)
-    affine_on_input_subsets(orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1], u[2]),
-                            [](const auto& w) { return thrust_of_unit_vector(w); }, dx);
+    affine_on_input_subsets(
+        orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1], u[2]),
+        [](const auto& w) { return thrust_of_unit_vector(w); }, dx);
   else
-    affine_on_input_subsets(orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1]),
-                            [](const auto& w) { return thrust_of_angles(w); }, dx);
+    affine_on_input_subsets(
+        orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1]),
+        [](const auto& w) { return thrust_of_angles(w); }, dx);
   dx[6] = x[6] * x[6] / exhaust;
 }
 
@@ -192,8 +194,8 @@ struct PhaseLink {
     };
     const auto earth = on_input_subset(input_refs(xe[0], xe[1], xe[2], xe[3], xe[4], xe[5]), state);
     // The moon-centred state on the ECI basis, in Earth units.
-    const auto moon_centred = on_input_subset(
-        input_refs(xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]), [this, &state](const auto& w) {
+    const auto moon_centred =
+        on_input_subset(input_refs(xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]), [this, &state](const auto& w) {
           const auto rv = state(w);
           auto eci = rv;
           const double* S = m->S;
