@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
@@ -74,6 +75,12 @@ struct CollocationNlp::PhaseData {
   int nv = 0;                              // segment-local variables
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
   std::vector<std::vector<int>> defect_jidx, cpath_jidx;
+  // A segment's defect Jacobian entries are numbered consecutively as finish_structure creates
+  // them, in the order of its row-major (defect, state, v) blocks: defect_first[s] is the first,
+  // and defect_pattern (shared: which entries a defect has does not depend on the segment) their
+  // positions in the blocks, so the pass writes them in sequence instead of through defect_jidx
+  // (the scatter was a fifth of the Jacobian's chain rule). -1: numbered otherwise, scattered.
+  std::vector<int> defect_first, defect_pattern;
   // Per segment, the terms of its Hessian block (lower triangle) that no other segment of the
   // phase adds to (own) and the others (shared): with several threads a segment adds its own
   // terms itself and leaves the shared ones' values (seg_shared_values, in the order of
@@ -151,33 +158,113 @@ double magnitude_floor(double m, double lo, double hi) {
 // Measured on the lunar segments: 2.6x faster than Eigen's product (which packs its operands
 // first), 3x faster than rank-1 updates.
 constexpr int kMaxDepth = 48;  // depth is a state count: below the 48 inputs AD is compiled for
+// (Spelled out per width: GCC drops vector_size on a dependent alias template, silently.)
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+template <>
+struct VecOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<1> {
+  typedef double type;
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
+static_assert(sizeof(Vec<8>) == 8 * sizeof(double) && sizeof(Vec<4>) == 4 * sizeof(double));
+template <int W>
+Vec<W> load(const double* p) {
+  Vec<W> v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <int W>
+void store(double* p, Vec<W> v) {
+  std::memcpy(p, &v, sizeof v);
+}
+// o[r * nv + b + l] = sum_k c[r][k] Z[k nv + b + l] for r < R, l < W.
+template <int R, int W, int D>
+void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv, int b,
+                  double* __restrict o) {
+  Vec<W> s[R]{};
+  for (int k = 0; k < depth; ++k) {
+    const Vec<W> z = load<W>(Z + static_cast<size_t>(k) * nv + b);
+    for (int r = 0; r < R; ++r) s[r] += c[r][k] * z;
+  }
+  for (int r = 0; r < R; ++r) store<W>(o + static_cast<size_t>(r) * nv + b, s[r]);
+}
+// Two rows at a time on explicit vectors, as add_lower_xty below: each Z vector loaded serves
+// two rows.
+template <int R, int D>
+void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv,
+                  double* __restrict o) {
+  int b = 0;
+  for (; b + 8 <= nv; b += 8) combine_rows<R, 8>(c, Z, depth, nv, b, o);
+  if (b + 4 <= nv) combine_rows<R, 4>(c, Z, depth, nv, b, o), b += 4;
+  for (; b < nv; ++b) combine_rows<R, 1>(c, Z, depth, nv, b, o);
+}
 template <int D>
-void row_combination(const double* A, int lda, int rows, int depth_rt, const double* Z, int nv, double* out) {
+void row_combination(const double* A, int lda, int rows, int depth_rt, const double* __restrict Z, int nv,
+                     double* __restrict out) {
+  constexpr int kDepth = D > 0 ? D : kMaxDepth;
   const int depth = D > 0 ? D : depth_rt;
-  double c[D > 0 ? D : kMaxDepth];  // local: the stores to out cannot alias it
-  for (int r = 0; r < rows; ++r) {
-    double* o = out + static_cast<size_t>(r) * nv;
-    for (int l = 0; l < depth; ++l) c[l] = A[r + static_cast<size_t>(l) * lda];
-    for (int b = 0; b < nv; ++b) {
-      double sum = 0;
-      for (int l = 0; l < depth; ++l) sum += c[l] * Z[static_cast<size_t>(l) * nv + b];
-      o[b] = sum;
-    }
+  double c[2][kDepth];  // local: the stores to out cannot alias it
+  int r = 0;
+  for (; r + 2 <= rows; r += 2) {
+    for (int l = 0; l < depth; ++l)
+      c[0][l] = A[r + static_cast<size_t>(l) * lda], c[1][l] = A[r + 1 + static_cast<size_t>(l) * lda];
+    combine_rows<2>(c, Z, depth, nv, out + static_cast<size_t>(r) * nv);
+  }
+  if (r < rows) {
+    for (int l = 0; l < depth; ++l) c[0][l] = A[r + static_cast<size_t>(l) * lda];
+    combine_rows<1>(c, Z, depth, nv, out + static_cast<size_t>(r) * nv);
   }
 }
 
 // H (n x n, column-major) += X^T Y for X, Y (depth x n, row-major), on the lower triangle (and
-// the few entries above it that keep each column's loop on whole vectors).
+// the few entries above it that keep each column's loop on whole vectors). Two columns at a time
+// on explicit vectors (GCC's and clang's vector extensions), so that each X vector loaded serves
+// two sums: the compiler's own vectorisation of the one-column loop was bound by its loads (this
+// is 2x faster on the lunar Hessian's 44-wide blocks, the pass's largest product).
+// h[c * n + a + l] += sum_k X[k n + a + l] y[c][k] for c < 2, l < W.
+template <int W, int D>
+void add_two_columns(const double* __restrict X, const double (&y)[2][D], int depth, int n, int a,
+                     double* __restrict h) {
+  Vec<W> s0{}, s1{};
+  for (int k = 0; k < depth; ++k) {
+    const Vec<W> x = load<W>(X + static_cast<size_t>(k) * n + a);
+    s0 += x * y[0][k];
+    s1 += x * y[1][k];
+  }
+  store<W>(h + a, load<W>(h + a) + s0);
+  store<W>(h + n + a, load<W>(h + n + a) + s1);
+}
 template <int D>
-void add_lower_xty(const double* X, const double* Y, int depth_rt, int n, double* H) {
+void add_lower_xty(const double* __restrict X, const double* __restrict Y, int depth_rt, int n,
+                   double* __restrict H) {
+  constexpr int kDepth = D > 0 ? D : kMaxDepth;
   const int depth = D > 0 ? D : depth_rt;
-  double y[D > 0 ? D : kMaxDepth];  // local: the stores to H cannot alias it
-  for (int b = 0; b < n; ++b) {
+  double y[2][kDepth];  // local: the stores to H cannot alias it
+  int b = 0;
+  for (; b + 2 <= n; b += 2) {
+    for (int k = 0; k < depth; ++k)
+      y[0][k] = Y[static_cast<size_t>(k) * n + b], y[1][k] = Y[static_cast<size_t>(k) * n + b + 1];
     double* h = H + static_cast<size_t>(b) * n;
-    for (int k = 0; k < depth; ++k) y[k] = Y[static_cast<size_t>(k) * n + b];
+    int a = b & ~7;
+    for (; a + 8 <= n; a += 8) add_two_columns<8>(X, y, depth, n, a, h);
+    if (a + 4 <= n) add_two_columns<4>(X, y, depth, n, a, h), a += 4;
+    for (; a < n; ++a) add_two_columns<1>(X, y, depth, n, a, h);
+  }
+  if (b < n) {  // the last column of an odd n
+    double* h = H + static_cast<size_t>(b) * n;
+    for (int k = 0; k < depth; ++k) y[0][k] = Y[static_cast<size_t>(k) * n + b];
     for (int a = b & ~7; a < n; ++a) {
       double sum = 0;
-      for (int k = 0; k < depth; ++k) sum += X[static_cast<size_t>(k) * n + a] * y[k];
+      for (int k = 0; k < depth; ++k) sum += X[static_cast<size_t>(k) * n + a] * y[0][k];
       h[a] += sum;
     }
   }
@@ -529,6 +616,8 @@ void CollocationNlp::finish_structure() {
         if (scheme_.E(j, c) == 0.0)
           for (int r = 0; r < pd.nu; ++r) uses[j][pd.lu(c, r)] = false;
     pd.defect_jidx.assign(pd.S, std::vector<int>(pd.ndef * pd.nx * pd.nv, -1));
+    pd.defect_first.clear();
+    pd.defect_pattern.clear();
     pd.cpath_jidx.assign(pd.S, std::vector<int>(pd.nc * pd.npath * pd.nv, -1));
     for (int s = 0; s < pd.S; ++s) {
       const auto& sv = pd.seg_vars[s];
@@ -538,6 +627,15 @@ void CollocationNlp::finish_structure() {
           for (int a = 0; a < pd.nv; ++a)
             if (uses[j][a]) pd.defect_jidx[s][(j * pd.nx + r) * pd.nv + a] = jac_index(row, sv[a]);
         }
+      if (s == 0)
+        for (int e = 0; e < pd.ndef * pd.nx * pd.nv; ++e)
+          if (pd.defect_jidx[0][e] >= 0) pd.defect_pattern.push_back(e);
+      const std::vector<int>& idx = pd.defect_jidx[s];
+      const int first = pd.defect_pattern.empty() ? -1 : idx[pd.defect_pattern[0]];
+      bool consecutive = true;
+      for (size_t k = 0; k < pd.defect_pattern.size() && consecutive; ++k)
+        consecutive = idx[pd.defect_pattern[k]] == first + static_cast<int>(k);
+      pd.defect_first.push_back(consecutive ? first : -1);
       for (int ci = 0; ci < pd.nc; ++ci) {
         const int c = scheme_.colloc[ci];
         const int k = s * (pd.P - 1) + c;
@@ -903,6 +1001,9 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
 
     if (level == 1) {
       if (jac) {
+        const int* pattern = pd.defect_pattern.data();
+        const int* const pattern_end = pattern + pd.defect_pattern.size();
+        double* out = pd.defect_first[s] >= 0 ? jac + pd.defect_first[s] : nullptr;
         for (int jd = 0; jd < pd.ndef; ++jd) {
           Jd.setZero(nx, nv);
           EF.setZero(nx);
@@ -914,8 +1015,13 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
           }
           Jd.col(pd.lt0()) -= sigma_s * EF;
           Jd.col(pd.ltf()) += sigma_s * EF;
+          const double* d = Jd.data();  // row-major: the same order as the entries' positions
+          if (out) {
+            const int block = jd * nx * nv, next = block + nx * nv;
+            for (; pattern != pattern_end && *pattern < next; ++pattern) *out++ += d[*pattern - block];
+            continue;
+          }
           const int* idx = pd.defect_jidx[s].data() + jd * nx * nv;
-          const double* d = Jd.data();  // row-major: the same order as idx
           for (int e = 0; e < nx * nv; ++e)
             if (idx[e] >= 0) jac[idx[e]] += d[e];
         }
