@@ -92,6 +92,11 @@ target_link_libraries(lobatto
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_include_directories(lobatto SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+# The per-thread scratch of the point evaluations (framework/smooth_function.h, input_subset.h,
+# the transcriptions' buffers) is read at every point: initial-exec TLS reads it at a fixed offset
+# from the thread pointer instead of through __tls_get_addr. The library's own is a few hundred
+# bytes, within what glibc keeps for a library loaded later by dlopen.
+target_compile_options(lobatto PRIVATE -ftls-model=initial-exec)
 # `mpirun lobatto sweep`: apps/sweep_mpi.cpp alone sees mpi.h and LOBATTO_WITH_MPI (an object
 # library, so the MPI compile flags stay out of every other file); liblobatto.so links libmpi
 # PRIVATE, like Ipopt. Without MPI the same file refuses to run under mpirun.
