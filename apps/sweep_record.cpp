@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "apps/csv_field.h"
 #include "framework/solution_io.h"
 
 namespace lobatto {
@@ -28,14 +29,6 @@ std::string csv_number(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.12g", v);
   return b;
-}
-
-// RFC 4180: quoted when it holds a comma, a quote or a line break; quotes doubled.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string r = "\"";
-  for (char c : s) r += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return r + "\"";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "apps/arguments.h"
+#include "apps/csv_field.h"
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
 #include "framework/scaling.h"
@@ -208,9 +209,9 @@ int run_bench(const std::vector<std::string>& args) {
       if (tname == transcriptions.front())
         for (const PointCost& c : point_costs(pr, nlp->trajectory(x0.data()), repeat)) {
           char line[512];
-          std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", problem.c_str(),
-                        case_name.c_str(), c.phase.c_str(), c.inputs, c.outputs, c.value_us, c.jacobian_us,
-                        c.hessians_us);
+          std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", csv_field(problem).c_str(),
+                        csv_field(case_name).c_str(), csv_field(c.phase).c_str(), c.inputs, c.outputs,
+                        c.value_us, c.jacobian_us, c.hessians_us);
           points_csv << line;
           std::snprintf(line, sizeof line, "| %s%s | %s | %d → %d | %.3f | %.2f (%.0f) | %.2f (%.0f) |\n",
                         problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), c.phase.c_str(),
@@ -262,10 +263,11 @@ int run_bench(const std::vector<std::string>& args) {
         char line[2048];
         if (!failure.empty()) {
           for (char& c : failure)
-            if (c == ',' || c == '|' || c == '\n') c = ' ';
-          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,error: %s,,,,,,,,,,%.0f,%d\n",
-                        problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(),
-                        mesh.c_str(), jus, hus, failure.c_str(), peak_rss_mb(), resolve_threads(threads));
+            if (c == '|' || c == '\n') c = ' ';
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,%s,,,,,,,,,,%.0f,%d\n",
+                        csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
+                        csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), jus,
+                        hus, csv_field("error: " + failure).c_str(), peak_rss_mb(), resolve_threads(threads));
           csv << line;
           std::snprintf(line, sizeof line,
                         "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
@@ -284,9 +286,10 @@ int run_bench(const std::vector<std::string>& args) {
         std::snprintf(
             line, sizeof line,
             "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d\n",
-            problem.c_str(), case_name.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(),
-            last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
-            to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
+            csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
+            csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), last.variables,
+            last.constraints, last.jacobian_nonzeros, jus, hus,
+            csv_field(to_string(last.result.status)).c_str(), last.objective, rel, last.result.iterations,
             last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(), resolve_threads(threads));
         csv << line;
         std::snprintf(

@@ -176,14 +176,14 @@ struct VecOf<1> {
 template <int W>
 using Vec = typename VecOf<W>::type;
 static_assert(sizeof(Vec<8>) == 8 * sizeof(double) && sizeof(Vec<4>) == 4 * sizeof(double));
+// Vectors move by reference only: passed or returned by value they change the calling convention
+// with the instruction set (GCC's -Wpsabi, in the build without -march=native).
 template <int W>
-Vec<W> load(const double* p) {
-  Vec<W> v;
+void load(Vec<W>& v, const double* p) {
   std::memcpy(&v, p, sizeof v);
-  return v;
 }
 template <int W>
-void store(double* p, Vec<W> v) {
+void store(double* p, const Vec<W>& v) {
   std::memcpy(p, &v, sizeof v);
 }
 // o[r * nv + b + l] = sum_k c[r][k] Z[k nv + b + l] for r < R, l < W.
@@ -192,7 +192,8 @@ void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth
                   double* __restrict o) {
   Vec<W> s[R]{};
   for (int k = 0; k < depth; ++k) {
-    const Vec<W> z = load<W>(Z + static_cast<size_t>(k) * nv + b);
+    Vec<W> z;
+    load<W>(z, Z + static_cast<size_t>(k) * nv + b);
     for (int r = 0; r < R; ++r) s[r] += c[r][k] * z;
   }
   for (int r = 0; r < R; ++r) store<W>(o + static_cast<size_t>(r) * nv + b, s[r]);
@@ -236,12 +237,18 @@ void add_two_columns(const double* __restrict X, const double (&y)[2][D], int de
                      double* __restrict h) {
   Vec<W> s0{}, s1{};
   for (int k = 0; k < depth; ++k) {
-    const Vec<W> x = load<W>(X + static_cast<size_t>(k) * n + a);
+    Vec<W> x;
+    load<W>(x, X + static_cast<size_t>(k) * n + a);
     s0 += x * y[0][k];
     s1 += x * y[1][k];
   }
-  store<W>(h + a, load<W>(h + a) + s0);
-  store<W>(h + n + a, load<W>(h + n + a) + s1);
+  Vec<W> h0, h1;
+  load<W>(h0, h + a);
+  load<W>(h1, h + n + a);
+  h0 += s0;
+  h1 += s1;
+  store<W>(h + a, h0);
+  store<W>(h + n + a, h1);
 }
 template <int D>
 void add_lower_xty(const double* __restrict X, const double* __restrict Y, int depth_rt, int n,

@@ -115,6 +115,16 @@ if [ "$(grep -c '^brachistochrone,,trapezoid,ipopt' "$bench/bench.csv")" -eq 1 ]
 else
   echo "FAIL bench tables:"; cat "$bench/bench.csv" "$bench/points.csv"; failures=$((failures + 1))
 fi
+# A CSV reader sees the header's columns in every row: Ipopt's algorithm holds a comma, so it is quoted.
+if python3 - "$bench/bench.csv" "$bench/points.csv" <<'PY'
+import csv, sys
+for path in sys.argv[1:]:
+    rows = list(csv.reader(open(path, newline="")))
+    assert len(rows) >= 2 and all(len(r) == len(rows[0]) for r in rows), (path, rows)
+row = dict(zip(*list(csv.reader(open(sys.argv[1], newline="")))[:2]))
+assert row["algorithm"] == "interior point, exact Hessian" and row["threads"] == "1", row
+PY
+then passes=$((passes + 1)); else echo "FAIL bench.csv columns:"; cat "$bench/bench.csv"; failures=$((failures + 1)); fi
 check bench-bad-repeat 2 "--repeat" -- "$LOBATTO" bench --repeat 0
 # A back end with options of its own: two variants of one back end side by side.
 bench2=$work/bench2
