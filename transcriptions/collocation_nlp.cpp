@@ -150,14 +150,7 @@ double magnitude_floor(double m, double lo, double hi) {
   return b > 1e-12 ? b : 1.0;
 }
 
-// out (rows x nv, row-major) = A Z with A (rows x depth) column-major of leading dimension lda
-// and Z the first depth rows of a row-major matrix with nv columns. The chain's products are
-// small (7 x 7 times 7 x 44 for the lunar problem): written out, each output entry is summed in
-// registers over the short depth with the loop over entries vectorised, which the compiler does
-// when the depth (a state count) is a constant: instances for up to 16 states, a loop beyond.
-// Measured on the lunar segments: 2.6x faster than Eigen's product (which packs its operands
-// first), 3x faster than rank-1 updates.
-constexpr int kMaxDepth = 48;  // depth is a state count: below the 48 inputs AD is compiled for
+// Explicit vectors (GCC's and clang's vector extensions) for the chain's short loops below.
 // (Spelled out per width: GCC drops vector_size on a dependent alias template, silently.)
 template <int W>
 struct VecOf;
@@ -186,6 +179,14 @@ template <int W>
 void store(double* p, const Vec<W>& v) {
   std::memcpy(p, &v, sizeof v);
 }
+// out (rows x nv, row-major) = A Z with A (rows x depth) column-major of leading dimension lda
+// and Z the first depth rows of a row-major matrix with nv columns. The chain's products are
+// small (7 x 7 times 7 x 44 for the lunar problem): written out, each output entry is summed in
+// registers over the short depth (a state count, a compile-time constant: instances for up to 16
+// states, a loop beyond), on explicit vectors along the entries, two rows at a time.
+// Measured on the lunar segments: 2.6x faster than Eigen's product (which packs its operands
+// first), 3x faster than rank-1 updates, before the two rows (which gained a little more).
+constexpr int kMaxDepth = 48;  // depth is a state count: below the 48 inputs AD is compiled for
 // o[r * nv + b + l] = sum_k c[r][k] Z[k nv + b + l] for r < R, l < W.
 template <int R, int W, int D>
 void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv, int b,
@@ -198,8 +199,7 @@ void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth
   }
   for (int r = 0; r < R; ++r) store<W>(o + static_cast<size_t>(r) * nv + b, s[r]);
 }
-// Two rows at a time on explicit vectors, as add_lower_xty below: each Z vector loaded serves
-// two rows.
+// Two rows at a time, as add_lower_xty below: each Z vector loaded serves two rows.
 template <int R, int D>
 void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv,
                   double* __restrict o) {
