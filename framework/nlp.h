@@ -28,6 +28,20 @@ class Nlp {
   // pass at the Jacobian's point and keep them for the Hessian (the Jacobian then agrees with
   // a first-order pass to rounding, the Hessian is the same bits).
   virtual void expect_hessian_with_jacobian(bool) {}
+  // The derivatives of the scaled NLP (x = D_x y, constraints D_g g): the Jacobian entry k times
+  // row_scale[jac_rows[k]] col_scale[jac_cols[k]], the Hessian entry k times
+  // col_scale[hess_rows[k]] col_scale[hess_cols[k]] (sigma and lambda as given). An NLP that can
+  // apply the factors to its small dense blocks as it forms them overrides these and returns true;
+  // the default returns false, and ScaledNlp then multiplies the entries in a pass of its own (two
+  // passes over a few hundred kilobytes an iteration that the evaluation itself avoids).
+  virtual bool scaled_jacobian(const double* /*x*/, const double* /*row_scale*/, const double* /*col_scale*/,
+                               double* /*values*/) {
+    return false;
+  }
+  virtual bool scaled_hessian(const double* /*x*/, double /*sigma*/, const double* /*lambda*/,
+                              const double* /*col_scale*/, double* /*values*/) {
+    return false;
+  }
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
 

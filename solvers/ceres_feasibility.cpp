@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "framework/interrupt.h"
+#include "solvers/solver.h"
 
 namespace lobatto {
 
@@ -179,6 +180,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
   void timed(bool derivative, F&& fn) {
     const auto t = Clock::now();
     fn();
+    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     eval_seconds += dt;
     if (derivative) derivative_seconds += dt;

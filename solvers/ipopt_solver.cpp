@@ -78,6 +78,7 @@ class Adapter : public Ipopt::TNLP {
     } catch (const std::exception& e) {
       ok = false;  // reported to Ipopt as an evaluation error: it backtracks
     }
+    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     r_.eval_seconds += dt;
     if (derivative) r_.derivative_seconds += dt;

@@ -218,6 +218,7 @@ class Adapter {
   void timed(bool derivative, F&& f) {
     const auto t = Clock::now();
     f();
+    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     r_.eval_seconds += dt;
     if (derivative) r_.derivative_seconds += dt;

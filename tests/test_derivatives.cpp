@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "framework/registry.h"
@@ -193,6 +194,66 @@ TEST_P(Derivatives, HessianAfterJacobianReusesThePointsExactly) {
   const auto h2 = hessian(*nlp, x2), h2_reference = hessian(*reference, x2);
   for (int k = 0; k < nh; ++k) ASSERT_TRUE(std::isfinite(h2_reference[k])) << k;
   EXPECT_EQ(h2, h2_reference);
+}
+
+// Scaled as they are formed (what ScaledNlp asks for): the same numbers as the unscaled
+// derivatives multiplied by the factors afterwards, to rounding, with factors spread over six
+// decades so that a factor applied to the wrong entry, twice or not at all shows.
+TEST_P(Derivatives, ScaledAsFormedEqualScaledAfterwards) {
+  auto nlp = transcribed(GetParam(), 5);
+  const int n = nlp->num_variables(), m = nlp->num_constraints();
+  const std::vector<double> x = nlp->initial_point();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> decade(-3, 3);
+  std::vector<double> row(m), col(n), lambda(m);
+  for (double& r : row) r = std::pow(10.0, decade(rng));
+  for (double& c : col) c = std::pow(10.0, decade(rng));
+  for (int j = 0; j < m; ++j) lambda[j] = std::sin(1.0 + j);
+  for (const bool with_hint : {false, true}) {
+    nlp->expect_hessian_with_jacobian(with_hint);
+    std::vector<double> j_after(nlp->jacobian_nonzeros()), j_formed(j_after.size());
+    std::vector<double> h_after(nlp->hessian_nonzeros()), h_formed(h_after.size());
+    nlp->jacobian(x.data(), j_after.data());
+    for (size_t k = 0; k < j_after.size(); ++k) j_after[k] *= row[nlp->jac_rows[k]] * col[nlp->jac_cols[k]];
+    nlp->hessian(x.data(), 0.7, lambda.data(), h_after.data());
+    for (size_t k = 0; k < h_after.size(); ++k) h_after[k] *= col[nlp->hess_rows[k]] * col[nlp->hess_cols[k]];
+    ASSERT_TRUE(nlp->scaled_jacobian(x.data(), row.data(), col.data(), j_formed.data()));
+    ASSERT_TRUE(nlp->scaled_hessian(x.data(), 0.7, lambda.data(), col.data(), h_formed.data()));
+    for (size_t k = 0; k < j_after.size(); ++k)
+      EXPECT_NEAR(j_formed[k], j_after[k], 1e-12 * std::abs(j_after[k]) + 1e-300) << "Jacobian entry " << k;
+    // A Hessian entry is a sum of terms, each scaled before the sum: rounding relative to the terms.
+    double hmax = 0;
+    for (double v : h_after) hmax = std::max(hmax, std::abs(v));
+    for (size_t k = 0; k < h_after.size(); ++k)
+      EXPECT_NEAR(h_formed[k], h_after[k], 1e-12 * hmax) << "Hessian entry " << k;
+    // And the unscaled evaluations after them are unscaled again.
+    std::vector<double> j_again(j_after.size());
+    nlp->jacobian(x.data(), j_again.data());
+    for (size_t k = 0; k < j_after.size(); ++k)
+      EXPECT_NEAR(j_again[k] * row[nlp->jac_rows[k]] * col[nlp->jac_cols[k]], j_after[k],
+                  1e-12 * std::abs(j_after[k]));
+  }
+}
+
+// The passes assign most entries instead of zeroing all and adding (CollocationNlp's jac_added_):
+// whatever the back end's arrays held before (its last iterate's values), every entry is written.
+TEST_P(Derivatives, EveryEntryIsWrittenWhateverTheArrayHeld) {
+  auto nlp = transcribed(GetParam(), 5);
+  const std::vector<double> x = nlp->initial_point();
+  std::vector<double> lambda(nlp->num_constraints());
+  for (size_t j = 0; j < lambda.size(); ++j) lambda[j] = std::cos(2.0 + j);
+  for (const bool with_hint : {false, true}) {
+    nlp->expect_hessian_with_jacobian(with_hint);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> j0(nlp->jacobian_nonzeros(), 0.0), jn(j0.size(), nan);
+    std::vector<double> h0(nlp->hessian_nonzeros(), 0.0), hn(h0.size(), nan);
+    nlp->jacobian(x.data(), j0.data());
+    nlp->jacobian(x.data(), jn.data());
+    nlp->hessian(x.data(), 0.7, lambda.data(), h0.data());
+    nlp->hessian(x.data(), 0.7, lambda.data(), hn.data());
+    EXPECT_EQ(jn, j0);
+    EXPECT_EQ(hn, h0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::ValuesIn(all_cases()),

@@ -20,6 +20,10 @@ struct CollocationNlp::Block {
   int row0 = -1;          // first constraint row; -1 for the objective
   std::vector<int> jidx;  // [output * inputs + input] -> Jacobian entry
   std::vector<int> hidx;  // [a * inputs + b], a >= b -> Hessian entry
+  // The last second-order evaluation (eval_endpoints): its inputs, values, Jacobian (row-major)
+  // and packed Hessians, reused by the next second-order evaluation at the same inputs.
+  std::vector<double> at, out, J, Hp;
+  bool evaluated = false;
 };
 
 namespace {
@@ -730,6 +734,37 @@ void CollocationNlp::finish_structure() {
     for (int a = 0; a < n; ++a)
       for (int c = 0; c <= a; ++c) b.hidx[a * n + c] = hess_index(b.zmap[a], b.zmap[c]);
   }
+  // Entries assigned by one write each (a segment's defect block and own run: no other block
+  // has them, and the node path constraints' Hessian is added after the segments), the others
+  // as ranges to zero before a pass.
+  auto added_ranges = [](int size, const std::vector<std::pair<int, int>>& assigned) {
+    std::vector<char> mark(size, 0);
+    for (const auto& [first, end] : assigned) std::fill(mark.begin() + first, mark.begin() + end, 1);
+    std::vector<std::pair<int, int>> r;
+    for (int k = 0; k < size;) {
+      if (mark[k]) {
+        ++k;
+        continue;
+      }
+      int e = k;
+      while (e < size && !mark[e]) ++e;
+      r.push_back({k, e});
+      k = e;
+    }
+    return r;
+  };
+  std::vector<std::pair<int, int>> jac_assigned, hess_assigned;
+  for (const PhaseData& pd : phases_)
+    for (int s = 0; s < pd.S; ++s) {
+      if (pd.defect_first[s] >= 0)
+        jac_assigned.push_back(
+            {pd.defect_first[s], pd.defect_first[s] + static_cast<int>(pd.defect_pattern.size())});
+      if (const auto& run = pd.seg_own_run[s]; run.pattern >= 0)
+        hess_assigned.push_back(
+            {run.first, run.first + static_cast<int>(pd.own_patterns[run.pattern].size())});
+    }
+  jac_added_ = added_ranges(jacobian_nonzeros(), jac_assigned);
+  hess_added_ = added_ranges(hessian_nonzeros(), hess_assigned);
   jac_map_.clear();
   hess_map_.clear();
 }
@@ -809,28 +844,20 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       if (g) g[row] = node[k].q[nx + i];
       if (level >= 1 && jac) {
         const int w = static_cast<int>(pd.point_vars[k].size());
-        for (int a = 0; a < nx + nu; ++a) jac[pd.npath_jidx[k][i * w + a]] += node[k].G(nx + i, a);
-        jac[pd.npath_jidx[k][i * w + nx + nu]] += node[k].G(nx + i, m - 1) * (1 - pd.tau[k]);
-        jac[pd.npath_jidx[k][i * w + nx + nu + 1]] += node[k].G(nx + i, m - 1) * pd.tau[k];
+        // The entry of [X U t0 tf p] column c, times its scale factor if scaled.
+        auto factor = [&](int c) {
+          return row_scale_ ? row_scale_[row] * col_scale_[pd.point_vars[k][c]] : 1.0;
+        };
+        for (int a = 0; a < nx + nu; ++a)
+          jac[pd.npath_jidx[k][i * w + a]] += node[k].G(nx + i, a) * factor(a);
+        jac[pd.npath_jidx[k][i * w + nx + nu]] +=
+            node[k].G(nx + i, m - 1) * (1 - pd.tau[k]) * factor(nx + nu);
+        jac[pd.npath_jidx[k][i * w + nx + nu + 1]] +=
+            node[k].G(nx + i, m - 1) * pd.tau[k] * factor(nx + nu + 1);
         for (int q = 0; q < np; ++q)
-          jac[pd.npath_jidx[k][i * w + nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q);
+          jac[pd.npath_jidx[k][i * w + nx + nu + 2 + q]] +=
+              node[k].G(nx + i, nx + nu + q) * factor(nx + nu + 2 + q);
       }
-    }
-    if (level >= 2 && pd.npath > 0) {
-      // Path constraints at a node: Pm^T (sum lambda_i H_i) Pm, Pm mapping [X U t0 tf p] -> z.
-      const int w = static_cast<int>(pd.point_vars[k].size());
-      Eigen::MatrixXd Pm = Eigen::MatrixXd::Zero(m, w);
-      for (int a = 0; a < nx + nu; ++a) Pm(a, a) = 1;
-      for (int q = 0; q < np; ++q) Pm(nx + nu + q, nx + nu + 2 + q) = 1;
-      Pm(m - 1, nx + nu) = 1 - pd.tau[k];
-      Pm(m - 1, nx + nu + 1) = pd.tau[k];
-      Eigen::VectorXd wq = Eigen::VectorXd::Zero(pd.nq);
-      for (int i = 0; i < pd.npath; ++i) wq[nx + i] = lambda[pd.path_row0 + k * pd.npath + i];
-      Eigen::MatrixXd Hz;
-      weighted_hessian(node[k], wq.data(), pd.nq, m, Hz);
-      const Eigen::MatrixXd Hl = Pm.transpose() * Hz * Pm;
-      for (int a = 0; a < w; ++a)
-        for (int b = 0; b <= a; ++b) hess[pd.point_hidx[k][a * w + b]] += Hl(a, b);
     }
   }
 
@@ -856,12 +883,15 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
   // Segment s's Hessian block Hs: with one thread all of it is added at once; with several, the
   // terms no other segment adds to by the thread that computed them (a sum of one term, so the
   // one-thread bits), the shared ones' values kept for the sum in segment order below.
-  auto add_hessian_block = [&](int s, const Eigen::MatrixXd& Hs) {
+  auto add_hessian_block = [&](int s, Eigen::MatrixXd& Hs, const Eigen::VectorXd& scale) {
+    if (col_scale_)  // the lower triangle, which is what is read
+      for (int b = 0; b < nv; ++b)
+        for (int a = b; a < nv; ++a) Hs(a, b) *= scale[a] * scale[b];
     const double* H = Hs.data();
     if (const auto& run = pd.seg_own_run[s]; run.pattern >= 0) {
       const std::vector<int>& at = pd.own_patterns[run.pattern];
       double* out = hess + run.first;
-      for (size_t k = 0; k < at.size(); ++k) out[k] += H[at[k]];
+      for (size_t k = 0; k < at.size(); ++k) out[k] = H[at[k]];
     }
     for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
     if (direct) {
@@ -896,6 +926,12 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     };
     pe.resize(pd.P);
     for (int j = 0; j < pd.P; ++j) pe[j] = &point_eval(j);
+    // The scale factors of the segment's variables (scaled evaluations).
+    thread_local Eigen::VectorXd vscale;
+    if (col_scale_ && level >= 1) {
+      vscale.resize(nv);
+      for (int a = 0; a < nv; ++a) vscale[a] = col_scale_[pd.seg_vars[s][a]];
+    }
 
     // Values.
     defect.resize(pd.ndef);
@@ -1022,10 +1058,15 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
           }
           Jd.col(pd.lt0()) -= sigma_s * EF;
           Jd.col(pd.ltf()) += sigma_s * EF;
+          if (row_scale_)
+            for (int r = 0; r < nx; ++r) {
+              const double rs = row_scale_[pd.defect_row0 + (s * pd.ndef + jd) * nx + r];
+              for (int a = 0; a < nv; ++a) Jd(r, a) *= rs * vscale[a];
+            }
           const double* d = Jd.data();  // row-major: the same order as the entries' positions
           if (out) {
             const int block = jd * nx * nv, next = block + nx * nv;
-            for (; pattern != pattern_end && *pattern < next; ++pattern) *out++ += d[*pattern - block];
+            for (; pattern != pattern_end && *pattern < next; ++pattern) *out++ = d[*pattern - block];
             continue;
           }
           const int* idx = pd.defect_jidx[s].data() + jd * nx * nv;
@@ -1035,11 +1076,14 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         for (int ci = 0; ci < pd.nc; ++ci) {
           if (pd.npath == 0) break;
           const RowMatrix& GZc = GZ[sc.colloc[ci]];
-          for (int i = 0; i < pd.npath; ++i)
+          for (int i = 0; i < pd.npath; ++i) {
+            const double rs =
+                row_scale_ ? row_scale_[pd.path_row0 + (base + sc.colloc[ci]) * pd.npath + i] : 1.0;
             for (int a = 0; a < nv; ++a) {
               const int idx = pd.cpath_jidx[s][(ci * pd.npath + i) * nv + a];
-              if (idx >= 0) jac[idx] += GZc(nx + i, a);
+              if (idx >= 0) jac[idx] += row_scale_ ? GZc(nx + i, a) * (rs * vscale[a]) : GZc(nx + i, a);
             }
+          }
         }
       }
       if (obj_grad && pd.integrand) {
@@ -1115,7 +1159,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       rr[pd.ltf()] += pd.tau[base + j] * gw[m - 1];
       add_dh_outer(Hs, rr);
     }
-    add_hessian_block(s, Hs);
+    add_hessian_block(s, Hs, vscale);
     if (direct) add_shared(s, slot);
   });
   if (!direct)
@@ -1125,52 +1169,99 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         for (size_t k = 0; k < pd.seg_hshared[s].size(); ++k)
           hess[pd.seg_hshared[s][k].entry] += pd.seg_shared_values[s][k];
     }
+  // Path constraints at the nodes: Pm^T (sum lambda_i H_i) Pm, Pm mapping [X U t0 tf p] -> z.
+  // Added after the segments, which assign their own runs of the Hessian.
+  if (level >= 2 && pd.npath > 0)
+    for (int k = 0; k < pd.npts; ++k) {
+      if (pd.xvar[k] < 0) continue;
+      const int w = static_cast<int>(pd.point_vars[k].size());
+      Eigen::MatrixXd Pm = Eigen::MatrixXd::Zero(m, w);
+      for (int a = 0; a < nx + nu; ++a) Pm(a, a) = 1;
+      for (int q = 0; q < np; ++q) Pm(nx + nu + q, nx + nu + 2 + q) = 1;
+      Pm(m - 1, nx + nu) = 1 - pd.tau[k];
+      Pm(m - 1, nx + nu + 1) = pd.tau[k];
+      Eigen::VectorXd wq = Eigen::VectorXd::Zero(pd.nq);
+      for (int i = 0; i < pd.npath; ++i) wq[nx + i] = lambda[pd.path_row0 + k * pd.npath + i];
+      Eigen::MatrixXd Hz;
+      weighted_hessian(node[k], wq.data(), pd.nq, m, Hz);
+      const Eigen::MatrixXd Hl = Pm.transpose() * Hz * Pm;
+      const std::vector<int>& pv = pd.point_vars[k];
+      for (int a = 0; a < w; ++a)
+        for (int b = 0; b <= a; ++b)
+          hess[pd.point_hidx[k][a * w + b]] +=
+              col_scale_ ? Hl(a, b) * (col_scale_[pv[a]] * col_scale_[pv[b]]) : Hl(a, b);
+    }
   if (level >= 1) pd.chain_valid = true;  // for the points evaluated at this x
 }
 
 void CollocationNlp::eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad,
                                     double* obj, double sigma, const double* lambda, double* hess) {
-  std::vector<double> z, out, J, H;
+  // With a back end that asks for the Hessian right after the Jacobian, the Jacobian's pass takes
+  // the blocks' second derivatives too, as it does the points', and the Hessian's pass reuses
+  // them: each block's derivative code then runs once an iteration instead of twice. That matters
+  // more than its arithmetic: the lunar link's second derivatives take 5 us with their code and
+  // data in cache and 30 us right after a factorisation has evicted them. (The Jacobian then always
+  // comes from the second-order pass, so it does not depend on the order of calls.)
+  const bool second_order = level == 2 || (level == 1 && hessian_with_jacobian_);
+  thread_local std::vector<double> z, out, J;
   for (int bi = 0; bi < static_cast<int>(endpoint_blocks_.size()); ++bi) {
-    const Block& b = endpoint_blocks_[bi];
+    Block& b = endpoint_blocks_[bi];
     const bool is_obj = bi == objective_block_;
     if (is_obj && !obj && !obj_grad && level < 2) continue;
     if (!is_obj && !g && !jac && level < 2) continue;
-    const int n = b.fn->inputs(), m = b.fn->outputs();
+    const int n = b.fn->inputs(), m = b.fn->outputs(), np = b.fn->packed_size();
     z.resize(n);
-    out.resize(m);
     for (int a = 0; a < n; ++a) z[a] = x[b.zmap[a]];
+    const double* o = nullptr;   // values
+    const double* Jb = nullptr;  // row-major m x n
     if (level == 0) {
+      out.resize(m);
       b.fn->value(z.data(), out.data());
-    } else if (level == 1) {
-      J.resize(m * n);
+      o = out.data();
+    } else if (!second_order) {
+      out.resize(m);
+      J.resize(static_cast<size_t>(m) * n);
       b.fn->jacobian(z.data(), out.data(), J.data());
+      o = out.data(), Jb = J.data();
     } else {
-      J.resize(m * n);
-      H.resize(m * n * n);
-      b.fn->hessians(z.data(), out.data(), J.data(), H.data());
+      if (!b.evaluated || b.at != z) {
+        b.evaluated = false;
+        b.out.resize(m);
+        b.J.resize(static_cast<size_t>(m) * n);
+        b.Hp.resize(static_cast<size_t>(m) * np);
+        b.fn->hessians_packed(z.data(), b.out.data(), b.J.data(), b.Hp.data());
+        b.at = z;
+        b.evaluated = true;
+      }
+      o = b.out.data(), Jb = b.J.data();
     }
     const double sign = problem_.objective_sign();
+    auto hfactor = [&](int a, int c) {
+      return col_scale_ ? col_scale_[b.zmap[a]] * col_scale_[b.zmap[c]] : 1.0;
+    };
     if (is_obj) {
-      if (obj) *obj += sign * out[0];
+      if (obj) *obj += sign * o[0];
       if (level == 1 && obj_grad)
-        for (int a = 0; a < n; ++a) obj_grad[b.zmap[a]] += sign * J[a];
+        for (int a = 0; a < n; ++a) obj_grad[b.zmap[a]] += sign * Jb[a];
       if (level == 2)
-        for (int a = 0; a < n; ++a)
-          for (int c = 0; c <= a; ++c) hess[b.hidx[a * n + c]] += sigma * sign * H[a * n + c];
+        for (int a = 0, k = 0; a < n; ++a)
+          for (int c = 0; c <= a; ++c, ++k) hess[b.hidx[a * n + c]] += sigma * sign * b.Hp[k] * hfactor(a, c);
       continue;
     }
     if (g)
-      for (int k = 0; k < m; ++k) g[b.row0 + k] = out[k];
+      for (int k = 0; k < m; ++k) g[b.row0 + k] = o[k];
     if (level == 1 && jac)
       for (int k = 0; k < m; ++k)
-        for (int a = 0; a < n; ++a) jac[b.jidx[k * n + a]] += J[k * n + a];
+        for (int a = 0; a < n; ++a)
+          jac[b.jidx[k * n + a]] +=
+              row_scale_ ? Jb[k * n + a] * (row_scale_[b.row0 + k] * col_scale_[b.zmap[a]]) : Jb[k * n + a];
     if (level == 2)
       for (int k = 0; k < m; ++k) {
         const double lk = lambda[b.row0 + k];
         if (lk == 0.0) continue;
-        for (int a = 0; a < n; ++a)
-          for (int c = 0; c <= a; ++c) hess[b.hidx[a * n + c]] += lk * H[(k * n + a) * n + c];
+        const double* Hk = b.Hp.data() + static_cast<size_t>(k) * np;
+        for (int a = 0, e = 0; a < n; ++a)
+          for (int c = 0; c <= a; ++c, ++e) hess[b.hidx[a * n + c]] += lk * Hk[e] * hfactor(a, c);
       }
   }
 }
@@ -1197,17 +1288,39 @@ void CollocationNlp::constraints(const double* x, double* g) {
 }
 
 void CollocationNlp::jacobian(const double* x, double* values) {
-  std::fill(values, values + jacobian_nonzeros(), 0.0);
+  for (const auto& [first, end] : jac_added_) std::fill(values + first, values + end, 0.0);
   for (int ip = 0; ip < problem_.num_phases(); ++ip)
     eval_phase(ip, x, 1, nullptr, values, nullptr, nullptr, 0, nullptr, nullptr);
   eval_endpoints(x, 1, nullptr, values, nullptr, nullptr, 0, nullptr, nullptr);
 }
 
 void CollocationNlp::hessian(const double* x, double sigma, const double* lambda, double* values) {
-  std::fill(values, values + hessian_nonzeros(), 0.0);
+  for (const auto& [first, end] : hess_added_) std::fill(values + first, values + end, 0.0);
   for (int ip = 0; ip < problem_.num_phases(); ++ip)
     eval_phase(ip, x, 2, nullptr, nullptr, nullptr, nullptr, sigma, lambda, values);
   eval_endpoints(x, 2, nullptr, nullptr, nullptr, nullptr, sigma, lambda, values);
+}
+
+bool CollocationNlp::scaled_jacobian(const double* x, const double* row_scale, const double* col_scale,
+                                     double* values) {
+  struct Scope {
+    CollocationNlp& n;
+    ~Scope() { n.row_scale_ = n.col_scale_ = nullptr; }
+  } scope{*this};
+  row_scale_ = row_scale, col_scale_ = col_scale;
+  jacobian(x, values);
+  return true;
+}
+
+bool CollocationNlp::scaled_hessian(const double* x, double sigma, const double* lambda,
+                                    const double* col_scale, double* values) {
+  struct Scope {
+    CollocationNlp& n;
+    ~Scope() { n.col_scale_ = nullptr; }
+  } scope{*this};
+  col_scale_ = col_scale;
+  hessian(x, sigma, lambda, values);
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------------

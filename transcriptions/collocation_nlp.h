@@ -30,6 +30,11 @@ class CollocationNlp : public TranscribedNlp {
   void constraints(const double* x, double* g) override;
   void jacobian(const double* x, double* values) override;
   void hessian(const double* x, double sigma, const double* lambda, double* values) override;
+  // Scaled as they are formed: each segment's dense blocks before they are written.
+  bool scaled_jacobian(const double* x, const double* row_scale, const double* col_scale,
+                       double* values) override;
+  bool scaled_hessian(const double* x, double sigma, const double* lambda, const double* col_scale,
+                      double* values) override;
   void expect_hessian_with_jacobian(bool yes) override { hessian_with_jacobian_ = yes; }
   std::string variable_name(int i) const override { return var_names_[i]; }
   std::string constraint_name(int j) const override { return con_names_[j]; }
@@ -67,6 +72,14 @@ class CollocationNlp : public TranscribedNlp {
   std::vector<double> x0_;
   std::vector<std::string> var_names_, con_names_;
   bool hessian_with_jacobian_ = false;
+  // The factors of the evaluation in progress (scaled_jacobian, scaled_hessian), null otherwise:
+  // constraint rows and variables.
+  const double* row_scale_ = nullptr;
+  const double* col_scale_ = nullptr;
+  // The entries the passes add to, as ranges [first, end) of the values: the rest (the segments'
+  // defect blocks in the Jacobian, their own runs in the Hessian) they assign, so only these are
+  // zeroed first.
+  std::vector<std::pair<int, int>> jac_added_, hess_added_;
 
   // structure construction
   struct PairHash {
