@@ -82,15 +82,17 @@ void ScaledNlp::constraints(const double* y, double* g) {
 }
 
 void ScaledNlp::jacobian(const double* y, double* values) {
-  if (inner_.scaled_jacobian(unscale(y), s_.g.data(), s_.x.data(), values)) return;
-  inner_.jacobian(x_.data(), values);
+  const double* x = unscale(y);
+  if (inner_.scaled_jacobian(x, s_.g.data(), s_.x.data(), values)) return;
+  inner_.jacobian(x, values);
   for (size_t k = 0; k < jac_factor_.size(); ++k) values[k] *= jac_factor_[k];
 }
 
 void ScaledNlp::hessian(const double* y, double sigma, const double* lambda, double* values) {
   for (size_t j = 0; j < lam_.size(); ++j) lam_[j] = lambda[j] * s_.g[j];
-  if (inner_.scaled_hessian(unscale(y), sigma * s_.f, lam_.data(), s_.x.data(), values)) return;
-  inner_.hessian(x_.data(), sigma * s_.f, lam_.data(), values);
+  const double* x = unscale(y);
+  if (inner_.scaled_hessian(x, sigma * s_.f, lam_.data(), s_.x.data(), values)) return;
+  inner_.hessian(x, sigma * s_.f, lam_.data(), values);
   for (size_t k = 0; k < hess_factor_.size(); ++k) values[k] *= hess_factor_[k];
 }
 

@@ -23,6 +23,7 @@ bool has_bound(double b) { return std::isfinite(b) && std::abs(b) < 1e19; }
 class StopOnInterrupt : public ceres::IterationCallback {
  public:
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    const UpperVectorStateGuard guard;
     return interrupt_requested() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 };
@@ -107,7 +108,10 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
       set_num_residuals(1);
       mutable_parameter_block_sizes()->assign(blocks, 1);
     }
-    bool Evaluate(double const* const* p, double* r, double** J) const override { return f_(p, r, J); }
+    bool Evaluate(double const* const* p, double* r, double** J) const override {
+      const UpperVectorStateGuard guard;
+      return f_(p, r, J);
+    }
 
    private:
     F f_;
@@ -180,7 +184,6 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
   void timed(bool derivative, F&& fn) {
     const auto t = Clock::now();
     fn();
-    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     eval_seconds += dt;
     if (derivative) derivative_seconds += dt;
@@ -227,6 +230,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     }
   }
   void PrepareForEvaluation(bool jacobians, bool) override {
+    const UpperVectorStateGuard guard;
     if (!linear) refresh(jacobians);  // a linearised problem needs no NLP evaluation
   }
 

@@ -193,7 +193,6 @@ class ModelBuilder {
     for (double v : jv)
       if (!std::isfinite(v)) return false;
     evaluation_failed_ = false;
-    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     timing.eval_seconds += dt;
     timing.derivative_seconds += dt;
@@ -266,7 +265,6 @@ class ModelBuilder {
     } catch (const std::exception&) {
       return {};
     }
-    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     timing.eval_seconds += dt;
     timing.derivative_seconds += dt;

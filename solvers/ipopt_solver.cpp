@@ -78,24 +78,27 @@ class Adapter : public Ipopt::TNLP {
     } catch (const std::exception& e) {
       ok = false;  // reported to Ipopt as an evaluation error: it backtracks
     }
-    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     r_.eval_seconds += dt;
     if (derivative) r_.derivative_seconds += dt;
     return ok;
   }
   bool eval_f(Ipopt::Index, const double* x, bool, double& f) override {
+    const UpperVectorStateGuard guard;
     return timed(false, [&] { f = nlp_.objective(x); }) && std::isfinite(f);
   }
   bool eval_grad_f(Ipopt::Index n, const double* x, bool, double* g) override {
+    const UpperVectorStateGuard guard;
     return timed(true, [&] { nlp_.objective_gradient(x, g); }) && all_finite(g, n);
   }
   bool eval_g(Ipopt::Index, const double* x, bool, Ipopt::Index m, double* g) override {
+    const UpperVectorStateGuard guard;
     ++r_.function_evaluations;
     return timed(false, [&] { nlp_.constraints(x, g); }) && all_finite(g, m);
   }
   bool eval_jac_g(Ipopt::Index, const double* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* rows,
                   Ipopt::Index* cols, double* values) override {
+    const UpperVectorStateGuard guard;
     if (!values) {
       for (int k = 0; k < nele; ++k) rows[k] = nlp_.jac_rows[k], cols[k] = nlp_.jac_cols[k];
       return true;
@@ -104,6 +107,7 @@ class Adapter : public Ipopt::TNLP {
   }
   bool eval_h(Ipopt::Index, const double* x, bool, double sigma, Ipopt::Index, const double* lambda, bool,
               Ipopt::Index nele, Ipopt::Index* rows, Ipopt::Index* cols, double* values) override {
+    const UpperVectorStateGuard guard;
     if (!values) {
       for (int k = 0; k < nele; ++k) rows[k] = nlp_.hess_rows[k], cols[k] = nlp_.hess_cols[k];
       return true;

@@ -218,7 +218,6 @@ class Adapter {
   void timed(bool derivative, F&& f) {
     const auto t = Clock::now();
     f();
-    clear_upper_vector_state();
     const double dt = std::chrono::duration<double>(Clock::now() - t).count();
     r_.eval_seconds += dt;
     if (derivative) r_.derivative_seconds += dt;
@@ -308,12 +307,15 @@ class Adapter {
 };
 
 double objective_cb(unsigned, const double* x, double* grad, void* data) {
+  const UpperVectorStateGuard guard;
   return static_cast<Adapter*>(data)->objective(x, grad);
 }
 void equality_cb(unsigned m, double* c, unsigned, const double* x, double* grad, void* data) {
+  const UpperVectorStateGuard guard;
   static_cast<Adapter*>(data)->equalities(m, c, x, grad);
 }
 void inequality_cb(unsigned m, double* c, unsigned, const double* x, double* grad, void* data) {
+  const UpperVectorStateGuard guard;
   static_cast<Adapter*>(data)->inequalities(m, c, x, grad);
 }
 

@@ -197,12 +197,14 @@ TEST_P(Derivatives, HessianAfterJacobianReusesThePointsExactly) {
 }
 
 // Scaled as they are formed (what ScaledNlp asks for): the same numbers as the unscaled
-// derivatives multiplied by the factors afterwards, to rounding, with factors spread over six
-// decades so that a factor applied to the wrong entry, twice or not at all shows.
-TEST_P(Derivatives, ScaledAsFormedEqualScaledAfterwards) {
-  auto nlp = transcribed(GetParam(), 5);
-  const int n = nlp->num_variables(), m = nlp->num_constraints();
-  const std::vector<double> x = nlp->initial_point();
+// derivatives multiplied by the factors afterwards, with factors spread over six decades so that
+// a factor applied to the wrong entry, twice or not at all shows. A Jacobian entry has one term,
+// multiplied by the same product of factors either way: the same bits. A Hessian entry is a sum
+// of terms, each scaled before the sum: the same to rounding of the terms, whose size is bounded
+// by the largest unscaled entry times the entry's factor.
+void expect_scaled_as_formed(TranscribedNlp& nlp) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  const std::vector<double> x = nlp.initial_point();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> decade(-3, 3);
   std::vector<double> row(m), col(n), lambda(m);
@@ -210,49 +212,64 @@ TEST_P(Derivatives, ScaledAsFormedEqualScaledAfterwards) {
   for (double& c : col) c = std::pow(10.0, decade(rng));
   for (int j = 0; j < m; ++j) lambda[j] = std::sin(1.0 + j);
   for (const bool with_hint : {false, true}) {
-    nlp->expect_hessian_with_jacobian(with_hint);
-    std::vector<double> j_after(nlp->jacobian_nonzeros()), j_formed(j_after.size());
-    std::vector<double> h_after(nlp->hessian_nonzeros()), h_formed(h_after.size());
-    nlp->jacobian(x.data(), j_after.data());
-    for (size_t k = 0; k < j_after.size(); ++k) j_after[k] *= row[nlp->jac_rows[k]] * col[nlp->jac_cols[k]];
-    nlp->hessian(x.data(), 0.7, lambda.data(), h_after.data());
-    for (size_t k = 0; k < h_after.size(); ++k) h_after[k] *= col[nlp->hess_rows[k]] * col[nlp->hess_cols[k]];
-    ASSERT_TRUE(nlp->scaled_jacobian(x.data(), row.data(), col.data(), j_formed.data()));
-    ASSERT_TRUE(nlp->scaled_hessian(x.data(), 0.7, lambda.data(), col.data(), h_formed.data()));
-    for (size_t k = 0; k < j_after.size(); ++k)
-      EXPECT_NEAR(j_formed[k], j_after[k], 1e-12 * std::abs(j_after[k]) + 1e-300) << "Jacobian entry " << k;
-    // A Hessian entry is a sum of terms, each scaled before the sum: rounding relative to the terms.
+    nlp.expect_hessian_with_jacobian(with_hint);
+    std::vector<double> j_plain(nlp.jacobian_nonzeros()), j_after(j_plain.size()), j_formed(j_plain.size());
+    std::vector<double> h_plain(nlp.hessian_nonzeros()), h_formed(h_plain.size());
+    nlp.jacobian(x.data(), j_plain.data());
+    for (size_t k = 0; k < j_plain.size(); ++k)
+      j_after[k] = j_plain[k] * (row[nlp.jac_rows[k]] * col[nlp.jac_cols[k]]);
+    nlp.hessian(x.data(), 0.7, lambda.data(), h_plain.data());
+    ASSERT_TRUE(nlp.scaled_jacobian(x.data(), row.data(), col.data(), j_formed.data()));
+    ASSERT_TRUE(nlp.scaled_hessian(x.data(), 0.7, lambda.data(), col.data(), h_formed.data()));
+    EXPECT_EQ(j_formed, j_after);
     double hmax = 0;
-    for (double v : h_after) hmax = std::max(hmax, std::abs(v));
-    for (size_t k = 0; k < h_after.size(); ++k)
-      EXPECT_NEAR(h_formed[k], h_after[k], 1e-12 * hmax) << "Hessian entry " << k;
+    for (double v : h_plain) hmax = std::max(hmax, std::abs(v));
+    for (size_t k = 0; k < h_plain.size(); ++k) {
+      const double f = col[nlp.hess_rows[k]] * col[nlp.hess_cols[k]];
+      EXPECT_NEAR(h_formed[k], h_plain[k] * f, 1e-12 * f * hmax) << "Hessian entry " << k;
+    }
     // And the unscaled evaluations after them are unscaled again.
-    std::vector<double> j_again(j_after.size());
-    nlp->jacobian(x.data(), j_again.data());
-    for (size_t k = 0; k < j_after.size(); ++k)
-      EXPECT_NEAR(j_again[k] * row[nlp->jac_rows[k]] * col[nlp->jac_cols[k]], j_after[k],
-                  1e-12 * std::abs(j_after[k]));
+    std::vector<double> j_again(j_plain.size()), h_again(h_plain.size());
+    nlp.jacobian(x.data(), j_again.data());
+    nlp.hessian(x.data(), 0.7, lambda.data(), h_again.data());
+    EXPECT_EQ(j_again, j_plain);
+    EXPECT_EQ(h_again, h_plain);
   }
 }
 
 // The passes assign most entries instead of zeroing all and adding (CollocationNlp's jac_added_):
 // whatever the back end's arrays held before (its last iterate's values), every entry is written.
-TEST_P(Derivatives, EveryEntryIsWrittenWhateverTheArrayHeld) {
-  auto nlp = transcribed(GetParam(), 5);
-  const std::vector<double> x = nlp->initial_point();
-  std::vector<double> lambda(nlp->num_constraints());
+void expect_every_entry_written(TranscribedNlp& nlp) {
+  const std::vector<double> x = nlp.initial_point();
+  std::vector<double> lambda(nlp.num_constraints());
   for (size_t j = 0; j < lambda.size(); ++j) lambda[j] = std::cos(2.0 + j);
   for (const bool with_hint : {false, true}) {
-    nlp->expect_hessian_with_jacobian(with_hint);
+    nlp.expect_hessian_with_jacobian(with_hint);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    std::vector<double> j0(nlp->jacobian_nonzeros(), 0.0), jn(j0.size(), nan);
-    std::vector<double> h0(nlp->hessian_nonzeros(), 0.0), hn(h0.size(), nan);
-    nlp->jacobian(x.data(), j0.data());
-    nlp->jacobian(x.data(), jn.data());
-    nlp->hessian(x.data(), 0.7, lambda.data(), h0.data());
-    nlp->hessian(x.data(), 0.7, lambda.data(), hn.data());
+    std::vector<double> j0(nlp.jacobian_nonzeros(), 0.0), jn(j0.size(), nan);
+    std::vector<double> h0(nlp.hessian_nonzeros(), 0.0), hn(h0.size(), nan);
+    nlp.jacobian(x.data(), j0.data());
+    nlp.jacobian(x.data(), jn.data());
+    nlp.hessian(x.data(), 0.7, lambda.data(), h0.data());
+    nlp.hessian(x.data(), 0.7, lambda.data(), hn.data());
     EXPECT_EQ(jn, j0);
     EXPECT_EQ(hn, h0);
+  }
+}
+
+TEST_P(Derivatives, ScaledAsFormedEqualScaledAfterwards) {
+  auto nlp = transcribed(GetParam(), 5);
+  for (const int threads : {1, 2}) {
+    nlp->threads = threads;
+    expect_scaled_as_formed(*nlp);
+  }
+}
+
+TEST_P(Derivatives, EveryEntryIsWrittenWhateverTheArrayHeld) {
+  auto nlp = transcribed(GetParam(), 5);
+  for (const int threads : {1, 2}) {
+    nlp->threads = threads;
+    expect_every_entry_written(*nlp);
   }
 }
 
@@ -270,68 +287,74 @@ namespace {
 // Static parameters enter the dynamics, a path constraint, a boundary function and the
 // objective: their derivative entries must land on the parameter variables.
 TEST(DerivativesWithParameters, MatchFiniteDifferences) {
-  for (const std::string tname : {"trapezoid", "hermite-simpson", "gauss-lobatto-7"}) {
-    Phase ph("p", [](const auto* x, const auto* u, const auto* p, const auto& t, auto* dx) {
-      dx[0] = x[1] * p[0] + sin(t) * p[1];
-      dx[1] = u[0] * p[1] - x[0] * x[1] * p[0];
-    });
-    ph.states({{"a", -5, 5}, {"b", -5, 5}})
-        .controls({{"u", -3, 3}})
-        .time(0.0, 1.5)
-        .initial({0.1, 0.2})
-        .path(
-            "mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9,
-            9)
-        .final(
-            "end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
-        .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
-        .segments(2);
-    Problem pr;
-    pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
-    pr.minimize(
-        endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
-    auto nlp = make_transcription(tname)->transcribe(pr);
-    const int n = nlp->num_variables(), m = nlp->num_constraints();
-    std::vector<double> x = nlp->initial_point();
-    for (int i = 0; i < n; ++i)
-      if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
-    std::vector<double> lambda(m);
-    for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
-    std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
-    nlp->jacobian(x.data(), jv.data());
-    nlp->hessian(x.data(), 0.9, lambda.data(), hv.data());
-    nlp->objective_gradient(x.data(), grad.data());
-    std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
-    for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
-    for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
-      H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
-      if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+  for (const int segments : {1, 2})
+    for (const std::string tname : {"trapezoid", "hermite-simpson", "gauss-lobatto-7"}) {
+      Phase ph("p", [](const auto* x, const auto* u, const auto* p, const auto& t, auto* dx) {
+        dx[0] = x[1] * p[0] + sin(t) * p[1];
+        dx[1] = u[0] * p[1] - x[0] * x[1] * p[0];
+      });
+      ph.states({{"a", -5, 5}, {"b", -5, 5}})
+          .controls({{"u", -3, 3}})
+          .time(0.0, 1.5)
+          .initial({0.1, 0.2})
+          .path(
+              "mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9,
+              9)
+          .final(
+              "end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
+          .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
+          .segments(segments);
+      Problem pr;
+      pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
+      pr.minimize(
+          endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
+      auto nlp = make_transcription(tname)->transcribe(pr);
+      const int n = nlp->num_variables(), m = nlp->num_constraints();
+      std::vector<double> x = nlp->initial_point();
+      for (int i = 0; i < n; ++i)
+        if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
+      std::vector<double> lambda(m);
+      for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
+      std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
+      nlp->jacobian(x.data(), jv.data());
+      nlp->hessian(x.data(), 0.9, lambda.data(), hv.data());
+      nlp->objective_gradient(x.data(), grad.data());
+      std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
+      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
+      for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
+        H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
+        if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+      }
+      auto lgrad = [&](std::vector<double> xx) {
+        std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
+        nlp->jacobian(xx.data(), jj.data());
+        nlp->objective_gradient(xx.data(), gg.data());
+        for (double& v : gg) v *= 0.9;
+        for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
+          gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+        return gg;
+      };
+      double worst = 0;
+      for (int i = 0; i < n; ++i) {
+        const double h = 1e-6;
+        auto xp = x, xm = x;
+        xp[i] += h;
+        xm[i] -= h;
+        nlp->constraints(xp.data(), gp.data());
+        nlp->constraints(xm.data(), gm.data());
+        for (int j = 0; j < m; ++j)
+          worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
+        worst = std::max(
+            worst, std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
+        const auto a = lgrad(xp), b = lgrad(xm);
+        for (int k = 0; k < n; ++k) worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
+      }
+      EXPECT_LT(worst, 1e-6) << tname << ", " << segments << " segment(s)";
+      // With one segment the parameters' Hessian entries are that segment's own, assigned, and the
+      // boundary function and objective add to them afterwards.
+      expect_scaled_as_formed(*nlp);
+      expect_every_entry_written(*nlp);
     }
-    auto lgrad = [&](std::vector<double> xx) {
-      std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
-      nlp->jacobian(xx.data(), jj.data());
-      nlp->objective_gradient(xx.data(), gg.data());
-      for (double& v : gg) v *= 0.9;
-      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-        gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
-      return gg;
-    };
-    double worst = 0;
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-6;
-      auto xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      nlp->constraints(xp.data(), gp.data());
-      nlp->constraints(xm.data(), gm.data());
-      for (int j = 0; j < m; ++j) worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
-      worst = std::max(worst,
-                       std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
-      const auto a = lgrad(xp), b = lgrad(xm);
-      for (int k = 0; k < n; ++k) worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
-    }
-    EXPECT_LT(worst, 1e-6) << tname;
-  }
 }
 }  // namespace
 

@@ -734,9 +734,12 @@ void CollocationNlp::finish_structure() {
     for (int a = 0; a < n; ++a)
       for (int c = 0; c <= a; ++c) b.hidx[a * n + c] = hess_index(b.zmap[a], b.zmap[c]);
   }
-  // Entries assigned by one write each (a segment's defect block and own run: no other block
-  // has them, and the node path constraints' Hessian is added after the segments), the others
-  // as ranges to zero before a pass.
+  // A segment's defect block and its own run of Hessian entries are assigned, not added: the
+  // segment is the first to write them in a pass, because of the order of evaluation, which
+  // this relies on. No other block has defect rows. The own runs' entries were created by their
+  // segment, so only what is evaluated after it adds to them: the same phase's node path
+  // constraints (after its segments), later phases (through the parameters) and the endpoint
+  // blocks (last). Everything else is zeroed first: these ranges.
   auto added_ranges = [](int size, const std::vector<std::pair<int, int>>& assigned) {
     std::vector<char> mark(size, 0);
     for (const auto& [first, end] : assigned) std::fill(mark.begin() + first, mark.begin() + end, 1);
@@ -844,7 +847,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       if (g) g[row] = node[k].q[nx + i];
       if (level >= 1 && jac) {
         const int w = static_cast<int>(pd.point_vars[k].size());
-        // The entry of [X U t0 tf p] column c, times its scale factor if scaled.
+        // Scaled evaluations multiply as they write, instead of a pass over the values after.
         auto factor = [&](int c) {
           return row_scale_ ? row_scale_[row] * col_scale_[pd.point_vars[k][c]] : 1.0;
         };
@@ -926,7 +929,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     };
     pe.resize(pd.P);
     for (int j = 0; j < pd.P; ++j) pe[j] = &point_eval(j);
-    // The scale factors of the segment's variables (scaled evaluations).
+    // Gathered once, for the blocks' scaling in cache before they are written.
     thread_local Eigen::VectorXd vscale;
     if (col_scale_ && level >= 1) {
       vscale.resize(nv);

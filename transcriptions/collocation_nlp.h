@@ -76,9 +76,9 @@ class CollocationNlp : public TranscribedNlp {
   // constraint rows and variables.
   const double* row_scale_ = nullptr;
   const double* col_scale_ = nullptr;
-  // The entries the passes add to, as ranges [first, end) of the values: the rest (the segments'
-  // defect blocks in the Jacobian, their own runs in the Hessian) they assign, so only these are
-  // zeroed first.
+  // The entries zeroed before a pass, as ranges [first, end) of the values: the others (the
+  // segments' defect blocks in the Jacobian, their own runs in the Hessian) a segment assigns,
+  // first in the pass by the order of evaluation (finish_structure).
   std::vector<std::pair<int, int>> jac_added_, hess_added_;
 
   // structure construction
