@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "framework/interrupt.h"
-#include "solvers/solver.h"
+#include "solvers/upper_vector_state.h"
 
 namespace lobatto {
 

@@ -2,7 +2,6 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "framework/errors.h"
 #include "framework/interrupt.h"
 #include "framework/registry.h"
+#include "solvers/upper_vector_state.h"
 
 namespace lobatto {
 

@@ -1,18 +1,18 @@
 #include "solvers/nlopt_solver.h"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlopt.hpp>
 #include <sstream>
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
 #include "framework/registry.h"
+#include "solvers/upper_vector_state.h"
 
 namespace lobatto {
 

@@ -33,22 +33,14 @@ struct NlpResult {
 // The evaluations are compiled for this machine (-march=native: AVX-512 on it), the back ends
 // by Debian for baseline x86-64 (SSE2). Going back into their code with the upper halves of the
 // vector registers in use makes its SSE instructions pay for the transition: measured, Ipopt's
-// linear algebra took 1.5 times as long over a whole solve when the scaled Hessian's first
-// version returned so (which of its instructions escaped the compiler's own vzeroupper was not
-// found). So every function a back end calls back into (Ipopt's TNLP methods, NLopt's
-// objective and constraints, Ceres' cost function and iteration callback) holds an
-// UpperVectorStateGuard, which clears them on the way out, whichever way it leaves.
+// linear algebra took 1.5 times as long over a whole solve when an evaluation had left them so
+// (a Hessian pass that scaled its blocks itself; the compiler had not cleared them on return).
+// Every back end's callbacks therefore clear them on the way out.
 inline void clear_upper_vector_state() {
 #ifdef __AVX__
   __builtin_ia32_vzeroupper();
 #endif
 }
-struct UpperVectorStateGuard {
-  UpperVectorStateGuard() = default;
-  UpperVectorStateGuard(const UpperVectorStateGuard&) = delete;
-  UpperVectorStateGuard& operator=(const UpperVectorStateGuard&) = delete;
-  ~UpperVectorStateGuard() { clear_upper_vector_state(); }
-};
 
 class Solver {
  public:
