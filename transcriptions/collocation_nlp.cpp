@@ -1304,24 +1304,34 @@ void CollocationNlp::hessian(const double* x, double sigma, const double* lambda
   eval_endpoints(x, 2, nullptr, nullptr, nullptr, nullptr, sigma, lambda, values);
 }
 
+namespace {
+// The scale factors of one evaluation, cleared however it ends (an evaluation may throw).
+class ScaleFactorsScope {
+ public:
+  ScaleFactorsScope(const double*& row, const double*& col, const double* row_scale, const double* col_scale)
+      : row_(row), col_(col) {
+    row_ = row_scale, col_ = col_scale;
+  }
+  ScaleFactorsScope(const ScaleFactorsScope&) = delete;
+  ScaleFactorsScope& operator=(const ScaleFactorsScope&) = delete;
+  ~ScaleFactorsScope() { row_ = col_ = nullptr; }
+
+ private:
+  const double*& row_;
+  const double*& col_;
+};
+}  // namespace
+
 bool CollocationNlp::scaled_jacobian(const double* x, const double* row_scale, const double* col_scale,
                                      double* values) {
-  struct Scope {
-    CollocationNlp& n;
-    ~Scope() { n.row_scale_ = n.col_scale_ = nullptr; }
-  } scope{*this};
-  row_scale_ = row_scale, col_scale_ = col_scale;
+  const ScaleFactorsScope scope(row_scale_, col_scale_, row_scale, col_scale);
   jacobian(x, values);
   return true;
 }
 
 bool CollocationNlp::scaled_hessian(const double* x, double sigma, const double* lambda,
                                     const double* col_scale, double* values) {
-  struct Scope {
-    CollocationNlp& n;
-    ~Scope() { n.col_scale_ = nullptr; }
-  } scope{*this};
-  col_scale_ = col_scale;
+  const ScaleFactorsScope scope(row_scale_, col_scale_, nullptr, col_scale);
   hessian(x, sigma, lambda, values);
   return true;
 }
