@@ -670,7 +670,9 @@ void CollocationNlp::finish_structure() {
           const auto [it, first] = touched_by.try_emplace(key(pd.seg_vars[s][a], pd.seg_vars[s][b]), s);
           if (!first && it->second != s) it->second = -1;
         }
-    // Per segment, its own entries first (numbered consecutively when new), then the shared ones.
+    // Per segment, its own entries first (numbered consecutively when new), then the shared ones,
+    // column by column of the lower triangle: the order of the block Hs in memory (column-major),
+    // so that the own run's copy reads Hs in sequence instead of a column stride apart.
     pd.seg_hown.assign(pd.S, {});
     pd.seg_hshared.assign(pd.S, {});
     pd.seg_own_run.assign(pd.S, {});
@@ -679,8 +681,8 @@ void CollocationNlp::finish_structure() {
       const auto& sv = pd.seg_vars[s];
       std::vector<int> at;
       int first = -1;
-      for (int a = 0; a < pd.nv; ++a)
-        for (int b = 0; b <= a; ++b) {
+      for (int b = 0; b < pd.nv; ++b)
+        for (int a = b; a < pd.nv; ++a) {
           if (touched_by.at(key(sv[a], sv[b])) != s) continue;
           const int next = static_cast<int>(hess_rows.size());
           const int entry = hess_index(sv[a], sv[b]);
@@ -691,8 +693,8 @@ void CollocationNlp::finish_structure() {
             pd.seg_hown[s].push_back({a + b * pd.nv, entry});
           }
         }
-      for (int a = 0; a < pd.nv; ++a)
-        for (int b = 0; b <= a; ++b)
+      for (int b = 0; b < pd.nv; ++b)
+        for (int a = b; a < pd.nv; ++a)
           if (touched_by.at(key(sv[a], sv[b])) != s)
             pd.seg_hshared[s].push_back({a + b * pd.nv, hess_index(sv[a], sv[b])});
       if (at.empty()) continue;
@@ -936,16 +938,15 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       for (int a = 0; a < nv; ++a) vscale[a] = col_scale_[pd.seg_vars[s][a]];
     }
 
-    // Values.
+    // Values (only when asked for: the derivative passes do not need them).
     defect.resize(pd.ndef);
-    for (int jd = 0; jd < pd.ndef; ++jd) {
+    for (int jd = 0; jd < pd.ndef && g; ++jd) {
       defect[jd].setZero(nx);
       for (int i = 0; i < pd.nn; ++i)
         defect[jd] += sc.D(jd, i) * Eigen::Map<const Eigen::VectorXd>(x + pd.xvar[base + sc.nodes[i]], nx);
       for (int j = 0; j < pd.P; ++j)
         if (sc.E(jd, j) != 0.0) defect[jd] += h * sc.E(jd, j) * pe[j]->q.head(nx);
-      if (g)
-        for (int r = 0; r < nx; ++r) g[pd.defect_row0 + (s * pd.ndef + jd) * nx + r] = defect[jd][r];
+      for (int r = 0; r < nx; ++r) g[pd.defect_row0 + (s * pd.ndef + jd) * nx + r] = defect[jd][r];
     }
     if (g)
       for (int ci = 0; ci < pd.nc; ++ci)
@@ -966,12 +967,16 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     dh.setZero(nv);  // d h / d v
     dh[pd.lt0()] = -sigma_s;
     dh[pd.ltf()] = sigma_s;
-    // Hs += dh^T r + r^T dh, touching the two time rows and columns only.
-    auto add_dh_outer = [&](Eigen::MatrixXd& H, const Eigen::RowVectorXd& r) {
-      for (const int c : {pd.lt0(), pd.ltf()}) {
-        H.row(c) += dh[c] * r;
-        H.col(c) += dh[c] * r.transpose();
-      }
+    // The Hessian pass forms only Hs's lower triangle, which is all that is read. A term
+    // e_c v^T + v e_c^T (a row and a column of Hs) is added by add_row_and_column: Hs is
+    // column-major, so row c is strided, and the time rows' terms of every point of the segment
+    // are summed into T0 and Tf first (the rows of t0 and tf) and added once.
+    auto add_row_and_column = [&](Eigen::MatrixXd& H, int c, const double* v) {
+      double* Hd = H.data();
+      for (int b = 0; b < c; ++b) Hd[c + static_cast<size_t>(b) * nv] += v[b];
+      double* col = Hd + static_cast<size_t>(c) * nv;
+      col[c] += 2 * v[c];
+      for (int a = c + 1; a < nv; ++a) col[a] += v[a];
     };
     // Point j's z = [x, u, p, t] in terms of the segment's variables v: x is a node's own state
     // (nodes) or the interpolant (collocation points, Zp's dense rows Zx); u and p select
@@ -986,24 +991,28 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       if (np > 0) r[k++] = {nx + nu, pd.lp(0), np};
       return k;
     };
-    // Hs += P^T Hz P for P: the runs and the time row (weights 1 - tau, tau on t0, tf).
-    auto add_selected = [&](Eigen::MatrixXd& H, const Eigen::MatrixXd& Hz, const Run* r, int k, int j) {
+    // Hs += P^T Hz P for P: the runs and the time row (weights 1 - tau, tau on t0, tf), the time
+    // rows' part into T0 and Tf. Blocks wholly above the
+    // diagonal are skipped.
+    auto add_selected = [&](Eigen::MatrixXd& H, double* T0, double* Tf, const Eigen::MatrixXd& Hz,
+                            const Run* r, int k, int j) {
       const double tk = pd.tau[base + j];
       const int t0c = pd.lt0(), tfc = pd.ltf(), zt = m - 1;
       for (int p = 0; p < k; ++p) {
         for (int q = 0; q < k; ++q)
-          H.block(r[p].v, r[q].v, r[p].n, r[q].n) += Hz.block(r[p].z, r[q].z, r[p].n, r[q].n);
-        const auto hz = Hz.col(zt).segment(r[p].z, r[p].n);
-        H.col(t0c).segment(r[p].v, r[p].n) += (1 - tk) * hz;
-        H.col(tfc).segment(r[p].v, r[p].n) += tk * hz;
-        H.row(t0c).segment(r[p].v, r[p].n) += (1 - tk) * hz.transpose();
-        H.row(tfc).segment(r[p].v, r[p].n) += tk * hz.transpose();
+          if (r[p].v + r[p].n > r[q].v)
+            H.block(r[p].v, r[q].v, r[p].n, r[q].n) += Hz.block(r[p].z, r[q].z, r[p].n, r[q].n);
+        const double* hz = Hz.data() + static_cast<size_t>(zt) * m + r[p].z;
+        for (int i = 0; i < r[p].n; ++i) {
+          T0[r[p].v + i] += (1 - tk) * hz[i];
+          Tf[r[p].v + i] += tk * hz[i];
+        }
       }
+      // (t0, t0) and (tf, tf) are added twice by add_row_and_column, (tf, t0) once from T0.
       const double htt = Hz(zt, zt);
-      H(t0c, t0c) += (1 - tk) * (1 - tk) * htt;
-      H(tfc, tfc) += tk * tk * htt;
-      H(t0c, tfc) += (1 - tk) * tk * htt;
-      H(tfc, t0c) += (1 - tk) * tk * htt;
+      T0[t0c] += 0.5 * (1 - tk) * (1 - tk) * htt;
+      Tf[tfc] += 0.5 * tk * tk * htt;
+      T0[tfc] += (1 - tk) * tk * htt;
     };
     // Row-major M (rows x nv) += A Pr for Pr: the runs of rows >= nx and the time row (A: rows x m).
     auto add_rest_columns = [&](auto& M, const auto& A, const Run* r, int k, int j) {
@@ -1111,6 +1120,12 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
     thread_local Eigen::MatrixXd Hs;
     Hs.setZero(nv, nv);
+    // T0, Tf: the rows of t0 and tf; rsum: the sum of the points' rr (below), whose term
+    // dh^T rr + rr^T dh is a time row's too.
+    thread_local Eigen::VectorXd T0, Tf, rsum;
+    T0.setZero(nv);
+    Tf.setZero(nv);
+    rsum.setZero(nv);
     wc.resize(pd.nc);
     for (int ci = 0; ci < pd.nc; ++ci) {
       const int j = sc.colloc[ci];
@@ -1128,22 +1143,19 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       row_combination(Hz.data() + nx, m, m - nx, nx, Zx.data(), nv, C.data());
       const int k = runs_of(j, -1, runs);
       // Zr^T (Hrx Zx) and its transpose
-      for (int p = 0; p < k; ++p) {
-        Hs.middleRows(runs[p].v, runs[p].n) += C.middleRows(runs[p].z - nx, runs[p].n);
-        Hs.middleCols(runs[p].v, runs[p].n) += C.middleRows(runs[p].z - nx, runs[p].n).transpose();
-      }
+      for (int p = 0; p < k; ++p)
+        for (int i = 0; i < runs[p].n; ++i)
+          add_row_and_column(Hs, runs[p].v + i, C.row(runs[p].z - nx + i).data());
       const double tk = pd.tau[base + j];
-      for (const auto& [c, w] : {std::pair{pd.lt0(), 1 - tk}, std::pair{pd.ltf(), tk}}) {
-        Hs.row(c) += w * C.row(m - 1 - nx);
-        Hs.col(c) += w * C.row(m - 1 - nx).transpose();
-      }
-      add_selected(Hs, Hz, runs, k, j);  // Zr^T Hrr Zr
+      T0 += (1 - tk) * C.row(m - 1 - nx).transpose();
+      Tf += tk * C.row(m - 1 - nx).transpose();
+      add_selected(Hs, T0.data(), Tf.data(), Hz, runs, k, j);  // Zr^T Hrr Zr
       // rr = alpha^T G Zp = (G^T alpha)^T [Zx; Zr]
       transposed_times(col[ci].G, alpha[j], gw);
       rr.resize(nv);
       row_combination(gw.data(), 1, 1, nx, Zx.data(), nv, rr.data());
       add_rest_columns(rr, gw.transpose(), runs, k, j);
-      add_dh_outer(Hs, rr);
+      rsum += rr.transpose();
     }
     for (int i = 0; i < pd.nn; ++i) {
       const int j = sc.nodes[i];
@@ -1152,16 +1164,17 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       omega = h * eta;
       weighted_hessian(*pe[j], omega.data(), pd.nq, m, Hz);
       const int k = runs_of(j, i, runs);
-      add_selected(Hs, Hz, runs, k, j);  // a node's Zp is a selection
+      add_selected(Hs, T0.data(), Tf.data(), Hz, runs, k, j);  // a node's Zp is a selection
       // rr = eta^T G Zp, a scatter of G^T eta
       transposed_times(pe[j]->G, eta, gw);
-      rr.setZero(nv);
-      for (int p = 0; p < k; ++p)
-        rr.segment(runs[p].v, runs[p].n) = gw.segment(runs[p].z, runs[p].n).transpose();
-      rr[pd.lt0()] += (1 - pd.tau[base + j]) * gw[m - 1];
-      rr[pd.ltf()] += pd.tau[base + j] * gw[m - 1];
-      add_dh_outer(Hs, rr);
+      for (int p = 0; p < k; ++p) rsum.segment(runs[p].v, runs[p].n) += gw.segment(runs[p].z, runs[p].n);
+      rsum[pd.lt0()] += (1 - pd.tau[base + j]) * gw[m - 1];
+      rsum[pd.ltf()] += pd.tau[base + j] * gw[m - 1];
     }
+    T0 += dh[pd.lt0()] * rsum;
+    Tf += dh[pd.ltf()] * rsum;
+    add_row_and_column(Hs, pd.lt0(), T0.data());
+    add_row_and_column(Hs, pd.ltf(), Tf.data());
     add_hessian_block(s, Hs, vscale);
     if (direct) add_shared(s, slot);
   });
