@@ -95,15 +95,20 @@ struct CollocationNlp::PhaseData {
   };
   std::vector<std::vector<HessianTerm>> seg_hown, seg_hshared;
   // Most of a segment's own terms are one run of consecutive Hessian entries, in the order of the
-  // block's lower triangle (finish_structure numbers them so): hess[first + k] += H[at[k]], with
-  // at[] a pattern that segments alike share. seg_hown holds the others (entries that existed
-  // before, e.g. parameters' of an earlier phase). The pass then streams the Hessian's values
-  // instead of reading an index per term (half a megabyte for the lunar mesh).
+  // block's lower triangle (finish_structure numbers them so), copied from the block's stretches
+  // of consecutive positions (Span: n values from at on) in turn, with a pattern of stretches
+  // that segments alike share. seg_hown holds the others (entries that existed before, e.g.
+  // parameters' of an earlier phase). The pass then streams the Hessian's values instead of
+  // reading an index per term (half a megabyte for the lunar mesh).
+  struct Span {
+    int at, n;
+    bool operator==(const Span&) const = default;
+  };
   struct OwnRun {
-    int pattern = -1, first = 0;
+    int pattern = -1, first = 0, count = 0;
   };
   std::vector<OwnRun> seg_own_run;
-  std::vector<std::vector<int>> own_patterns;
+  std::vector<std::vector<Span>> own_patterns;
   std::vector<std::vector<double>> seg_shared_values;
   std::vector<std::vector<int>> point_vars, npath_jidx, point_hidx;  // node points, [X U t0 tf p]
   std::vector<Block> boundary;
@@ -698,8 +703,15 @@ void CollocationNlp::finish_structure() {
           if (touched_by.at(key(sv[a], sv[b])) != s)
             pd.seg_hshared[s].push_back({a + b * pd.nv, hess_index(sv[a], sv[b])});
       if (at.empty()) continue;
-      if (pd.own_patterns.empty() || pd.own_patterns.back() != at) pd.own_patterns.push_back(std::move(at));
-      pd.seg_own_run[s] = {static_cast<int>(pd.own_patterns.size()) - 1, first};
+      std::vector<PhaseData::Span> spans;
+      for (const int a : at)
+        if (!spans.empty() && spans.back().at + spans.back().n == a)
+          ++spans.back().n;
+        else
+          spans.push_back({a, 1});
+      if (pd.own_patterns.empty() || pd.own_patterns.back() != spans)
+        pd.own_patterns.push_back(std::move(spans));
+      pd.seg_own_run[s] = {static_cast<int>(pd.own_patterns.size()) - 1, first, static_cast<int>(at.size())};
     }
     pd.seg_shared_values.assign(pd.S, {});
     for (int s = 0; s < pd.S; ++s) pd.seg_shared_values[s].resize(pd.seg_hshared[s].size());
@@ -765,8 +777,7 @@ void CollocationNlp::finish_structure() {
         jac_assigned.push_back(
             {pd.defect_first[s], pd.defect_first[s] + static_cast<int>(pd.defect_pattern.size())});
       if (const auto& run = pd.seg_own_run[s]; run.pattern >= 0)
-        hess_assigned.push_back(
-            {run.first, run.first + static_cast<int>(pd.own_patterns[run.pattern].size())});
+        hess_assigned.push_back({run.first, run.first + run.count});
     }
   jac_added_ = added_ranges(jacobian_nonzeros(), jac_assigned);
   hess_added_ = added_ranges(hessian_nonzeros(), hess_assigned);
@@ -894,9 +905,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
         for (int a = b; a < nv; ++a) Hs(a, b) *= scale[a] * scale[b];
     const double* H = Hs.data();
     if (const auto& run = pd.seg_own_run[s]; run.pattern >= 0) {
-      const std::vector<int>& at = pd.own_patterns[run.pattern];
       double* out = hess + run.first;
-      for (size_t k = 0; k < at.size(); ++k) out[k] = H[at[k]];
+      for (const auto& span : pd.own_patterns[run.pattern]) out = std::copy_n(H + span.at, span.n, out);
     }
     for (const auto& t : pd.seg_hown[s]) hess[t.entry] += H[t.at];
     if (direct) {
@@ -999,9 +1009,16 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       const double tk = pd.tau[base + j];
       const int t0c = pd.lt0(), tfc = pd.ltf(), zt = m - 1;
       for (int p = 0; p < k; ++p) {
-        for (int q = 0; q < k; ++q)
-          if (r[p].v + r[p].n > r[q].v)
-            H.block(r[p].v, r[q].v, r[p].n, r[q].n) += Hz.block(r[p].z, r[q].z, r[p].n, r[q].n);
+        for (int q = 0; q < k; ++q) {
+          if (r[p].v + r[p].n <= r[q].v) continue;
+          // H.block(r[p].v, r[q].v, ...) += Hz.block(r[p].z, r[q].z, ...), written out: Eigen's
+          // blocks of a few rows cost more to set up than to add.
+          for (int c = 0; c < r[q].n; ++c) {
+            double* to = H.data() + static_cast<size_t>(r[q].v + c) * nv + r[p].v;
+            const double* from = Hz.data() + static_cast<size_t>(r[q].z + c) * m + r[p].z;
+            for (int i = 0; i < r[p].n; ++i) to[i] += from[i];
+          }
+        }
         const double* hz = Hz.data() + static_cast<size_t>(zt) * m + r[p].z;
         for (int i = 0; i < r[p].n; ++i) {
           T0[r[p].v + i] += (1 - tk) * hz[i];
