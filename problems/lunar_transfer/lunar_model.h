@@ -36,10 +36,12 @@ namespace lobatto::lunar {
 // to lr in [-pi, pi] (l = lr + 2 pi k), the equation is solved for lr, and K = Kr + 2 pi k is
 // returned, so that K is on the same branch as l: |K - l| <= e. F(K) = K + P1 cos K - P2 sin K - l
 // has F' = 1 - P1 sin K - P2 cos K >= 1 - e > 0 (monotone), and |F(K) - (K - l)| <= e, so the root
-// lies in [lr - e, lr + e]. Safeguarded Newton inside that bracket (bisection whenever a Newton
-// step leaves it). Requires e = sqrt(P1^2 + P2^2) < 1; for e >= 1 the result is still finite but
-// may not be the (then non-unique) root. NaN in, NaN out.
-// The root K with sin K and cos K. Each iteration takes the sine and cosine of its iterate; the
+// lies in [lr - e, lr + e]. Safeguarded Halley iteration inside that bracket, from K = lr
+// (bisection whenever a step leaves it). Requires e = sqrt(P1^2 + P2^2) < 1; for e >= 1 the
+// result is still finite but may not be the (then non-unique) root. NaN in, NaN out.
+// The root K with sin K and cos K. Each iteration takes the sine and cosine of its iterate (they
+// are most of the cost: Halley's step, which needs F'' = P2 sin K - P1 cos K too, takes two
+// iterations where Newton from a fixed-point starter took 3.4 at the moon's eccentricity); the
 // root's are formed from the last ones over the final step d (below 1e-4: the angle-sum formula
 // with sin d, cos d to O(d^5), exact in double) instead of being taken anew.
 struct KeplerRoot {
@@ -54,12 +56,12 @@ inline KeplerRoot solve_eccentric_longitude_sc(double l, double P1, double P2) {
   const double e = std::hypot(P1, P2);
   double lo = lr - e - 1e-12;
   double hi = lr + e + 1e-12;
-  // Starter: one fixed-point step K = lr - (P1 cos lr - P2 sin lr), clamped to the bracket.
-  double K = lr - (P1 * std::cos(lr) - P2 * std::sin(lr));
-  if (!(K > lo && K < hi)) K = 0.5 * (lo + hi);
-  // A Newton step d leaves an error of at most |F''| / (2 F') d^2 <= e / (2 (1 - e)) d^2: once that
-  // is below 1e-17 the step is the last (without it, one more iteration only confirmed it).
-  const double newton_error_factor = e < 1.0 ? e / (2.0 * (1.0 - e)) : HUGE_VAL;
+  // A Halley step d leaves an error of about |2 F' F''' - 3 F''^2| / (12 F'^2) |d|^3, at most
+  // (e / (6 (1 - e)) + e^2 / (4 (1 - e)^2)) |d|^3 (|F''|, |F'''| <= e, F' >= 1 - e): once twice
+  // that is below 1e-17 the step is the last.
+  const double halley_error_factor =
+      e < 1.0 ? 2.0 * (e / (6.0 * (1.0 - e)) + e * e / (4.0 * (1.0 - e) * (1.0 - e))) : HUGE_VAL;
+  double K = lr;
   double s = nan, c = nan, step = nan;  // s, c: of K - step
   for (int it = 0; it < 200; ++it) {
     s = std::sin(K);
@@ -72,12 +74,15 @@ inline KeplerRoot solve_eccentric_longitude_sc(double l, double P1, double P2) {
     else
       hi = K;
     const double fp = 1.0 - P1 * s - P2 * c;
-    double Kn = (fp > 0.0) ? K - f / fp : lo;
-    const bool newton = Kn > lo && Kn < hi;
-    if (!newton) Kn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    const double fpp = P2 * s - P1 * c;
+    const double den = 2.0 * fp * fp - f * fpp;
+    double Kn = (fp > 0.0 && den > 0.0) ? K - 2.0 * f * fp / den : lo;
+    const bool halley = Kn > lo && Kn < hi;
+    if (!halley) Kn = 0.5 * (lo + hi);  // the step left the bracket: bisect
     step = Kn - K;
     K = Kn;
-    if (std::abs(step) <= 1e-15 || (newton && newton_error_factor * step * step <= 1e-17) ||
+    const double size = std::abs(step);
+    if (size <= 1e-15 || (halley && halley_error_factor * size * size * size <= 1e-17) ||
         hi - lo <= 4.0 * std::numeric_limits<double>::epsilon())
       break;
   }
