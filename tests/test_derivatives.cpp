@@ -257,6 +257,48 @@ void expect_every_entry_written(TranscribedNlp& nlp) {
   }
 }
 
+// The Hessian of the Lagrangian is linear in (sigma, lambda), and the passes evaluated in turn at
+// one x with other multipliers must not reuse anything that depends on the last ones (the points'
+// and endpoint blocks' second derivatives are cached by x alone). Doubling the multipliers doubles
+// every product and sum exactly, so that case is compared bit for bit; a sum of two multiplier
+// sets agrees to the rounding of its terms.
+void expect_linear_in_multipliers(TranscribedNlp& nlp) {
+  const std::vector<double> x = nlp.initial_point();
+  const int m = nlp.num_constraints();
+  std::vector<double> la(m), lb(m), lab(m), l2(m);
+  for (int j = 0; j < m; ++j) {
+    la[j] = std::sin(3.0 + j);
+    lb[j] = std::cos(5.0 + 2.0 * j);
+    lab[j] = la[j] + lb[j];
+    l2[j] = 2.0 * la[j];
+  }
+  for (const bool with_hint : {false, true}) {
+    nlp.expect_hessian_with_jacobian(with_hint);
+    std::vector<double> jac(nlp.jacobian_nonzeros());
+    nlp.jacobian(x.data(), jac.data());
+    const size_t nh = nlp.hessian_nonzeros();
+    std::vector<double> ha(nh), hb(nh), hab(nh), h2(nh);
+    nlp.hessian(x.data(), 0.7, la.data(), ha.data());
+    nlp.hessian(x.data(), 0.0, lb.data(), hb.data());
+    nlp.hessian(x.data(), 0.7, lab.data(), hab.data());
+    nlp.hessian(x.data(), 1.4, l2.data(), h2.data());
+    double hmax = 0;
+    for (size_t k = 0; k < nh; ++k) hmax = std::max({hmax, std::abs(ha[k]), std::abs(hb[k])});
+    for (size_t k = 0; k < nh; ++k) {
+      EXPECT_NEAR(hab[k], ha[k] + hb[k], 1e-12 * hmax) << "Hessian entry " << k;
+      EXPECT_EQ(h2[k], 2.0 * ha[k]) << "Hessian entry " << k;
+    }
+  }
+}
+
+TEST_P(Derivatives, HessianIsLinearInTheMultipliers) {
+  auto nlp = transcribed(GetParam(), 5);
+  for (const int threads : {1, 2}) {
+    nlp->threads = threads;
+    expect_linear_in_multipliers(*nlp);
+  }
+}
+
 TEST_P(Derivatives, ScaledAsFormedEqualScaledAfterwards) {
   auto nlp = transcribed(GetParam(), 5);
   for (const int threads : {1, 2}) {
@@ -354,6 +396,7 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
       // boundary function and objective add to them afterwards.
       expect_scaled_as_formed(*nlp);
       expect_every_entry_written(*nlp);
+      expect_linear_in_multipliers(*nlp);
     }
 }
 }  // namespace

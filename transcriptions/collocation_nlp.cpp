@@ -1021,8 +1021,8 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       return k;
     };
     // Hs += P^T Hz P for P: the runs and the time row (weights 1 - tau, tau on t0, tf), the time
-    // rows' part into T0 and Tf. Blocks wholly above the
-    // diagonal are skipped.
+    // rows' part into T0 and Tf; blocks wholly above the diagonal are skipped (the lower triangle
+    // is what is read).
     auto add_selected = [&](Eigen::MatrixXd& H, double* T0, double* Tf, const Eigen::MatrixXd& Hz,
                             const Run* r, int k, int j) {
       const double tk = pd.tau[base + j];
