@@ -46,6 +46,19 @@ void transposed_times(const Eigen::MatrixXd& G, const Eigen::VectorXd& w, Eigen:
   }
 }
 
+// Kernels whose loops run over a problem's input or output count are compiled for each count up
+// to 16 (the loops then unrolled, their sums in registers) and picked from a table at run time;
+// entry 0 is the instance for any count. In instance_table(make), make.template operator()<D>()
+// returns the instance for D.
+template <class Make, int... D>
+constexpr auto instances_of(Make make, std::integer_sequence<int, D...>) {
+  return std::array{make.template operator()<0>(), make.template operator()<D + 1>()...};
+}
+template <class Make>
+constexpr auto instance_table(Make make) {
+  return instances_of(make, std::make_integer_sequence<int, 16>{});
+}
+
 // H = sum_q w_q H_q (m x m, column-major, both triangles) from the packed Hessians Hp. With m a
 // compile-time constant M the sum stays in registers and the unpacking is unrolled (0.6x the
 // time of the loop over a run-time m on the lunar points' ten inputs): instances for m <= 16.
@@ -69,12 +82,7 @@ void weighted_hessian_of(const double* __restrict Hp, const double* w, int nq, i
   for (int a = 0, k = 0; a < m; ++a)
     for (int b = 0; b <= a; ++b, ++k) H[a * m + b] = H[b * m + a] = sum[k];
 }
-using WeightedHessian = void (*)(const double*, const double*, int, int, double*);
-template <int... M>
-constexpr std::array<WeightedHessian, sizeof...(M) + 1> weighted_hessians(std::integer_sequence<int, M...>) {
-  return {&weighted_hessian_of<0>, &weighted_hessian_of<M + 1>...};
-}
-constexpr auto kWeightedHessian = weighted_hessians(std::make_integer_sequence<int, 16>{});
+constexpr auto kWeightedHessian = instance_table([]<int M>() { return &weighted_hessian_of<M>; });
 void weighted_hessian(const PointEval& e, const double* w, int nq, int m, Eigen::MatrixXd& Hz) {
   Hz.resize(m, m);
   kWeightedHessian[m < static_cast<int>(kWeightedHessian.size()) ? m : 0](e.Hp.data(), w, nq, m, Hz.data());
@@ -305,18 +313,8 @@ void add_lower_xty(const double* __restrict X, const double* __restrict Y, int d
   }
 }
 
-using RowCombination = void (*)(const double*, int, int, int, const double*, int, double*);
-using AddLowerXty = void (*)(const double*, const double*, int, int, double*);
-template <int... D>
-constexpr std::array<RowCombination, sizeof...(D) + 1> row_combinations(std::integer_sequence<int, D...>) {
-  return {&row_combination<0>, &row_combination<D + 1>...};
-}
-template <int... D>
-constexpr std::array<AddLowerXty, sizeof...(D) + 1> add_lower_xtys(std::integer_sequence<int, D...>) {
-  return {&add_lower_xty<0>, &add_lower_xty<D + 1>...};
-}
-constexpr auto kRowCombination = row_combinations(std::make_integer_sequence<int, 16>{});
-constexpr auto kAddLowerXty = add_lower_xtys(std::make_integer_sequence<int, 16>{});
+constexpr auto kRowCombination = instance_table([]<int D>() { return &row_combination<D>; });
+constexpr auto kAddLowerXty = instance_table([]<int D>() { return &add_lower_xty<D>; });
 void row_combination(const double* A, int lda, int rows, int depth, const double* Z, int nv, double* out) {
   kRowCombination[depth < static_cast<int>(kRowCombination.size()) ? depth : 0](A, lda, rows, depth, Z, nv,
                                                                                 out);
