@@ -327,77 +327,96 @@ INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::V
 
 namespace {
 // Static parameters enter the dynamics, a path constraint, a boundary function and the
-// objective: their derivative entries must land on the parameter variables.
+// objective: their derivative entries must land on the parameter variables. With a second phase
+// (linked to the first, free times) the parameters' Hessian entries exist before its segments
+// add to them: those are the terms a segment adds instead of assigning (seg_hown).
 TEST(DerivativesWithParameters, MatchFiniteDifferences) {
-  for (const int segments : {1, 2})
-    for (const std::string tname : {"trapezoid", "hermite-simpson", "gauss-lobatto-7"}) {
-      Phase ph("p", [](const auto* x, const auto* u, const auto* p, const auto& t, auto* dx) {
-        dx[0] = x[1] * p[0] + sin(t) * p[1];
-        dx[1] = u[0] * p[1] - x[0] * x[1] * p[0];
-      });
-      ph.states({{"a", -5, 5}, {"b", -5, 5}})
-          .controls({{"u", -3, 3}})
-          .time(0.0, 1.5)
-          .initial({0.1, 0.2})
-          .path(
-              "mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; }, -9,
-              9)
-          .final(
-              "end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
-          .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
-          .segments(segments);
-      Problem pr;
-      pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
-      pr.minimize(
-          endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
-      auto nlp = make_transcription(tname)->transcribe(pr);
-      const int n = nlp->num_variables(), m = nlp->num_constraints();
-      std::vector<double> x = nlp->initial_point();
-      for (int i = 0; i < n; ++i)
-        if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
-      std::vector<double> lambda(m);
-      for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
-      std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
-      nlp->jacobian(x.data(), jv.data());
-      nlp->hessian(x.data(), 0.9, lambda.data(), hv.data());
-      nlp->objective_gradient(x.data(), grad.data());
-      std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
-      for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
-      for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
-        H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
-        if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
-      }
-      auto lgrad = [&](std::vector<double> xx) {
-        std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
-        nlp->jacobian(xx.data(), jj.data());
-        nlp->objective_gradient(xx.data(), gg.data());
-        for (double& v : gg) v *= 0.9;
+  for (const int phases : {1, 2})
+    for (const int segments : {1, 2})
+      for (const std::string tname : {"trapezoid", "hermite-simpson", "gauss-lobatto-7"}) {
+        const auto dynamics = [](const auto* x, const auto* u, const auto* p, const auto& t, auto* dx) {
+          dx[0] = x[1] * p[0] + sin(t) * p[1];
+          dx[1] = u[0] * p[1] - x[0] * x[1] * p[0];
+        };
+        Phase ph("p", dynamics);
+        ph.states({{"a", -5, 5}, {"b", -5, 5}})
+            .controls({{"u", -3, 3}})
+            .time(0.0, 1.5)
+            .initial({0.1, 0.2})
+            .path(
+                "mix", [](auto x, auto u, auto p, auto) { return x[0] * u[0] * p[0] + p[1] * p[1] * x[1]; },
+                -9, 9)
+            .final(
+                "end", [](auto x, auto, auto p) { return x[0] * p[1] + x[1] * x[1]; }, -1, 1)
+            .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[0] + x[0] * p[1]; })
+            .segments(segments);
+        Problem pr;
+        pr.add(ph).parameter("k", 0.1, 5, 1.3).parameter("m", -2, 2, 0.7);
+        if (phases == 2) {
+          Phase second("q", dynamics);
+          second.states({{"a", -5, 5}, {"b", -5, 5}})
+              .controls({{"u", -3, 3}})
+              .initial_time(1.0, 2.0, 1.5)
+              .final_time(2.5, 3.5, 3.0)
+              .path(
+                  "mix2", [](auto x, auto u, auto p, auto) { return x[1] * u[0] * p[1] + p[0] * x[0]; }, -9,
+                  9)
+              .integral_cost([](auto x, auto u, auto p, auto) { return u[0] * u[0] * p[1] * p[0] + x[1]; })
+              .segments(segments);
+          pr.add(second).link_continuity("p", "q");
+        }
+        pr.minimize(
+            endpoint_objective("t", [](const auto& e) { return e.final_state(0)[1] * e.parameters()[0]; }));
+        auto nlp = make_transcription(tname)->transcribe(pr);
+        const int n = nlp->num_variables(), m = nlp->num_constraints();
+        std::vector<double> x = nlp->initial_point();
+        for (int i = 0; i < n; ++i)
+          if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
+        std::vector<double> lambda(m);
+        for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
+        std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
+        nlp->jacobian(x.data(), jv.data());
+        nlp->hessian(x.data(), 0.9, lambda.data(), hv.data());
+        nlp->objective_gradient(x.data(), grad.data());
+        std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
         for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-          gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
-        return gg;
-      };
-      double worst = 0;
-      for (int i = 0; i < n; ++i) {
-        const double h = 1e-6;
-        auto xp = x, xm = x;
-        xp[i] += h;
-        xm[i] -= h;
-        nlp->constraints(xp.data(), gp.data());
-        nlp->constraints(xm.data(), gm.data());
-        for (int j = 0; j < m; ++j)
-          worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
-        worst = std::max(
-            worst, std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
-        const auto a = lgrad(xp), b = lgrad(xm);
-        for (int k = 0; k < n; ++k) worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
+          J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
+        for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
+          H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
+          if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+        }
+        auto lgrad = [&](std::vector<double> xx) {
+          std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
+          nlp->jacobian(xx.data(), jj.data());
+          nlp->objective_gradient(xx.data(), gg.data());
+          for (double& v : gg) v *= 0.9;
+          for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
+            gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+          return gg;
+        };
+        double worst = 0;
+        for (int i = 0; i < n; ++i) {
+          const double h = 1e-6;
+          auto xp = x, xm = x;
+          xp[i] += h;
+          xm[i] -= h;
+          nlp->constraints(xp.data(), gp.data());
+          nlp->constraints(xm.data(), gm.data());
+          for (int j = 0; j < m; ++j)
+            worst = std::max(worst, std::abs((gp[j] - gm[j]) / (2 * h) - J[j * n + i]));
+          worst = std::max(
+              worst, std::abs((nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h) - grad[i]));
+          const auto a = lgrad(xp), b = lgrad(xm);
+          for (int k = 0; k < n; ++k)
+            worst = std::max(worst, std::abs((a[k] - b[k]) / (2 * h) - H[k * n + i]));
+        }
+        EXPECT_LT(worst, 1e-6) << tname << ", " << phases << " phase(s), " << segments << " segment(s)";
+        // With one segment the parameters' Hessian entries are that segment's own, assigned, and the
+        // boundary function and objective add to them afterwards.
+        expect_scaled_as_formed(*nlp);
+        expect_every_entry_written(*nlp);
+        expect_linear_in_multipliers(*nlp);
       }
-      EXPECT_LT(worst, 1e-6) << tname << ", " << segments << " segment(s)";
-      // With one segment the parameters' Hessian entries are that segment's own, assigned, and the
-      // boundary function and objective add to them afterwards.
-      expect_scaled_as_formed(*nlp);
-      expect_every_entry_written(*nlp);
-      expect_linear_in_multipliers(*nlp);
-    }
 }
 }  // namespace
 
