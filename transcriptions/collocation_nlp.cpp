@@ -69,9 +69,12 @@ void weighted_hessian_of(const double* __restrict Hp, const double* w, int nq, i
   const int np = m * (m + 1) / 2;
   constexpr int kFixed = M * (M + 1) / 2;
   double fixed[M > 0 ? kFixed : 1];
-  thread_local std::vector<double> any;  // m > 16: per thread, not an allocation per call
-  if (M == 0) any.resize(np);
-  double* __restrict sum = M > 0 ? fixed : any.data();
+  double* __restrict sum = fixed;
+  if constexpr (M == 0) {
+    thread_local std::vector<double> any;  // m > 16: per thread, not an allocation per call
+    any.resize(np);
+    sum = any.data();
+  }
   std::fill(sum, sum + np, 0.0);
   for (int q = 0; q < nq; ++q) {
     const double wq = w[q];
