@@ -41,10 +41,12 @@ endif()
 # One shared library: problems, transcriptions and solvers register themselves from static
 # initialisers, which a shared library runs on load (a static archive would drop them).
 add_library(lobatto SHARED
+  framework/expression_tape.cpp
   framework/nlp.cpp
   framework/parallel_for.cpp
   framework/phase.cpp
   framework/problem.cpp
+  framework/problem_file.cpp
   framework/interrupt.cpp
   framework/propagate.cpp
   framework/refine.cpp
@@ -122,3 +124,7 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 include(cmake/Install.cmake)
+# The Python package (not in the sanitizer build: python3 would need the sanitizer runtime preloaded).
+if(NOT LOBATTO_SANITIZE)
+  add_subdirectory(python)
+endif()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
 #include "framework/interrupt.h"
+#include "framework/problem_file.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
@@ -30,7 +32,8 @@ const char* kUsage = R"(usage: lobatto <command> [options]
 
 commands:
   list                         problems (with cases and settings), transcriptions, solvers
-  solve PROBLEM [options]      solve a registered problem
+  solve PROBLEM [options]      solve a registered problem, or a problem file (FILE.lobatto.json,
+                               docs/problem-format.md)
   bench [options]              benchmarks (see 'lobatto bench --help')
   plot SOLUTION.json [--out DIR]
                                figures of a solution, PNG and SVG (see 'lobatto plot --help')
@@ -82,52 +85,52 @@ int cmd_list() {
   return 0;
 }
 
-void print_summary(const SolveOutcome& o) {
-  std::printf("problem        %s%s\n", o.request.problem.c_str(),
+void print_summary(std::FILE* f, const SolveOutcome& o) {
+  std::fprintf(f, "problem        %s%s\n", o.request.problem.c_str(),
               o.request.case_name.empty() ? "" : (" (case " + o.request.case_name + ")").c_str());
-  std::printf("transcription  %s, segments", o.transcription.c_str());
-  for (int s : o.segments) std::printf(" %d", s);
-  std::printf("\nsolver         %s: %s\n", o.request.solver.c_str(), o.result.message.c_str());
-  std::printf("status         %s\n", to_string(o.result.status).c_str());
-  std::printf("objective      %.10g", o.objective);
+  std::fprintf(f, "transcription  %s, segments", o.transcription.c_str());
+  for (int s : o.segments) std::fprintf(f, " %d", s);
+  std::fprintf(f, "\nsolver         %s: %s\n", o.request.solver.c_str(), o.result.message.c_str());
+  std::fprintf(f, "status         %s\n", to_string(o.result.status).c_str());
+  std::fprintf(f, "objective      %.10g", o.objective);
   if (auto p = o.problem.published_value())
-    std::printf("   (published %.8g, relative error %.2e)", *p, std::abs(o.objective - *p) / std::abs(*p));
-  std::printf("\niterations     %d\n", o.result.iterations);
+    std::fprintf(f, "   (published %.8g, relative error %.2e)", *p, std::abs(o.objective - *p) / std::abs(*p));
+  std::fprintf(f, "\niterations     %d\n", o.result.iterations);
   const double share = o.result.wall_seconds > 0 ? o.result.eval_seconds / o.result.wall_seconds : 0;
-  std::printf("time           %.3f s (%.0f%% in NLP evaluations, %.0f%% in derivatives)\n", o.result.wall_seconds,
+  std::fprintf(f, "time           %.3f s (%.0f%% in NLP evaluations, %.0f%% in derivatives)\n", o.result.wall_seconds,
               100 * share, o.result.wall_seconds > 0 ? 100 * o.result.derivative_seconds / o.result.wall_seconds : 0);
-  std::printf("NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n", o.variables,
+  std::fprintf(f, "NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n", o.variables,
               o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
-  std::printf("max violation  %.2e\n", o.result.max_violation);
+  std::fprintf(f, "max violation  %.2e\n", o.result.max_violation);
   if (o.presolve_violation_before >= 0)
-    std::printf("presolve       %s: scaled max violation %.2e -> %.2e\n", o.request.presolve.c_str(),
+    std::fprintf(f, "presolve       %s: scaled max violation %.2e -> %.2e\n", o.request.presolve.c_str(),
                 o.presolve_violation_before, o.presolve_violation_after);
   for (const auto& v : o.verification) {
     auto it = std::max_element(v.max_error.begin(), v.max_error.end());
     const size_t k = it - v.max_error.begin();
-    std::printf("verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it, v.states[k].c_str());
+    std::fprintf(f, "verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it, v.states[k].c_str());
   }
   if (!o.summary.empty()) {
     const ProblemInfo info = find_problem(o.request.problem);
     const ProblemCase* c = nullptr;
     for (const auto& pc : info.cases)
       if (pc.name == o.request.case_name) c = &pc;
-    std::printf("summary        %-32s %16s", "", "this solution");
-    if (c && !c->reference.empty()) std::printf("   %s", c->reference_source.c_str());
-    std::printf("\n");
+    std::fprintf(f, "summary        %-32s %16s", "", "this solution");
+    if (c && !c->reference.empty()) std::fprintf(f, "   %s", c->reference_source.c_str());
+    std::fprintf(f, "\n");
     for (const auto& [k, v] : o.summary.items()) {
       if (!v.is_number()) {
-        std::printf("               %-32s %s\n", k.c_str(), v.dump().c_str());
+        std::fprintf(f, "               %-32s %s\n", k.c_str(), v.dump().c_str());
         continue;
       }
-      std::printf("               %-32s %16.6g", k.c_str(), v.get<double>());
-      if (c && c->reference.count(k)) std::printf("   %.6g", c->reference.at(k));
-      std::printf("\n");
+      std::fprintf(f, "               %-32s %16.6g", k.c_str(), v.get<double>());
+      if (c && c->reference.count(k)) std::fprintf(f, "   %.6g", c->reference.at(k));
+      std::fprintf(f, "\n");
     }
   }
   if (!o.converged() && !o.worst.empty()) {
-    std::printf("largest violations:\n");
-    for (const auto& w : o.worst) std::printf("  %.3e  %s\n", w.value, w.name.c_str());
+    std::fprintf(f, "largest violations:\n");
+    for (const auto& w : o.worst) std::fprintf(f, "  %.3e  %s\n", w.value, w.name.c_str());
   }
 }
 
@@ -172,6 +175,7 @@ int cmd_solve(const std::vector<std::string>& args) {
     else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
   }
   if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
+  req.problem = resolve_problem(req.problem);  // a problem file: read and registered
   validate(req);
   if (plot) gnuplot::require();
   InterruptScope interrupt;  // Ctrl-C from here on stops the solve and keeps its last iterate
@@ -191,7 +195,7 @@ int cmd_solve(const std::vector<std::string>& args) {
   } else {
     o = solve(req);
   }
-  print_summary(o);
+  print_summary(stdout, o);
   std::filesystem::create_directories(out);
   const std::string target = out + "/solution.json";
   std::string written = target;
@@ -221,22 +225,38 @@ int cmd_solve(const std::vector<std::string>& args) {
 
 }  // namespace
 
+std::string summary_text(const SolveOutcome& o) {
+  char* buffer = nullptr;
+  size_t size = 0;
+  std::FILE* f = open_memstream(&buffer, &size);
+  if (!f) throw std::runtime_error("open_memstream failed");
+  print_summary(f, o);
+  std::fclose(f);
+  std::string text(buffer, size);
+  std::free(buffer);
+  return text;
+}
+
+int run_command(const std::vector<std::string>& arguments) {
+  std::vector<std::string> args = arguments;
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  if (cmd == "list") return cmd_list();
+  if (cmd == "solve") return cmd_solve(args);
+  if (cmd == "bench") return run_bench(args);
+  if (cmd == "plot") return run_plot(args);
+  if (cmd == "compare") return run_compare(args);
+  if (cmd == "sweep") return run_sweep(args);
+  throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, sweep, help");
+}
+
 int run_cli(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
-      std::fputs(kUsage, args.empty() ? stderr : stdout);
-      return args.empty() ? 2 : 0;
-    }
-    const std::string cmd = args[0];
-    args.erase(args.begin());
-    if (cmd == "list") return cmd_list();
-    if (cmd == "solve") return cmd_solve(args);
-    if (cmd == "bench") return run_bench(args);
-    if (cmd == "plot") return run_plot(args);
-    if (cmd == "compare") return run_compare(args);
-    if (cmd == "sweep") return run_sweep(args);
-    throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, sweep, help");
+    return run_command(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const InputError& e) {
     std::fprintf(stderr, "lobatto: %s\n", e.what());
     return 2;

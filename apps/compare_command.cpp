@@ -21,6 +21,7 @@
 
 #include "apps/gnuplot.h"
 #include "apps/arguments.h"
+#include "framework/problem_file.h"
 #include "framework/errors.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
@@ -311,6 +312,7 @@ int run_compare(const std::vector<std::string>& args) {
   }
   if (base.problem.empty()) throw InputError("compare needs a problem name; 'lobatto list' shows them");
   if (sweep && !meshes.empty()) throw InputError("--segments and --sweep exclude each other");
+  base.problem = resolve_problem(base.problem);
   find_problem(base.problem);
   if (transcriptions.empty())
     for (const auto* e : transcription_registry().list()) transcriptions.push_back(e->name);

@@ -10,6 +10,7 @@
 #include "apps/sweep_local.h"
 #include "apps/sweep_mpi.h"
 #include "apps/sweep_plan.h"
+#include "framework/problem_file.h"
 #include "framework/errors.h"
 
 namespace lobatto {
@@ -68,6 +69,7 @@ int run_sweep(const std::vector<std::string>& args) {
     // clang-format on
   }
   if (base.problem.empty()) throw InputError("sweep needs a problem name; 'lobatto list' shows them");
+  base.problem = resolve_problem(base.problem);
   if (out.empty()) throw InputError("--out needs a folder name");
   base.solver_options.quiet = true;  // many solves at once: progress per point, not per iteration
   SweepPlan plan = make_plan(base, grid, out);

@@ -11,6 +11,7 @@
 
 #include "apps/arguments.h"
 #include "apps/csv_field.h"
+#include "framework/problem_file.h"
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
 #include "framework/scaling.h"
@@ -153,6 +154,7 @@ int run_bench(const std::vector<std::string>& args) {
     } else
       throw InputError("unknown option '" + a + "' for bench; see 'lobatto bench --help'");
   }
+  for (auto& p : problems) p = resolve_problem(p);  // problem files read and registered
   for (const auto& p : problems) find_problem(p);
   for (const auto& t : transcriptions) make_transcription(t);
   // NAME[:KEY=VALUE...]: the back end and the options of its rows, checked before any solve.

@@ -205,4 +205,31 @@ std::vector<Phase::BoundaryPiece> Phase::boundary_constraints(int np) const {
   return r;
 }
 
+Phase::Phase(std::string name, PrebuiltFunction dynamics) : name_(std::move(name)), dynamics_(std::move(dynamics.make)) {}
+
+Phase& Phase::path(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  path_.push_back({name, std::move(g.make), lower, upper});
+  return *this;
+}
+
+Phase& Phase::integral_cost(PrebuiltFunction l) {
+  integrand_ = std::move(l.make);
+  return *this;
+}
+
+Phase& Phase::initial(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  boundary_.push_back({name, std::move(g.make), lower, upper, Ends::initial});
+  return *this;
+}
+
+Phase& Phase::final(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  boundary_.push_back({name, std::move(g.make), lower, upper, Ends::final});
+  return *this;
+}
+
+Phase& Phase::boundary(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  boundary_.push_back({name, std::move(g.make), lower, upper, Ends::both});
+  return *this;
+}
+
 }  // namespace lobatto

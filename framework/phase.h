@@ -39,11 +39,21 @@ struct ConstraintSpec {
 // Builds the differentiable function once the sizes (states, controls, parameters) are known.
 using FunctionFactory = std::function<SmoothFunctionPtr(int nx, int nu, int np)>;
 
+// A piece given as a differentiable function already (an expression graph's, see
+// framework/expression_tape.h) instead of a templated functor. A distinct type, so that passing a
+// lambda never considers it.
+struct PrebuiltFunction {
+  FunctionFactory make;
+};
+
 class Phase {
  public:
   // Dynamics: f(x, u, t, dx) or f(x, u, p, t, dx), x/u/p pointers to T, t a T.
   template <class Dynamics>
   Phase(std::string name, Dynamics dynamics);
+  // The prebuilt forms take the same inputs z as the functor forms below, as SmoothFunctions:
+  // dynamics and path constraints [x, u, p, t], boundary functions as boundary_constraints() says.
+  Phase(std::string name, PrebuiltFunction dynamics);
 
   Phase& states(std::vector<VariableSpec> s);
   Phase& controls(std::vector<VariableSpec> c);
@@ -74,6 +84,9 @@ class Phase {
   // lower <= g(x0, t0, xf, tf, p) <= upper, a scalar function of both ends.
   template <class G>
   Phase& boundary(const std::string& name, G g, double lower, double upper);
+  Phase& initial(const std::string& name, PrebuiltFunction g, double lower, double upper);
+  Phase& final(const std::string& name, PrebuiltFunction g, double lower, double upper);
+  Phase& boundary(const std::string& name, PrebuiltFunction g, double lower, double upper);
 
   // lower <= g(x, u, t) <= upper (or g(x, u, p, t)) at every point where a control is a variable.
   template <class G>
@@ -81,6 +94,8 @@ class Phase {
   // Adds the integral of L(x, u, t) (or L(x, u, p, t)) over the phase to the objective.
   template <class L>
   Phase& integral_cost(L l);
+  Phase& path(const std::string& name, PrebuiltFunction g, double lower, double upper);
+  Phase& integral_cost(PrebuiltFunction l);
 
   // n segments: uniform, or distributed by the grading when one is set.
   Phase& segments(int n);

@@ -18,6 +18,14 @@ Problem& Problem::parameter(const std::string& name, double lower, double upper,
   return *this;
 }
 
+Problem& Problem::link(const std::string& from, const std::string& to, const std::string& name, int outputs,
+                       PrebuiltFunction f, std::vector<double> lower, std::vector<double> upper) {
+  phase_index(from);
+  phase_index(to);
+  linkages_.push_back({name, from, to, outputs, std::move(lower), std::move(upper), std::move(f.make)});
+  return *this;
+}
+
 Problem& Problem::link_continuity(const std::string& from, const std::string& to) {
   const Phase& a = phases_.at(phase_index(from));
   const Phase& b = phases_.at(phase_index(to));

@@ -125,6 +125,9 @@ class Problem {
   template <class F>
   Problem& link(const std::string& from, const std::string& to, const std::string& name, int outputs, F f,
                 std::vector<double> lower, std::vector<double> upper);
+  // The same with f prebuilt: a function of z = [xa, ta, xb, tb, p] for the sizes (nxa, nxb, np).
+  Problem& link(const std::string& from, const std::string& to, const std::string& name, int outputs,
+                PrebuiltFunction f, std::vector<double> lower, std::vector<double> upper);
   // Equal states (by name) and times across the junction.
   Problem& link_continuity(const std::string& from, const std::string& to);
 

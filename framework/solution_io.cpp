@@ -80,10 +80,13 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   std::filesystem::rename(tmp, path);
 }
 
-void write_solution(const SolveOutcome& o, const std::string& dir) {
+void write_solution(const SolveOutcome& o, const std::string& dir) { write_solution_json(solution_json(o), dir); }
+
+void write_solution_json(const nlohmann::json& solution, const std::string& dir) {
+  const Trajectory t = trajectory_from_json(solution, "the solution");
   std::filesystem::create_directories(dir);
-  write_file_atomically(dir + "/solution.json", solution_json(o).dump(1) + "\n");
-  for (const auto& p : o.trajectory.phases) {
+  write_file_atomically(dir + "/solution.json", solution.dump(1) + "\n");
+  for (const auto& p : t.phases) {
     std::ostringstream csv;
     csv.precision(17);
     csv << "time";
@@ -129,9 +132,13 @@ Trajectory read_trajectory(const std::string& path) {
   } catch (const std::exception& e) {
     throw InputError("'" + path + "' is not valid JSON: " + e.what());
   }
+  return trajectory_from_json(j, "'" + path + "'");
+}
+
+Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& origin) {
   // (not j.value(): that throws a json type_error for a document or "format" of another type)
   if (!j.is_object() || !j.contains("format") || j["format"] != "lobatto-solution/1")
-    throw InputError("'" + path + "' is not a lobatto-solution/1 file");
+    throw InputError(origin + " is not a lobatto-solution/1 file");
   Trajectory t;
   try {
   for (const auto& ph : j.at("phases")) {
@@ -146,20 +153,20 @@ Trajectory read_trajectory(const std::string& path) {
   }
   if (j.contains("parameters")) t.parameters = j["parameters"].get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {
-    throw InputError("'" + path + "' is not a complete solution: " + e.what());
+    throw InputError(origin + " is not a complete solution: " + e.what());
   }
   for (const auto& p : t.phases)
     if (p.time.empty() || p.states.size() != p.time.size() || p.controls.size() != p.time.size())
-      throw InputError("'" + path + "': phase '" + p.name + "' has time, states and controls of unequal length");
+      throw InputError(origin + ": phase '" + p.name + "' has time, states and controls of unequal length");
   // A short row would be read past by the warm start's interpolation.
   for (const auto& p : t.phases) {
     for (const auto& row : p.states)
       if (row.size() != p.state_names.size())
-        throw InputError("'" + path + "': phase '" + p.name + "' has a state row of " + std::to_string(row.size()) +
+        throw InputError(origin + ": phase '" + p.name + "' has a state row of " + std::to_string(row.size()) +
                          " values for " + std::to_string(p.state_names.size()) + " states");
     for (const auto& row : p.controls)
       if (row.size() != p.control_names.size())
-        throw InputError("'" + path + "': phase '" + p.name + "' has a control row of " + std::to_string(row.size()) +
+        throw InputError(origin + ": phase '" + p.name + "' has a control row of " + std::to_string(row.size()) +
                          " values for " + std::to_string(p.control_names.size()) + " controls");
   }
   return t;

@@ -12,10 +12,14 @@ namespace lobatto {
 nlohmann::json solution_json(const SolveOutcome& outcome);
 // Writes DIR/solution.json and DIR/<phase>.csv, each atomically (temporary file, then rename).
 void write_solution(const SolveOutcome& outcome, const std::string& dir);
+// The same files from a solution.json's content (a solution read back, or built elsewhere).
+void write_solution_json(const nlohmann::json& solution, const std::string& dir);
 // The segment fractions of every phase of a solution.json (to repeat a solve on its mesh).
 std::vector<std::vector<double>> read_mesh(const std::string& path);
 // Reads the trajectory of a solution.json (for warm starts).
 Trajectory read_trajectory(const std::string& path);
+// The same from a solution.json's content; `origin` names it in messages.
+Trajectory trajectory_from_json(const nlohmann::json& solution, const std::string& origin);
 void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace lobatto

@@ -14,7 +14,7 @@ packages=(
   nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
-  python3
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   gnuplot-nox
   libopenmpi-dev openmpi-bin
 )

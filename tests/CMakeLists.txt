@@ -13,8 +13,13 @@ add_executable(lobatto_tests
   test_second_order_jet.cpp
   test_parallel_for.cpp
   test_input_subset.cpp
+  test_expression_tape.cpp
+  test_problem_files.cpp
+  # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
+  ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
 )
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(lobatto_tests PRIVATE LOBATTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(lobatto_tests DISCOVERY_TIMEOUT 60)
