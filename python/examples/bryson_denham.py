@@ -23,4 +23,4 @@ def problem():
 
 
 if __name__ == "__main__":
-    print(lo.solve(problem(), quiet=True).summary_text())
+    print(lo.solve(problem(), quiet=True).summary_text(), end="")
