@@ -37,23 +37,18 @@ def _problem_name(problem):
 
 
 def _segments(segments):
-    if isinstance(segments, bool):
-        raise InputError("segments must be an integer or a list of integers, got %r" % (segments,))
-    if isinstance(segments, int):
-        return [segments]
-    try:
-        values = list(segments)
-    except TypeError:
-        raise InputError("segments must be an integer or a list of integers, got %r" % (segments,)) from None
-    result = []
-    for n in values:
+    """An integer, or one per phase, as a list of ints."""
+    def one(n):
         try:
             if isinstance(n, bool):
                 raise TypeError
-            result.append(operator.index(n))
+            return operator.index(n)
         except TypeError:
-            raise InputError("segments must be integers, got %r" % (n,)) from None
-    return result
+            raise InputError("segments must be an integer or a list of integers, got %r" % (segments,)) from None
+
+    if isinstance(segments, (list, tuple)) or (hasattr(segments, "__iter__") and not isinstance(segments, str)):
+        return [one(n) for n in segments]
+    return [one(segments)]
 
 
 def _guess_text(guess):
