@@ -94,11 +94,10 @@ target_link_libraries(lobatto
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers Threads::Threads
   PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_include_directories(lobatto SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
-# The per-thread scratch of the point evaluations (framework/smooth_function.h, input_subset.h,
-# the transcriptions' buffers) is read at every point: initial-exec TLS reads it at a fixed offset
-# from the thread pointer instead of through __tls_get_addr. The library's own is a few hundred
-# bytes, within what glibc keeps for a library loaded later by dlopen.
-target_compile_options(lobatto PRIVATE -ftls-model=initial-exec)
+# No -ftls-model=initial-exec for the per-thread scratch of the point evaluations: python3 loads
+# liblobatto.so with dlopen (the extension lobatto._lobatto), and its 16 KB of thread-locals do not
+# fit the static TLS that glibc keeps for libraries loaded that way ("cannot allocate memory in
+# static TLS block"). docs/solvers.md has what the model was worth.
 # `mpirun lobatto sweep`: apps/sweep_mpi.cpp alone sees mpi.h and LOBATTO_WITH_MPI (an object
 # library, so the MPI compile flags stay out of every other file); liblobatto.so links libmpi
 # PRIVATE, like Ipopt. Without MPI the same file refuses to run under mpirun.
@@ -128,3 +127,10 @@ include(cmake/Install.cmake)
 if(NOT LOBATTO_SANITIZE)
   add_subdirectory(python)
 endif()
+
+# The tutorial's program (docs/examples/double_integrator), also built in the tree:
+# bench/python_vs_compiled.py times it against the same problem built in Python.
+add_executable(lobatto_tutorial docs/examples/double_integrator/main.cpp docs/examples/double_integrator/double_integrator.cpp)
+set_target_properties(lobatto_tutorial PROPERTIES OUTPUT_NAME double_integrator
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+target_link_libraries(lobatto_tutorial PRIVATE lobatto)

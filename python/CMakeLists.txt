@@ -1,6 +1,11 @@
 # The Python package: python/lobatto/*.py and the extension _lobatto (extension.cpp), assembled in
 # BUILD/python/lobatto so that PYTHONPATH=BUILD/python imports it, and installed under
 # LOBATTO_PYTHON_INSTALL_DIR (where Debian's python3 looks for a prefix's packages).
+# Debian's python3, for which python3-numpy and python3-pytest are installed (not another one first
+# on PATH, such as a pyenv shim).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG QUIET)
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
