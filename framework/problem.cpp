@@ -14,7 +14,11 @@ Problem& Problem::add(Phase phase) {
 }
 
 Problem& Problem::parameter(const std::string& name, double lower, double upper, double guess) {
-  parameters_.push_back({name, lower, upper, guess});
+  return parameter(name, lower, upper, guess, 0.0);
+}
+
+Problem& Problem::parameter(const std::string& name, double lower, double upper, double guess, double scale) {
+  parameters_.push_back({name, lower, upper, guess, scale});
   return *this;
 }
 

@@ -120,6 +120,8 @@ class Problem {
  public:
   Problem& add(Phase phase);
   Problem& parameter(const std::string& name, double lower, double upper, double guess);
+  // scale: the parameter's scale factor (0: chosen automatically, as for a VariableSpec).
+  Problem& parameter(const std::string& name, double lower, double upper, double guess, double scale);
 
   // lower <= f(x_from(tf), tf, x_to(t0), t0, p) <= upper, f writing `outputs` values.
   template <class F>

@@ -349,7 +349,13 @@ struct ParamF {
   std::string name;
   Num lower, upper, guess, scale;
 };
+struct CheckF {
+  Num value;
+  Num lower, upper;
+  std::string message;
+};
 struct FileProblem {
+  std::vector<CheckF> checks;
   std::vector<PhaseF> phases;
   std::vector<ParamF> parameters;
   std::vector<LinkF> links;
@@ -444,7 +450,11 @@ GuessF parse_guess(const json& j, const std::string& path, const Sizes& s, int n
   GuessF g;
   g.time = nums(member(j, "time", path), path + ".time", s, -1);
   const json& xs = array(member(j, "states", path), path + ".states");
-  const json& us = array(member(j, "controls", path), path + ".controls");
+  const json no_controls = json::array();
+  json empty_rows = json::array();
+  if (nu == 0 && !present(j, "controls"))
+    for (size_t k = 0; k < g.time.size(); ++k) empty_rows.push_back(no_controls);
+  const json& us = nu == 0 && !present(j, "controls") ? empty_rows : array(member(j, "controls", path), path + ".controls");
   if (xs.size() != g.time.size() || us.size() != g.time.size())
     fail(path, "time, states and controls must have one entry per point (" + std::to_string(g.time.size()) +
                    " times, " + std::to_string(xs.size()) + " states, " + std::to_string(us.size()) + " controls)");
@@ -504,6 +514,19 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     }
   }
 
+  if (present(doc, "checks")) {
+    const json& a = array(doc["checks"], "checks");
+    for (size_t k = 0; k < a.size(); ++k) {
+      const std::string p = at("checks", k);
+      CheckF c;
+      c.message = text(member(a[k], "message", p), p + ".message");
+      c.value = parse_num(member(a[k], "value", p), p + ".value", s);
+      c.lower = num_or_null(a[k], "lower", p, s);
+      c.upper = num_or_null(a[k], "upper", p, s);
+      f.checks.push_back(std::move(c));
+    }
+  }
+
   // Sizes first: every graph is checked against them.
   const json& phases = array(member(doc, "phases", "document"), "phases");
   if (phases.empty()) fail("phases", "a problem needs at least one phase");
@@ -540,7 +563,7 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     PhaseF& ph = f.phases[i];
     const int nx = s.nx[i];
     if (present(j, "initial_time")) ph.t0 = parse_time(j["initial_time"], p + ".initial_time", s);
-    if (present(j, "final_time")) ph.tf = parse_time(j["final_time"], p + ".final_time", s);
+    ph.tf = parse_time(member(j, "final_time", p), p + ".final_time", s);
     auto ends = [&](const char* key, std::vector<Num>& lo, std::vector<Num>& up) {
       lo.assign(nx, Num{true, 0, nullptr});
       up.assign(nx, Num{true, 0, nullptr});
@@ -700,10 +723,21 @@ VariableSpec variable(const VarF& v, const Settings& s) {
 }
 
 Problem make_problem(const FileProblem& f, const Settings& settings) {
+  for (const auto& c : f.checks) {
+    const double v = c.value.get(settings, kFree);
+    const double lo = c.lower.get(settings, -kInf), up = c.upper.get(settings, kInf);
+    if (!(v >= lo && v <= up)) {
+      std::ostringstream m;
+      m.precision(10);
+      m << c.message << " (got " << v << ")";
+      throw InputError(m.str());
+    }
+  }
   Problem problem;
   const Sizes& s = f.sizes;
   for (const auto& q : f.parameters)
-    problem.parameter(q.name, q.lower.get(settings, -kInf), q.upper.get(settings, kInf), q.guess.get(settings, kFree));
+    problem.parameter(q.name, q.lower.get(settings, -kInf), q.upper.get(settings, kInf), q.guess.get(settings, kFree),
+                      q.scale.get(settings, 0.0));
   for (size_t i = 0; i < f.phases.size(); ++i) {
     const PhaseF& ph = f.phases[i];
     const int pi = static_cast<int>(i);
@@ -766,7 +800,10 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
   for (const auto& [a, b] : f.continuity) problem.link_continuity(s.phases[a], s.phases[b]);
   if (f.maximize) problem.maximize(objective(f, settings));
   else problem.minimize(objective(f, settings));
-  if (f.published) problem.published_optimum(f.published->get(settings, kFree), f.published_source);
+  if (f.published) {  // null, or NaN for these settings: no published value
+    const double v = f.published->get(settings, kFree);
+    if (!std::isnan(v)) problem.published_optimum(v, f.published_source);
+  }
   return problem;
 }
 

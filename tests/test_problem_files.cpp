@@ -152,6 +152,38 @@ TEST(ProblemFiles, MalformedDocumentsAreRefusedNamingTheField) {
   EXPECT_REFUSED(d, "one entry per point");
 }
 
+TEST(ProblemFiles, ChecksOnTheSettingsRefuseBeforeAnySolve) {
+  json d = small_problem();
+  d["checks"] = json::parse(R"([{"message": "setting 'distance' must be at least 1", "value": {"nodes": [["s", "distance"]],
+      "outputs": [0]}, "lower": 1, "upper": null}])");
+  const ProblemInfo info = problem_info_from_json(d, "doc");
+  Settings s(info.settings);
+  s.set("distance", "0.5");
+  try {
+    info.make(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "setting 'distance' must be at least 1 (got 0.5)");
+  }
+  s.set("distance", "1");
+  EXPECT_NO_THROW(info.make(s));
+  d["checks"][0]["lower"] = 5;  // the defaults themselves fail: refused when the file is read
+  EXPECT_REFUSED(d, "setting 'distance' must be at least 1 (got 4)");
+}
+
+TEST(ProblemFiles, ParameterScalesAndAMissingPublishedValue) {
+  json d = small_problem();
+  d["parameters"] = json::parse(R"([{"name": "T", "lower": 0, "upper": 10, "guess": 4, "scale": 2.5}])");
+  d["published_optimum"] = json::parse(R"({"value": null, "source": "none here"})");
+  const ProblemInfo info = problem_info_from_json(d, "doc");
+  const Problem p = info.make(Settings(info.settings));
+  ASSERT_EQ(p.parameters().size(), 1u);
+  EXPECT_EQ(p.parameters()[0].scale, 2.5);
+  EXPECT_FALSE(p.published_value().has_value());
+  d["phases"][0].erase("final_time");
+  EXPECT_REFUSED(d, "phases[0]: has no 'final_time'");
+}
+
 TEST(ProblemFiles, ACompiledInNameIsRefusedAndALaterFileReplacesAnEarlierOne) {
   json d = small_problem();
   d["name"] = "brachistochrone";

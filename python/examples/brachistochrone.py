@@ -10,6 +10,7 @@ def problem():
     p = lo.Problem("brachistochrone-py",
                    description="brachistochrone, minimum time from (0,10) to x=10, y=5 (published tf = 1.80160 s)")
     g = p.setting("g", 9.80665, "gravitational acceleration, m/s^2")
+    p.check("setting 'g' must be positive", g > 0, lower=1)
     descent = p.phase("descent")
     descent.states([("x", 0, 10), ("y", 0, 10), ("v", 0, 100)])
     descent.controls([("theta", 0, math.pi)])

@@ -7,6 +7,8 @@ def problem():
     p = lo.Problem("bryson-denham-py",
                    description="Bryson-Denham state-constrained double integrator (J* = 4/(9 l) = 4 for l = 1/9)")
     l = p.setting("limit", "0.111111111111111111", "the bound l on x")
+    p.check("setting 'limit' must be in (0, 1/6] (the constrained-arc regime)", l > 0, lower=1)
+    p.check("setting 'limit' must be in (0, 1/6] (the constrained-arc regime)", l, upper=1.0 / 6.0)
     arc = p.phase("arc")
     arc.states([("x", -10, l), ("v", -10, 10)])
     arc.controls([("u", -100, 100)])

@@ -13,6 +13,9 @@ def problem():
                                "(J* = 4 + 4 sqrt2/3 = 5.885618)")
     L = p.setting("distance", 4, "distance L to travel, rest to rest")
     vmax = p.setting("vmax", 1, "speed limit")
+    p.check("setting 'vmax' must be positive", vmax > 0, lower=1)
+    p.check("setting 'distance' must be at least (4 sqrt 2 / 3) vmax^2 (so that the speed limit is reached)",
+            L - 4.0 * math.sqrt(2.0) / 3.0 * vmax * vmax, lower=0)
     p.parameter("T", 0.1, 100, L / vmax)
     move = p.phase("move")
     move.states([("x", -L, 2 * L), ("v", -2 * vmax, 2 * vmax)])

@@ -548,6 +548,7 @@ class Problem:
         self._objective = integral_costs_only()
         self._sense = "minimize"
         self._published = None
+        self._checks = []  # (message, value, lower, upper)
         self._default_transcription = None
         self._default_segments = {}
 
@@ -630,6 +631,13 @@ class Problem:
         self._objective, self._sense = Objective.of(objective, description), "maximize"
         return self
 
+    def check(self, message, value, lower=None, upper=None):
+        """A condition on the settings, checked before any solve: lower <= value <= upper, value an
+        expression of settings; otherwise the solve is refused (exit 2, lobatto.InputError) with
+        `message` and the value, e.g. check("setting 'g' must be positive", g, lower=1e-300)."""
+        self._checks.append((message, value, lower, upper))
+        return self
+
     def published_optimum(self, value, source):
         """The published optimal objective (a number or an expression of settings)."""
         self._published = (value, source)
@@ -710,6 +718,12 @@ class Problem:
             with tracing("objective"):
                 mayer = _graph.graph([value], _graph.endpoint_leaves(every, every))
         j["objective"] = {"sense": self._sense, "mayer": mayer, "description": description}
+        if self._checks:
+            j["checks"] = [{"message": m,
+                            "value": _graph.number(v, "check '%s'" % m),
+                            "lower": _graph.number(lo, "check '%s' lower bound" % m, "lower"),
+                            "upper": _graph.number(up, "check '%s' upper bound" % m, "upper")}
+                           for m, v, lo, up in self._checks]
         if self._published is not None:
             value, source = self._published
             j["published_optimum"] = {"value": _graph.number(value, "published optimum"), "source": source}

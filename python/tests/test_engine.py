@@ -52,6 +52,19 @@ def test_a_setting_changes_the_python_problem_as_the_compiled_one(engine):
     assert relative(py.objective, 4 / 0.9) < 1e-3
 
 
+def test_settings_outside_the_examples_checks_are_refused_like_the_compiled_ones(engine, cli, tmp_path):
+    with pytest.raises(lo.InputError, match=r"setting 'limit' must be in \(0, 1/6\] \(the constrained-arc regime\) \(got 0.5\)"):
+        lo.solve(bryson_denham.problem(), settings={"limit": 0.5}, quiet=True)
+    with pytest.raises(lo.InputError, match="setting 'limit' must be in"):
+        lo.solve("bryson-denham", settings={"limit": 0.5}, quiet=True)
+    with pytest.raises(lo.InputError, match="setting 'g' must be positive"):
+        lo.solve(brachistochrone.problem(), settings={"g": -1}, quiet=True)
+    r = subprocess.run([cli, "solve", os.path.join(EXAMPLES, "double_integrator.lobatto.json"), "--set", "distance=1",
+                        "--out", str(tmp_path / "bad")], capture_output=True, text=True)
+    assert r.returncode == 2 and "setting 'distance' must be at least" in r.stderr, r.stderr
+    assert not (tmp_path / "bad").exists()
+
+
 def test_the_two_phase_orbit_raising_is_the_single_phase_on_40_segments(engine):
     # Not on trapezoid: there the control at the junction, one variable of the single phase, is
     # two (each phase's end), a different NLP whose optimum is 9e-5 higher.
