@@ -10,6 +10,7 @@ build=$(cd "${1:-$repo/build}" && pwd)
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 ln -s "$build" "$scratch/build"
+ln -s "$repo/python" "$scratch/python"  # the problem files of docs/python.md
 mkdir -p "$scratch/docs"
 commands=$(python3 - "$repo" <<'PY'
 import glob, os, re, sys

@@ -47,6 +47,19 @@ if env -u LD_LIBRARY_PATH "$prefix/bin/lobatto" list >"$work/log" 2>&1 && grep -
 ldd "$prefix/bin/lobatto" | grep -F "$prefix/bin/../lib/liblobatto.so" >/dev/null && pass ||
   { ldd "$prefix/bin/lobatto" >"$work/log"; fail "installed lobatto does not load the installed liblobatto.so"; }
 
+# The Python package: where Debian's python3 looks for a prefix's packages, its extension finding
+# the installed library through its RPATH (not the build tree: no PYTHONPATH, no LD_LIBRARY_PATH).
+pydir=$(ls -d "$prefix"/lib/python3*/dist-packages 2>/dev/null | head -1)
+if [ -n "$pydir" ] && [ -e "$pydir/lobatto/__init__.py" ] && ls "$pydir"/lobatto/_lobatto*.so >/dev/null 2>&1; then
+  pass; else fail "the Python package is not installed under $prefix/lib/python3*/dist-packages"; fi
+if (cd "$work" && env -u LD_LIBRARY_PATH PYTHONPATH="$pydir" /usr/bin/python3 -c "
+import lobatto as lo
+assert lo.__file__.startswith('$pydir'), lo.__file__
+s = lo.solve('brachistochrone', quiet=True)
+assert s.converged and abs(s.objective - 1.8016) < 1e-3, s.objective
+" >"$work/log" 2>&1) && ldd "$pydir"/lobatto/_lobatto*.so | grep -qF "$prefix/"; then
+  pass; else cat "$work/log"; ldd "$pydir"/lobatto/_lobatto*.so; fail "the installed Python package does not solve with the installed library"; fi
+
 # The example, configured against the prefix only.
 ex=$work/example
 launcher_args=()
