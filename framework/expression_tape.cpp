@@ -14,23 +14,33 @@ struct OpName {
   int arity;
 };
 constexpr OpName kOps[] = {
-    {"add", TapeOp::add, 2},     {"sub", TapeOp::sub, 2},     {"mul", TapeOp::mul, 2},
-    {"div", TapeOp::div, 2},     {"pow", TapeOp::pow, 2},     {"atan2", TapeOp::atan2, 2},
-    {"fmin", TapeOp::fmin, 2},   {"fmax", TapeOp::fmax, 2},   {"hypot", TapeOp::hypot, 2},
-    {"neg", TapeOp::neg, 1},     {"sin", TapeOp::sin, 1},     {"cos", TapeOp::cos, 1},
-    {"tan", TapeOp::tan, 1},     {"asin", TapeOp::asin, 1},   {"acos", TapeOp::acos, 1},
-    {"atan", TapeOp::atan, 1},   {"sinh", TapeOp::sinh, 1},   {"cosh", TapeOp::cosh, 1},
-    {"tanh", TapeOp::tanh, 1},   {"exp", TapeOp::exp, 1},     {"log", TapeOp::log, 1},
-    {"sqrt", TapeOp::sqrt, 1},   {"abs", TapeOp::abs, 1},     {"lt", TapeOp::lt, 2},
-    {"le", TapeOp::le, 2},       {"gt", TapeOp::gt, 2},       {"ge", TapeOp::ge, 2},
+    {"add", TapeOp::add, 2},         {"sub", TapeOp::sub, 2},   {"mul", TapeOp::mul, 2},
+    {"div", TapeOp::div, 2},         {"pow", TapeOp::pow, 2},   {"atan2", TapeOp::atan2, 2},
+    {"fmin", TapeOp::fmin, 2},       {"fmax", TapeOp::fmax, 2}, {"hypot", TapeOp::hypot, 2},
+    {"neg", TapeOp::neg, 1},         {"sin", TapeOp::sin, 1},   {"cos", TapeOp::cos, 1},
+    {"tan", TapeOp::tan, 1},         {"asin", TapeOp::asin, 1}, {"acos", TapeOp::acos, 1},
+    {"atan", TapeOp::atan, 1},       {"sinh", TapeOp::sinh, 1}, {"cosh", TapeOp::cosh, 1},
+    {"tanh", TapeOp::tanh, 1},       {"exp", TapeOp::exp, 1},   {"log", TapeOp::log, 1},
+    {"sqrt", TapeOp::sqrt, 1},       {"abs", TapeOp::abs, 1},   {"lt", TapeOp::lt, 2},
+    {"le", TapeOp::le, 2},           {"gt", TapeOp::gt, 2},     {"ge", TapeOp::ge, 2},
     {"if_else", TapeOp::if_else, 3},
 };
 
 bool is_binary(TapeOp op) {
   switch (op) {
-    case TapeOp::add: case TapeOp::sub: case TapeOp::mul: case TapeOp::div: case TapeOp::pow:
-    case TapeOp::atan2: case TapeOp::fmin: case TapeOp::fmax: case TapeOp::hypot:
-    case TapeOp::lt: case TapeOp::le: case TapeOp::gt: case TapeOp::ge:
+    case TapeOp::add:
+    case TapeOp::sub:
+    case TapeOp::mul:
+    case TapeOp::div:
+    case TapeOp::pow:
+    case TapeOp::atan2:
+    case TapeOp::fmin:
+    case TapeOp::fmax:
+    case TapeOp::hypot:
+    case TapeOp::lt:
+    case TapeOp::le:
+    case TapeOp::gt:
+    case TapeOp::ge:
       return true;
     default:
       return false;
@@ -71,22 +81,53 @@ int ExpressionTape::unary(TapeOp op, int a) {
   if (x.op == TapeOp::constant) {
     double v = x.value;
     switch (op) {
-      case TapeOp::neg: v = -v; break;
-      case TapeOp::sin: v = std::sin(v); break;
-      case TapeOp::cos: v = std::cos(v); break;
-      case TapeOp::tan: v = std::tan(v); break;
-      case TapeOp::asin: v = std::asin(v); break;
-      case TapeOp::acos: v = std::acos(v); break;
-      case TapeOp::atan: v = std::atan(v); break;
-      case TapeOp::sinh: v = std::sinh(v); break;
-      case TapeOp::cosh: v = std::cosh(v); break;
-      case TapeOp::tanh: v = std::tanh(v); break;
-      case TapeOp::exp: v = std::exp(v); break;
-      case TapeOp::log: v = std::log(v); break;
-      case TapeOp::sqrt: v = std::sqrt(v); break;
-      case TapeOp::abs: v = std::abs(v); break;
-      case TapeOp::square: v = v * v; break;
-      default: throw std::logic_error("not a unary tape operation");
+      case TapeOp::neg:
+        v = -v;
+        break;
+      case TapeOp::sin:
+        v = std::sin(v);
+        break;
+      case TapeOp::cos:
+        v = std::cos(v);
+        break;
+      case TapeOp::tan:
+        v = std::tan(v);
+        break;
+      case TapeOp::asin:
+        v = std::asin(v);
+        break;
+      case TapeOp::acos:
+        v = std::acos(v);
+        break;
+      case TapeOp::atan:
+        v = std::atan(v);
+        break;
+      case TapeOp::sinh:
+        v = std::sinh(v);
+        break;
+      case TapeOp::cosh:
+        v = std::cosh(v);
+        break;
+      case TapeOp::tanh:
+        v = std::tanh(v);
+        break;
+      case TapeOp::exp:
+        v = std::exp(v);
+        break;
+      case TapeOp::log:
+        v = std::log(v);
+        break;
+      case TapeOp::sqrt:
+        v = std::sqrt(v);
+        break;
+      case TapeOp::abs:
+        v = std::abs(v);
+        break;
+      case TapeOp::square:
+        v = v * v;
+        break;
+      default:
+        throw std::logic_error("not a unary tape operation");
     }
     return constant(v);
   }
@@ -101,20 +142,34 @@ int ExpressionTape::binary(TapeOp op, int a, int b) {
   if (cx && cy) {
     const double u = x.value, v = y.value;
     switch (op) {
-      case TapeOp::add: return constant(u + v);
-      case TapeOp::sub: return constant(u - v);
-      case TapeOp::mul: return constant(u * v);
-      case TapeOp::div: return constant(u / v);
-      case TapeOp::pow: return constant(std::pow(u, v));
-      case TapeOp::atan2: return constant(std::atan2(u, v));
-      case TapeOp::fmin: return constant(std::fmin(u, v));
-      case TapeOp::fmax: return constant(std::fmax(u, v));
-      case TapeOp::hypot: return constant(std::hypot(u, v));
-      case TapeOp::lt: return constant(u < v ? 1.0 : 0.0);
-      case TapeOp::le: return constant(u <= v ? 1.0 : 0.0);
-      case TapeOp::gt: return constant(u > v ? 1.0 : 0.0);
-      case TapeOp::ge: return constant(u >= v ? 1.0 : 0.0);
-      default: break;
+      case TapeOp::add:
+        return constant(u + v);
+      case TapeOp::sub:
+        return constant(u - v);
+      case TapeOp::mul:
+        return constant(u * v);
+      case TapeOp::div:
+        return constant(u / v);
+      case TapeOp::pow:
+        return constant(std::pow(u, v));
+      case TapeOp::atan2:
+        return constant(std::atan2(u, v));
+      case TapeOp::fmin:
+        return constant(std::fmin(u, v));
+      case TapeOp::fmax:
+        return constant(std::fmax(u, v));
+      case TapeOp::hypot:
+        return constant(std::hypot(u, v));
+      case TapeOp::lt:
+        return constant(u < v ? 1.0 : 0.0);
+      case TapeOp::le:
+        return constant(u <= v ? 1.0 : 0.0);
+      case TapeOp::gt:
+        return constant(u > v ? 1.0 : 0.0);
+      case TapeOp::ge:
+        return constant(u >= v ? 1.0 : 0.0);
+      default:
+        break;
     }
   }
   // An operand that is a constant: a cheaper operation on the other one (a derivative type times a
@@ -122,33 +177,41 @@ int ExpressionTape::binary(TapeOp op, int a, int b) {
   if (cy) {
     const double v = y.value;
     switch (op) {
-      case TapeOp::add: return v == 0.0 ? a : add({TapeOp::add_constant, a, -1, -1, v});
-      case TapeOp::sub: return v == 0.0 ? a : add({TapeOp::add_constant, a, -1, -1, -v});
+      case TapeOp::add:
+        return v == 0.0 ? a : add({TapeOp::add_constant, a, -1, -1, v});
+      case TapeOp::sub:
+        return v == 0.0 ? a : add({TapeOp::add_constant, a, -1, -1, -v});
       case TapeOp::mul:
         if (v == 1.0) return a;
         if (v == 0.0) return constant(0.0);
         return add({TapeOp::mul_constant, a, -1, -1, v});
-      case TapeOp::div: return v == 1.0 ? a : add({TapeOp::div_constant, a, -1, -1, v});
+      case TapeOp::div:
+        return v == 1.0 ? a : add({TapeOp::div_constant, a, -1, -1, v});
       case TapeOp::pow:
         if (v == 1.0) return a;
         if (v == 0.0) return constant(1.0);
         if (v == 2.0) return add({TapeOp::square, a});
         if (v == 0.5) return add({TapeOp::sqrt, a});
         return add({TapeOp::pow_constant, a, -1, -1, v});
-      default: break;
+      default:
+        break;
     }
   }
   if (cx) {
     const double u = x.value;
     switch (op) {
-      case TapeOp::add: return u == 0.0 ? b : add({TapeOp::add_constant, b, -1, -1, u});
-      case TapeOp::sub: return u == 0.0 ? unary(TapeOp::neg, b) : add({TapeOp::constant_minus, b, -1, -1, u});
+      case TapeOp::add:
+        return u == 0.0 ? b : add({TapeOp::add_constant, b, -1, -1, u});
+      case TapeOp::sub:
+        return u == 0.0 ? unary(TapeOp::neg, b) : add({TapeOp::constant_minus, b, -1, -1, u});
       case TapeOp::mul:
         if (u == 1.0) return b;
         if (u == 0.0) return constant(0.0);
         return add({TapeOp::mul_constant, b, -1, -1, u});
-      case TapeOp::div: return add({TapeOp::constant_div, b, -1, -1, u});
-      default: break;
+      case TapeOp::div:
+        return add({TapeOp::constant_div, b, -1, -1, u});
+      default:
+        break;
     }
   }
   if (op == TapeOp::mul && a == b) return add({TapeOp::square, a});
@@ -200,7 +263,8 @@ void ExpressionTape::finish(std::vector<int> outputs) {
     if (!needed[i]) continue;
     const Node& d = nodes_[i];
     Step s{d.op, -1, -1, -1, -1, d.value};
-    if (d.op == TapeOp::input) s.a = d.a;
+    if (d.op == TapeOp::input)
+      s.a = d.a;
     else if (d.op != TapeOp::constant) {
       s.a = d.a >= 0 ? slot[d.a] : -1;
       s.b = d.b >= 0 ? slot[d.b] : -1;

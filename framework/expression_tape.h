@@ -19,12 +19,42 @@ namespace lobatto {
 enum class TapeOp : std::uint8_t {
   input,     // z[a]
   constant,  // value
-  add, sub, mul, div, pow, atan2, fmin, fmax, hypot,  // (a, b)
-  neg, sin, cos, tan, asin, acos, atan, sinh, cosh, tanh, exp, log, sqrt, abs, square,  // (a)
-  lt, le, gt, ge,  // (a, b): 1 or 0, derivative 0
-  if_else,         // (a, b, c): b where a != 0, else c
+  add,
+  sub,
+  mul,
+  div,
+  pow,
+  atan2,
+  fmin,
+  fmax,
+  hypot,  // (a, b)
+  neg,
+  sin,
+  cos,
+  tan,
+  asin,
+  acos,
+  atan,
+  sinh,
+  cosh,
+  tanh,
+  exp,
+  log,
+  sqrt,
+  abs,
+  square,  // (a)
+  lt,
+  le,
+  gt,
+  ge,       // (a, b): 1 or 0, derivative 0
+  if_else,  // (a, b, c): b where a != 0, else c
   // An operand that is a constant: a + value, a * value, value - a, a / value, value / a, a^value.
-  add_constant, mul_constant, constant_minus, div_constant, constant_div, pow_constant,
+  add_constant,
+  mul_constant,
+  constant_minus,
+  div_constant,
+  constant_div,
+  pow_constant,
 };
 
 // The operation of a name in a problem file ("add", "sin", ...); false for an unknown name.
@@ -102,43 +132,117 @@ void ExpressionTape::evaluate(const T* z, T* out, T* w) const {
   for (const Step& s : program_) {
     T& r = w[s.result];
     switch (s.op) {
-      case TapeOp::input: r = z[s.a]; break;
-      case TapeOp::constant: r = T(s.value); break;
-      case TapeOp::add: r = w[s.a] + w[s.b]; break;
-      case TapeOp::sub: r = w[s.a] - w[s.b]; break;
-      case TapeOp::mul: r = w[s.a] * w[s.b]; break;
-      case TapeOp::div: r = w[s.a] / w[s.b]; break;
-      case TapeOp::pow: r = pow(w[s.a], w[s.b]); break;
-      case TapeOp::atan2: r = atan2(w[s.a], w[s.b]); break;
-      case TapeOp::fmin: r = fmin(w[s.a], w[s.b]); break;
-      case TapeOp::fmax: r = fmax(w[s.a], w[s.b]); break;
-      case TapeOp::hypot: r = hypot(w[s.a], w[s.b]); break;
-      case TapeOp::neg: r = -w[s.a]; break;
-      case TapeOp::sin: r = sin(w[s.a]); break;
-      case TapeOp::cos: r = cos(w[s.a]); break;
-      case TapeOp::tan: r = tan(w[s.a]); break;
-      case TapeOp::asin: r = asin(w[s.a]); break;
-      case TapeOp::acos: r = acos(w[s.a]); break;
-      case TapeOp::atan: r = atan(w[s.a]); break;
-      case TapeOp::sinh: r = sinh(w[s.a]); break;
-      case TapeOp::cosh: r = cosh(w[s.a]); break;
-      case TapeOp::tanh: r = tanh(w[s.a]); break;
-      case TapeOp::exp: r = exp(w[s.a]); break;
-      case TapeOp::log: r = log(w[s.a]); break;
-      case TapeOp::sqrt: r = sqrt(w[s.a]); break;
-      case TapeOp::abs: r = abs(w[s.a]); break;
-      case TapeOp::square: r = w[s.a] * w[s.a]; break;
-      case TapeOp::lt: r = T(detail::tape_value(w[s.a]) < detail::tape_value(w[s.b]) ? 1.0 : 0.0); break;
-      case TapeOp::le: r = T(detail::tape_value(w[s.a]) <= detail::tape_value(w[s.b]) ? 1.0 : 0.0); break;
-      case TapeOp::gt: r = T(detail::tape_value(w[s.a]) > detail::tape_value(w[s.b]) ? 1.0 : 0.0); break;
-      case TapeOp::ge: r = T(detail::tape_value(w[s.a]) >= detail::tape_value(w[s.b]) ? 1.0 : 0.0); break;
-      case TapeOp::if_else: r = detail::tape_value(w[s.a]) != 0.0 ? w[s.b] : w[s.c]; break;
-      case TapeOp::add_constant: r = w[s.a] + s.value; break;
-      case TapeOp::mul_constant: r = w[s.a] * s.value; break;
-      case TapeOp::constant_minus: r = s.value - w[s.a]; break;
-      case TapeOp::div_constant: r = w[s.a] / s.value; break;
-      case TapeOp::constant_div: r = s.value / w[s.a]; break;
-      case TapeOp::pow_constant: r = pow(w[s.a], s.value); break;
+      case TapeOp::input:
+        r = z[s.a];
+        break;
+      case TapeOp::constant:
+        r = T(s.value);
+        break;
+      case TapeOp::add:
+        r = w[s.a] + w[s.b];
+        break;
+      case TapeOp::sub:
+        r = w[s.a] - w[s.b];
+        break;
+      case TapeOp::mul:
+        r = w[s.a] * w[s.b];
+        break;
+      case TapeOp::div:
+        r = w[s.a] / w[s.b];
+        break;
+      case TapeOp::pow:
+        r = pow(w[s.a], w[s.b]);
+        break;
+      case TapeOp::atan2:
+        r = atan2(w[s.a], w[s.b]);
+        break;
+      case TapeOp::fmin:
+        r = fmin(w[s.a], w[s.b]);
+        break;
+      case TapeOp::fmax:
+        r = fmax(w[s.a], w[s.b]);
+        break;
+      case TapeOp::hypot:
+        r = hypot(w[s.a], w[s.b]);
+        break;
+      case TapeOp::neg:
+        r = -w[s.a];
+        break;
+      case TapeOp::sin:
+        r = sin(w[s.a]);
+        break;
+      case TapeOp::cos:
+        r = cos(w[s.a]);
+        break;
+      case TapeOp::tan:
+        r = tan(w[s.a]);
+        break;
+      case TapeOp::asin:
+        r = asin(w[s.a]);
+        break;
+      case TapeOp::acos:
+        r = acos(w[s.a]);
+        break;
+      case TapeOp::atan:
+        r = atan(w[s.a]);
+        break;
+      case TapeOp::sinh:
+        r = sinh(w[s.a]);
+        break;
+      case TapeOp::cosh:
+        r = cosh(w[s.a]);
+        break;
+      case TapeOp::tanh:
+        r = tanh(w[s.a]);
+        break;
+      case TapeOp::exp:
+        r = exp(w[s.a]);
+        break;
+      case TapeOp::log:
+        r = log(w[s.a]);
+        break;
+      case TapeOp::sqrt:
+        r = sqrt(w[s.a]);
+        break;
+      case TapeOp::abs:
+        r = abs(w[s.a]);
+        break;
+      case TapeOp::square:
+        r = w[s.a] * w[s.a];
+        break;
+      case TapeOp::lt:
+        r = T(detail::tape_value(w[s.a]) < detail::tape_value(w[s.b]) ? 1.0 : 0.0);
+        break;
+      case TapeOp::le:
+        r = T(detail::tape_value(w[s.a]) <= detail::tape_value(w[s.b]) ? 1.0 : 0.0);
+        break;
+      case TapeOp::gt:
+        r = T(detail::tape_value(w[s.a]) > detail::tape_value(w[s.b]) ? 1.0 : 0.0);
+        break;
+      case TapeOp::ge:
+        r = T(detail::tape_value(w[s.a]) >= detail::tape_value(w[s.b]) ? 1.0 : 0.0);
+        break;
+      case TapeOp::if_else:
+        r = detail::tape_value(w[s.a]) != 0.0 ? w[s.b] : w[s.c];
+        break;
+      case TapeOp::add_constant:
+        r = w[s.a] + s.value;
+        break;
+      case TapeOp::mul_constant:
+        r = w[s.a] * s.value;
+        break;
+      case TapeOp::constant_minus:
+        r = s.value - w[s.a];
+        break;
+      case TapeOp::div_constant:
+        r = w[s.a] / s.value;
+        break;
+      case TapeOp::constant_div:
+        r = s.value / w[s.a];
+        break;
+      case TapeOp::pow_constant:
+        r = pow(w[s.a], s.value);
+        break;
     }
   }
   for (size_t k = 0; k < output_slots_.size(); ++k) out[k] = w[output_slots_[k]];

@@ -17,7 +17,9 @@ namespace {
 
 using json = nlohmann::json;
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw InputError(path + ": " + what); }
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw InputError(path + ": " + what);
+}
 
 std::string kind_of(const json& j) {
   if (j.is_null()) return "null";
@@ -34,13 +36,16 @@ const json& member(const json& o, const std::string& key, const std::string& pat
   if (it == o.end()) fail(path, "has no '" + key + "' (it is required)");
   return *it;
 }
-bool present(const json& o, const std::string& key) { return o.is_object() && o.contains(key) && !o[key].is_null(); }
+bool present(const json& o, const std::string& key) {
+  return o.is_object() && o.contains(key) && !o[key].is_null();
+}
 
 std::string text(const json& j, const std::string& path) {
   if (!j.is_string()) fail(path, "must be a string, got " + kind_of(j));
   return j.get<std::string>();
 }
-std::string text_or(const json& o, const std::string& key, const std::string& path, const std::string& otherwise) {
+std::string text_or(const json& o, const std::string& key, const std::string& path,
+                    const std::string& otherwise) {
   return present(o, key) ? text(o[key], path + "." + key) : otherwise;
 }
 double real(const json& j, const std::string& path) {
@@ -98,13 +103,20 @@ struct Sizes {
 
 const char* may_read(Context::Kind k) {
   switch (k) {
-    case Context::numbers: return "constants and settings";
-    case Context::point: return "x, u, t, p (and constants, settings)";
-    case Context::initial: return "x0 and t0 of its phase, p (and constants, settings)";
-    case Context::final: return "xf and tf of its phase, p (and constants, settings)";
-    case Context::both: return "x0, t0, xf, tf of its phase, p (and constants, settings)";
-    case Context::link: return "xf and tf of the 'from' phase, x0 and t0 of the 'to' phase, p (and constants, settings)";
-    case Context::objective: return "x0, t0, xf, tf of any phase, p (and constants, settings)";
+    case Context::numbers:
+      return "constants and settings";
+    case Context::point:
+      return "x, u, t, p (and constants, settings)";
+    case Context::initial:
+      return "x0 and t0 of its phase, p (and constants, settings)";
+    case Context::final:
+      return "xf and tf of its phase, p (and constants, settings)";
+    case Context::both:
+      return "x0, t0, xf, tf of its phase, p (and constants, settings)";
+    case Context::link:
+      return "xf and tf of the 'from' phase, x0 and t0 of the 'to' phase, p (and constants, settings)";
+    case Context::objective:
+      return "x0, t0, xf, tf of any phase, p (and constants, settings)";
   }
   return "";
 }
@@ -151,8 +163,9 @@ Leaf parse_leaf(const json& n, const std::string& path, const Context& c, const 
   if (op == "p") {
     l.kind = Leaf::parameter;
     l.index = index_arg(1);
-    if (l.index >= s.np) fail(path, "parameter " + std::to_string(l.index) + " is out of range (" +
-                                        std::to_string(s.np) + " parameters)");
+    if (l.index >= s.np)
+      fail(path, "parameter " + std::to_string(l.index) + " is out of range (" + std::to_string(s.np) +
+                     " parameters)");
     return l;
   }
   const bool point = op == "x" || op == "u" || op == "t";
@@ -169,21 +182,22 @@ Leaf parse_leaf(const json& n, const std::string& path, const Context& c, const 
     l.kind = op == "x" ? Leaf::state : Leaf::control;
     l.index = index_arg(1);
     const int size = op == "x" ? s.nx[c.phase] : s.nu[c.phase];
-    if (l.index >= size) fail(path, std::string(op == "x" ? "state " : "control ") + std::to_string(l.index) +
-                                        " is out of range (phase '" + s.phases[c.phase] + "' has " +
-                                        std::to_string(size) + ")");
+    if (l.index >= size)
+      fail(path, std::string(op == "x" ? "state " : "control ") + std::to_string(l.index) +
+                     " is out of range (phase '" + s.phases[c.phase] + "' has " + std::to_string(size) + ")");
     return l;
   }
   const bool is_time = op == "t0" || op == "tf";
   const size_t phase_pos = is_time ? 1 : 2;
-  const int own = (c.kind == Context::initial || c.kind == Context::final || c.kind == Context::both) ? c.phase : -1;
+  const int own =
+      (c.kind == Context::initial || c.kind == Context::final || c.kind == Context::both) ? c.phase : -1;
   l.phase = phase_arg(phase_pos, own);
   l.kind = op == "x0" ? Leaf::x0 : op == "t0" ? Leaf::t0 : op == "xf" ? Leaf::xf : Leaf::tf;
   if (!is_time) {
     l.index = index_arg(1);
     if (l.index >= s.nx[l.phase])
-      fail(path, "state " + std::to_string(l.index) + " is out of range (phase '" + s.phases[l.phase] + "' has " +
-                     std::to_string(s.nx[l.phase]) + ")");
+      fail(path, "state " + std::to_string(l.index) + " is out of range (phase '" + s.phases[l.phase] +
+                     "' has " + std::to_string(s.nx[l.phase]) + ")");
   }
   if (n.size() > phase_pos + 1) fail(path, "too many arguments for '" + op + "'");
   switch (c.kind) {
@@ -202,7 +216,8 @@ Leaf parse_leaf(const json& n, const std::string& path, const Context& c, const 
     case Context::link:
       if ((end && l.phase != c.from) || (start && l.phase != c.to)) refuse("is not an end the link joins");
       break;
-    default: break;
+    default:
+      break;
   }
   return l;
 }
@@ -220,12 +235,13 @@ GraphPtr parse_graph(const json& g, const std::string& path, const Context& c, c
     const std::string op = n[0].get<std::string>();
     if (tape_op_from_name(op, node.op, node.arity)) {
       if (static_cast<int>(n.size()) != node.arity + 1)
-        fail(np, "'" + op + "' takes " + std::to_string(node.arity) + " argument" + (node.arity == 1 ? "" : "s") +
-                     ", got " + std::to_string(n.size() - 1));
+        fail(np, "'" + op + "' takes " + std::to_string(node.arity) + " argument" +
+                     (node.arity == 1 ? "" : "s") + ", got " + std::to_string(n.size() - 1));
       for (int a = 0; a < node.arity; ++a) {
         const int arg = integer(n[a + 1], np + "[" + std::to_string(a + 1) + "]");
         if (arg >= static_cast<int>(k))
-          fail(np, "argument " + std::to_string(arg) + " is not an earlier node (nodes are in evaluation order)");
+          fail(np,
+               "argument " + std::to_string(arg) + " is not an earlier node (nodes are in evaluation order)");
         node.args[a] = arg;
       }
     } else {
@@ -237,13 +253,13 @@ GraphPtr parse_graph(const json& g, const std::string& path, const Context& c, c
   const json& outs = array(member(g, "outputs", path), path + ".outputs");
   if (outs.empty()) fail(path + ".outputs", "a function needs at least one output");
   if (outputs >= 0 && static_cast<int>(outs.size()) != outputs)
-    fail(path + ".outputs", c.what + " must have " + std::to_string(outputs) + " output" + (outputs == 1 ? "" : "s") +
-                                ", got " + std::to_string(outs.size()));
+    fail(path + ".outputs", c.what + " must have " + std::to_string(outputs) + " output" +
+                                (outputs == 1 ? "" : "s") + ", got " + std::to_string(outs.size()));
   for (size_t k = 0; k < outs.size(); ++k) {
     const int o = integer(outs[k], at(path + ".outputs", k));
     if (o >= static_cast<int>(r->nodes.size()))
-      fail(at(path + ".outputs", k), "node " + std::to_string(o) + " does not exist (" +
-                                         std::to_string(r->nodes.size()) + " nodes)");
+      fail(at(path + ".outputs", k),
+           "node " + std::to_string(o) + " does not exist (" + std::to_string(r->nodes.size()) + " nodes)");
     r->outputs.push_back(o);
   }
   return r;
@@ -251,7 +267,8 @@ GraphPtr parse_graph(const json& g, const std::string& path, const Context& c, c
 
 // The graph as a tape: settings become constants, every other leaf the input `position` gives it.
 template <class Position>
-std::shared_ptr<ExpressionTape> build_tape(const Graph& g, int inputs, const Position& position, const Settings& s) {
+std::shared_ptr<ExpressionTape> build_tape(const Graph& g, int inputs, const Position& position,
+                                           const Settings& s) {
   auto tape = std::make_shared<ExpressionTape>(inputs);
   std::vector<int> id(g.nodes.size());
   for (size_t k = 0; k < g.nodes.size(); ++k) {
@@ -286,16 +303,22 @@ struct Num {
   double get(const Settings& s, double if_null) const {
     if (null) return if_null;
     if (!graph) return value;
-    return build_tape(*graph, 0, [](const Leaf&) { return 0; }, s)->constant_output(0);
+    return build_tape(
+               *graph, 0, [](const Leaf&) { return 0; }, s)
+        ->constant_output(0);
   }
 };
 
 Num parse_num(const json& j, const std::string& path, const Sizes& s) {
   Num n;
-  if (j.is_null()) n.null = true;
-  else if (j.is_number()) n.value = j.get<double>();
-  else if (j.is_object()) n.graph = parse_graph(j, path, {Context::numbers, -1, -1, -1, path}, s, 1);
-  else fail(path, "must be a number, null or a graph of constants and settings, got " + kind_of(j));
+  if (j.is_null())
+    n.null = true;
+  else if (j.is_number())
+    n.value = j.get<double>();
+  else if (j.is_object())
+    n.graph = parse_graph(j, path, {Context::numbers, -1, -1, -1, path}, s, 1);
+  else
+    fail(path, "must be a number, null or a graph of constants and settings, got " + kind_of(j));
   return n;
 }
 Num num_or_null(const json& o, const std::string& key, const std::string& path, const Sizes& s) {
@@ -396,7 +419,8 @@ int phase_by_name(const json& j, const std::string& path, const Sizes& s) {
 }
 
 std::array<Num, 3> parse_time(const json& j, const std::string& path, const Sizes& s) {
-  return {num_or_null(j, "lower", path, s), num_or_null(j, "upper", path, s), num_or_null(j, "guess", path, s)};
+  return {num_or_null(j, "lower", path, s), num_or_null(j, "upper", path, s),
+          num_or_null(j, "guess", path, s)};
 }
 
 void parse_phase_functions(const json& j, const std::string& path, int i, FileProblem& f) {
@@ -454,10 +478,13 @@ GuessF parse_guess(const json& j, const std::string& path, const Sizes& s, int n
   json empty_rows = json::array();
   if (nu == 0 && !present(j, "controls"))
     for (size_t k = 0; k < g.time.size(); ++k) empty_rows.push_back(no_controls);
-  const json& us = nu == 0 && !present(j, "controls") ? empty_rows : array(member(j, "controls", path), path + ".controls");
+  const json& us = nu == 0 && !present(j, "controls")
+                       ? empty_rows
+                       : array(member(j, "controls", path), path + ".controls");
   if (xs.size() != g.time.size() || us.size() != g.time.size())
     fail(path, "time, states and controls must have one entry per point (" + std::to_string(g.time.size()) +
-                   " times, " + std::to_string(xs.size()) + " states, " + std::to_string(us.size()) + " controls)");
+                   " times, " + std::to_string(xs.size()) + " states, " + std::to_string(us.size()) +
+                   " controls)");
   for (size_t k = 0; k < xs.size(); ++k) g.states.push_back(nums(xs[k], at(path + ".states", k), s, nx));
   for (size_t k = 0; k < us.size(); ++k) g.controls.push_back(nums(us[k], at(path + ".controls", k), s, nu));
   return g;
@@ -473,8 +500,8 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     const json& a = array(doc["settings"], "settings");
     for (size_t k = 0; k < a.size(); ++k) {
       const std::string p = at("settings", k);
-      SettingSpec spec{text(member(a[k], "name", p), p + ".name"), text(member(a[k], "default", p), p + ".default"),
-                       text_or(a[k], "description", p, "")};
+      SettingSpec spec{text(member(a[k], "name", p), p + ".name"),
+                       text(member(a[k], "default", p), p + ".default"), text_or(a[k], "description", p, "")};
       if (!s.settings.insert(spec.name).second) fail(p + ".name", "'" + spec.name + "' is declared twice");
       info.settings.push_back(spec);
     }
@@ -495,7 +522,8 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
       }
       if (present(a[k], "reference")) {
         if (!a[k]["reference"].is_object()) fail(p + ".reference", "must be an object of numbers");
-        for (const auto& [key, v] : a[k]["reference"].items()) c.reference[key] = real(v, p + ".reference." + key);
+        for (const auto& [key, v] : a[k]["reference"].items())
+          c.reference[key] = real(v, p + ".reference." + key);
       }
       c.reference_source = text_or(a[k], "reference_source", p, "");
       info.cases.push_back(std::move(c));
@@ -551,7 +579,8 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     for (size_t k = 0; k < a.size(); ++k) {
       const std::string p = at("parameters", k);
       ParamF q{text(member(a[k], "name", p), p + ".name"), num_or_null(a[k], "lower", p, s),
-               num_or_null(a[k], "upper", p, s), num_or_null(a[k], "guess", p, s), num_or_null(a[k], "scale", p, s)};
+               num_or_null(a[k], "upper", p, s), num_or_null(a[k], "guess", p, s),
+               num_or_null(a[k], "scale", p, s)};
       f.parameters.push_back(std::move(q));
     }
   }
@@ -607,8 +636,8 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     const json& a = array(doc["continuity"], "continuity");
     for (size_t k = 0; k < a.size(); ++k) {
       const std::string p = at("continuity", k);
-      f.continuity.push_back(
-          {phase_by_name(member(a[k], "from", p), p + ".from", s), phase_by_name(member(a[k], "to", p), p + ".to", s)});
+      f.continuity.push_back({phase_by_name(member(a[k], "from", p), p + ".from", s),
+                              phase_by_name(member(a[k], "to", p), p + ".to", s)});
     }
   }
   const json& obj = member(doc, "objective", "document");
@@ -617,8 +646,10 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     fail("objective.sense", "must be minimize or maximize, got '" + sense + "'");
   f.maximize = sense == "maximize";
   if (present(obj, "mayer"))
-    f.mayer = parse_graph(obj["mayer"], "objective.mayer", {Context::objective, -1, -1, -1, "the objective"}, s, 1);
-  f.objective_description = text_or(obj, "description", "objective", f.mayer ? "a function of the endpoints" : "the integral costs");
+    f.mayer =
+        parse_graph(obj["mayer"], "objective.mayer", {Context::objective, -1, -1, -1, "the objective"}, s, 1);
+  f.objective_description = text_or(obj, "description", "objective",
+                                    f.mayer ? "a function of the endpoints" : "the integral costs");
   if (present(doc, "published_optimum")) {
     const json& po = doc["published_optimum"];
     f.published = parse_num(member(po, "value", "published_optimum"), "published_optimum.value", s);
@@ -631,43 +662,66 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
 
 PrebuiltFunction point_function(const GraphPtr& g, int phase, const Sizes& s, const Settings& settings) {
   const int nx = s.nx[phase], nu = s.nu[phase], np = s.np;
-  auto tape = build_tape(*g, nx + nu + np + 1, [&](const Leaf& l) {
-    switch (l.kind) {
-      case Leaf::state: return l.index;
-      case Leaf::control: return nx + l.index;
-      case Leaf::parameter: return nx + nu + l.index;
-      default: return nx + nu + np;  // time
-    }
-  }, settings);
+  auto tape = build_tape(
+      *g, nx + nu + np + 1,
+      [&](const Leaf& l) {
+        switch (l.kind) {
+          case Leaf::state:
+            return l.index;
+          case Leaf::control:
+            return nx + l.index;
+          case Leaf::parameter:
+            return nx + nu + l.index;
+          default:
+            return nx + nu + np;  // time
+        }
+      },
+      settings);
   return {[tape](int, int, int) { return make_tape_function(tape); }};
 }
 
 PrebuiltFunction boundary_function(const PieceF& c, int phase, const Sizes& s, const Settings& settings) {
   const int nx = s.nx[phase];
-  auto tape = build_tape(*c.fn, c.ends == Phase::Ends::both ? 2 * nx + 2 + s.np : nx + 1 + s.np, [&](const Leaf& l) {
-    const int p0 = c.ends == Phase::Ends::both ? 2 * nx + 2 : nx + 1;
-    switch (l.kind) {
-      case Leaf::x0: return l.index;
-      case Leaf::t0: return nx;
-      case Leaf::xf: return c.ends == Phase::Ends::both ? nx + 1 + l.index : l.index;
-      case Leaf::tf: return c.ends == Phase::Ends::both ? 2 * nx + 1 : nx;
-      default: return p0 + l.index;  // parameter
-    }
-  }, settings);
+  auto tape = build_tape(
+      *c.fn, c.ends == Phase::Ends::both ? 2 * nx + 2 + s.np : nx + 1 + s.np,
+      [&](const Leaf& l) {
+        const int p0 = c.ends == Phase::Ends::both ? 2 * nx + 2 : nx + 1;
+        switch (l.kind) {
+          case Leaf::x0:
+            return l.index;
+          case Leaf::t0:
+            return nx;
+          case Leaf::xf:
+            return c.ends == Phase::Ends::both ? nx + 1 + l.index : l.index;
+          case Leaf::tf:
+            return c.ends == Phase::Ends::both ? 2 * nx + 1 : nx;
+          default:
+            return p0 + l.index;  // parameter
+        }
+      },
+      settings);
   return {[tape](int, int, int) { return make_tape_function(tape); }};
 }
 
 PrebuiltFunction link_function(const LinkF& k, const Sizes& s, const Settings& settings) {
   const int na = s.nx[k.from], nb = s.nx[k.to];
-  auto tape = build_tape(*k.fn, na + nb + 2 + s.np, [&](const Leaf& l) {
-    switch (l.kind) {
-      case Leaf::xf: return l.index;
-      case Leaf::tf: return na;
-      case Leaf::x0: return na + 1 + l.index;
-      case Leaf::t0: return na + 1 + nb;
-      default: return na + nb + 2 + l.index;  // parameter
-    }
-  }, settings);
+  auto tape = build_tape(
+      *k.fn, na + nb + 2 + s.np,
+      [&](const Leaf& l) {
+        switch (l.kind) {
+          case Leaf::xf:
+            return l.index;
+          case Leaf::tf:
+            return na;
+          case Leaf::x0:
+            return na + 1 + l.index;
+          case Leaf::t0:
+            return na + 1 + nb;
+          default:
+            return na + nb + 2 + l.index;  // parameter
+        }
+      },
+      settings);
   return {[tape](int, int, int) { return make_tape_function(tape); }};
 }
 
@@ -682,16 +736,21 @@ Objective objective(const FileProblem& f, const Settings& settings) {
   // Settings are read now, while `settings` is alive; the tape is built when the layout is known.
   std::vector<double> values(g->nodes.size(), 0.0);
   for (size_t k = 0; k < g->nodes.size(); ++k)
-    if (g->nodes[k].leaf && g->nodes[k].l.kind == Leaf::setting) values[k] = settings.number(g->nodes[k].l.name);
+    if (g->nodes[k].leaf && g->nodes[k].l.kind == Leaf::setting)
+      values[k] = settings.number(g->nodes[k].l.name);
   o.make = [g, values](const Problem&, const EndpointLayout& layout) {
     auto position_in_layout = [&](const Leaf& l) {
       if (l.kind == Leaf::parameter) return layout.parameter_offset + l.index;
       const int off = layout.offsets.at(l.phase), nx = layout.sizes.at(l.phase);
       switch (l.kind) {
-        case Leaf::x0: return off + l.index;
-        case Leaf::t0: return off + nx;
-        case Leaf::xf: return off + nx + 1 + l.index;
-        default: return off + 2 * nx + 1;  // tf
+        case Leaf::x0:
+          return off + l.index;
+        case Leaf::t0:
+          return off + nx;
+        case Leaf::xf:
+          return off + nx + 1 + l.index;
+        default:
+          return off + 2 * nx + 1;  // tf
       }
     };
     Graph copy = *g;
@@ -709,9 +768,13 @@ Objective objective(const FileProblem& f, const Settings& settings) {
     std::sort(r.inputs.begin(), r.inputs.end());
     r.inputs.erase(std::unique(r.inputs.begin(), r.inputs.end()), r.inputs.end());
     if (r.inputs.empty()) r.inputs.push_back(0);  // a constant objective still takes an input
-    auto tape = build_tape(copy, static_cast<int>(r.inputs.size()), [&](const Leaf& l) {
-      return static_cast<int>(std::lower_bound(r.inputs.begin(), r.inputs.end(), position_in_layout(l)) - r.inputs.begin());
-    }, Settings{});
+    auto tape = build_tape(
+        copy, static_cast<int>(r.inputs.size()),
+        [&](const Leaf& l) {
+          return static_cast<int>(std::lower_bound(r.inputs.begin(), r.inputs.end(), position_in_layout(l)) -
+                                  r.inputs.begin());
+        },
+        Settings{});
     r.fn = make_tape_function(tape);
     return r;
   };
@@ -736,8 +799,8 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
   Problem problem;
   const Sizes& s = f.sizes;
   for (const auto& q : f.parameters)
-    problem.parameter(q.name, q.lower.get(settings, -kInf), q.upper.get(settings, kInf), q.guess.get(settings, kFree),
-                      q.scale.get(settings, 0.0));
+    problem.parameter(q.name, q.lower.get(settings, -kInf), q.upper.get(settings, kInf),
+                      q.guess.get(settings, kFree), q.scale.get(settings, 0.0));
   for (size_t i = 0; i < f.phases.size(); ++i) {
     const PhaseF& ph = f.phases[i];
     const int pi = static_cast<int>(i);
@@ -746,28 +809,38 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
     for (const auto& v : ph.states) xs.push_back(variable(v, settings));
     for (const auto& v : ph.controls) us.push_back(variable(v, settings));
     phase.states(xs).controls(us);
-    if (ph.t0) phase.initial_time((*ph.t0)[0].get(settings, -kInf), (*ph.t0)[1].get(settings, kInf),
-                                  (*ph.t0)[2].get(settings, kFree));
-    if (ph.tf) phase.final_time((*ph.tf)[0].get(settings, -kInf), (*ph.tf)[1].get(settings, kInf),
-                                (*ph.tf)[2].get(settings, kFree));
+    if (ph.t0)
+      phase.initial_time((*ph.t0)[0].get(settings, -kInf), (*ph.t0)[1].get(settings, kInf),
+                         (*ph.t0)[2].get(settings, kFree));
+    if (ph.tf)
+      phase.final_time((*ph.tf)[0].get(settings, -kInf), (*ph.tf)[1].get(settings, kInf),
+                       (*ph.tf)[2].get(settings, kFree));
     for (size_t k = 0; k < xs.size(); ++k) {
       if (!ph.x0l[k].null || !ph.x0u[k].null)
-        phase.initial_state(xs[k].name, ph.x0l[k].get(settings, xs[k].lower), ph.x0u[k].get(settings, xs[k].upper));
+        phase.initial_state(xs[k].name, ph.x0l[k].get(settings, xs[k].lower),
+                            ph.x0u[k].get(settings, xs[k].upper));
       if (!ph.xfl[k].null || !ph.xfu[k].null)
-        phase.final_state(xs[k].name, ph.xfl[k].get(settings, xs[k].lower), ph.xfu[k].get(settings, xs[k].upper));
+        phase.final_state(xs[k].name, ph.xfl[k].get(settings, xs[k].lower),
+                          ph.xfu[k].get(settings, xs[k].upper));
     }
     for (const auto& c : ph.path)
-      phase.path(c.name, point_function(c.fn, pi, s, settings), c.lower.get(settings, -kInf), c.upper.get(settings, kInf));
+      phase.path(c.name, point_function(c.fn, pi, s, settings), c.lower.get(settings, -kInf),
+                 c.upper.get(settings, kInf));
     for (const auto& c : ph.boundary) {
       const PrebuiltFunction fn = boundary_function(c, pi, s, settings);
       const double lo = c.lower.get(settings, -kInf), up = c.upper.get(settings, kInf);
-      if (c.ends == Phase::Ends::initial) phase.initial(c.name, fn, lo, up);
-      else if (c.ends == Phase::Ends::final) phase.final(c.name, fn, lo, up);
-      else phase.boundary(c.name, fn, lo, up);
+      if (c.ends == Phase::Ends::initial)
+        phase.initial(c.name, fn, lo, up);
+      else if (c.ends == Phase::Ends::final)
+        phase.final(c.name, fn, lo, up);
+      else
+        phase.boundary(c.name, fn, lo, up);
     }
     if (ph.integrand) phase.integral_cost(point_function(ph.integrand, pi, s, settings));
-    if (!ph.mesh.empty()) phase.mesh(ph.mesh);
-    else if (ph.segments > 0) phase.segments(ph.segments);
+    if (!ph.mesh.empty())
+      phase.mesh(ph.mesh);
+    else if (ph.segments > 0)
+      phase.segments(ph.segments);
     if (ph.guess) {
       PhaseTrajectory g;
       g.name = ph.name;
@@ -798,8 +871,10 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
                  link_function(k, s, settings), lo, up);
   }
   for (const auto& [a, b] : f.continuity) problem.link_continuity(s.phases[a], s.phases[b]);
-  if (f.maximize) problem.maximize(objective(f, settings));
-  else problem.minimize(objective(f, settings));
+  if (f.maximize)
+    problem.maximize(objective(f, settings));
+  else
+    problem.minimize(objective(f, settings));
   if (f.published) {  // null, or NaN for these settings: no published value
     const double v = f.published->get(settings, kFree);
     if (!std::isnan(v)) problem.published_optimum(v, f.published_source);
@@ -851,7 +926,8 @@ std::string register_problem_json(const std::string& text, const std::string& or
   for (const auto* e : problem_registry().list())
     if (e->name == info.name && !loaded_names().count(info.name)) compiled = true;
   if (compiled)
-    throw InputError(origin + ": a compiled-in problem is named '" + info.name + "'; give this one another name");
+    throw InputError(origin + ": a compiled-in problem is named '" + info.name +
+                     "'; give this one another name");
   const std::string name = info.name, description = info.description;
   problem_registry().add(name, description, [info] { return info; });
   loaded_names().insert(name);

@@ -3,9 +3,8 @@
 // (framework/expression_tape.h). The Python package hands its problems to the engine this way.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "framework/registry.h"
 

@@ -75,7 +75,8 @@ ParsedRequest parse_request(const py::dict& d) {
     } else if (key == "settings") {
       for (const auto& [k, v] : value.cast<py::dict>()) flag("--set", text_of(k) + "=" + text_of(v));
     } else if (key == "options") {
-      for (const auto& [k, v] : value.cast<py::dict>()) flag("--solver-option", text_of(k) + "=" + text_of(v));
+      for (const auto& [k, v] : value.cast<py::dict>())
+        flag("--solver-option", text_of(k) + "=" + text_of(v));
     } else if (key == "transcription") {
       flag("--transcription", text_of(value));
     } else if (key == "solver") {
@@ -101,9 +102,10 @@ ParsedRequest parse_request(const py::dict& d) {
     } else if (key == "guess") {
       r.request.guess = trajectory_from_json(nlohmann::json::parse(text_of(value)), "the guess");
     } else {
-      throw InputError("unknown solve option '" + key +
-                       "'; valid: problem, case, settings, transcription, segments, solver, options, guess, refine, "
-                       "refine_passes, threads, verify, scaling, presolve, quiet");
+      throw InputError(
+          "unknown solve option '" + key +
+          "'; valid: problem, case, settings, transcription, segments, solver, options, guess, refine, "
+          "refine_passes, threads, verify, scaling, presolve, quiet");
     }
   }
   for (size_t i = 0; i < flags.size(); ++i) {
@@ -136,11 +138,13 @@ PYBIND11_MODULE(_lobatto, m) {
 
   m.def("problems", [] {
     py::list r;
-    for (const auto* e : problem_registry().list()) r.append(problem_dict(e->name, e->factory(), e->description));
+    for (const auto* e : problem_registry().list())
+      r.append(problem_dict(e->name, e->factory(), e->description));
     return r;
   });
-  m.def("register_problem", [](const std::string& text) { return register_problem_json(text, "the problem"); },
-        py::arg("json_text"));
+  m.def(
+      "register_problem", [](const std::string& text) { return register_problem_json(text, "the problem"); },
+      py::arg("json_text"));
 
   py::class_<SolveOutcome, std::shared_ptr<SolveOutcome>>(m, "Outcome")
       .def("json", [](const SolveOutcome& o) { return solution_json(o).dump(1); })

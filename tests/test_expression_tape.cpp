@@ -45,25 +45,41 @@ class TapeUnary : public ::testing::TestWithParam<UnaryCase> {};
 // op(0.3 z0 z1 + z2) / z0 for inputs where every op is defined and smooth.
 template <class T>
 T apply_unary(TapeOp op, const T& x) {
-  using std::abs, std::acos, std::asin, std::atan, std::cos, std::cosh, std::exp, std::log, std::sin, std::sinh,
-      std::sqrt, std::tan, std::tanh;
+  using std::abs, std::acos, std::asin, std::atan, std::cos, std::cosh, std::exp, std::log, std::sin,
+      std::sinh, std::sqrt, std::tan, std::tanh;
   switch (op) {
-    case TapeOp::neg: return -x;
-    case TapeOp::sin: return sin(x);
-    case TapeOp::cos: return cos(x);
-    case TapeOp::tan: return tan(x);
-    case TapeOp::asin: return asin(x);
-    case TapeOp::acos: return acos(x);
-    case TapeOp::atan: return atan(x);
-    case TapeOp::sinh: return sinh(x);
-    case TapeOp::cosh: return cosh(x);
-    case TapeOp::tanh: return tanh(x);
-    case TapeOp::exp: return exp(x);
-    case TapeOp::log: return log(x);
-    case TapeOp::sqrt: return sqrt(x);
-    case TapeOp::abs: return abs(x);
-    case TapeOp::square: return x * x;
-    default: throw std::logic_error("not unary");
+    case TapeOp::neg:
+      return -x;
+    case TapeOp::sin:
+      return sin(x);
+    case TapeOp::cos:
+      return cos(x);
+    case TapeOp::tan:
+      return tan(x);
+    case TapeOp::asin:
+      return asin(x);
+    case TapeOp::acos:
+      return acos(x);
+    case TapeOp::atan:
+      return atan(x);
+    case TapeOp::sinh:
+      return sinh(x);
+    case TapeOp::cosh:
+      return cosh(x);
+    case TapeOp::tanh:
+      return tanh(x);
+    case TapeOp::exp:
+      return exp(x);
+    case TapeOp::log:
+      return log(x);
+    case TapeOp::sqrt:
+      return sqrt(x);
+    case TapeOp::abs:
+      return abs(x);
+    case TapeOp::square:
+      return x * x;
+    default:
+      throw std::logic_error("not unary");
   }
 }
 
@@ -71,7 +87,8 @@ TEST_P(TapeUnary, EqualsTheCompiledExpression) {
   const TapeOp op = GetParam().op;
   ExpressionTape t(3);
   const int z0 = t.input(0), z1 = t.input(1), z2 = t.input(2);
-  const int inner = t.binary(TapeOp::add, t.binary(TapeOp::mul, t.binary(TapeOp::mul, t.constant(0.3), z0), z1), z2);
+  const int inner =
+      t.binary(TapeOp::add, t.binary(TapeOp::mul, t.binary(TapeOp::mul, t.constant(0.3), z0), z1), z2);
   t.finish({t.binary(TapeOp::div, t.unary(op, inner), z0)});
   auto tape = make_tape_function(std::make_shared<ExpressionTape>(t));
   auto compiled = make_autodiff(
@@ -86,16 +103,16 @@ TEST_P(TapeUnary, EqualsTheCompiledExpression) {
   expect_same(*tape, *compiled, {1.3, -0.4, 0.1}, 1e-14);  // inner < 0 for abs; log/sqrt give NaN in both
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryUnaryOperation, TapeUnary,
-    ::testing::Values(UnaryCase{TapeOp::neg, "neg"}, UnaryCase{TapeOp::sin, "sin"}, UnaryCase{TapeOp::cos, "cos"},
-                      UnaryCase{TapeOp::tan, "tan"}, UnaryCase{TapeOp::asin, "asin"},
-                      UnaryCase{TapeOp::acos, "acos"}, UnaryCase{TapeOp::atan, "atan"},
-                      UnaryCase{TapeOp::sinh, "sinh"}, UnaryCase{TapeOp::cosh, "cosh"},
-                      UnaryCase{TapeOp::tanh, "tanh"}, UnaryCase{TapeOp::exp, "exp"}, UnaryCase{TapeOp::log, "log"},
-                      UnaryCase{TapeOp::sqrt, "sqrt"}, UnaryCase{TapeOp::abs, "abs"},
-                      UnaryCase{TapeOp::square, "square"}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(EveryUnaryOperation, TapeUnary,
+                         ::testing::Values(UnaryCase{TapeOp::neg, "neg"}, UnaryCase{TapeOp::sin, "sin"},
+                                           UnaryCase{TapeOp::cos, "cos"}, UnaryCase{TapeOp::tan, "tan"},
+                                           UnaryCase{TapeOp::asin, "asin"}, UnaryCase{TapeOp::acos, "acos"},
+                                           UnaryCase{TapeOp::atan, "atan"}, UnaryCase{TapeOp::sinh, "sinh"},
+                                           UnaryCase{TapeOp::cosh, "cosh"}, UnaryCase{TapeOp::tanh, "tanh"},
+                                           UnaryCase{TapeOp::exp, "exp"}, UnaryCase{TapeOp::log, "log"},
+                                           UnaryCase{TapeOp::sqrt, "sqrt"}, UnaryCase{TapeOp::abs, "abs"},
+                                           UnaryCase{TapeOp::square, "square"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Tape, BinaryOperationsEqualTheCompiledExpressions) {
   ExpressionTape t(3);
@@ -179,7 +196,8 @@ TEST(Tape, DeadValuesGiveUpTheirSlots) {
   // A chain of 200 operations needs a handful of working slots, not 200.
   ExpressionTape t(1);
   int v = t.input(0);
-  for (int k = 0; k < 200; ++k) v = t.unary(k % 2 ? TapeOp::sin : TapeOp::exp, t.binary(TapeOp::mul, v, t.constant(0.5)));
+  for (int k = 0; k < 200; ++k)
+    v = t.unary(k % 2 ? TapeOp::sin : TapeOp::exp, t.binary(TapeOp::mul, v, t.constant(0.5)));
   t.finish({v});
   EXPECT_EQ(t.steps(), 401);
   EXPECT_LE(t.slots(), 2);

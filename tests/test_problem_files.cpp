@@ -42,7 +42,8 @@ const bool kRegistered = !example_names().empty();
 
 TEST(ProblemFiles, ExampleFilesAreRegistered) {
   ASSERT_TRUE(kRegistered);
-  for (const auto& n : example_names()) EXPECT_FALSE(n.empty()) << "an example file in " << kExamples << " did not load";
+  for (const auto& n : example_names())
+    EXPECT_FALSE(n.empty()) << "an example file in " << kExamples << " did not load";
 }
 
 // A small document to break in the error tests: the double integrator of the tutorial.
@@ -154,7 +155,8 @@ TEST(ProblemFiles, MalformedDocumentsAreRefusedNamingTheField) {
 
 TEST(ProblemFiles, ChecksOnTheSettingsRefuseBeforeAnySolve) {
   json d = small_problem();
-  d["checks"] = json::parse(R"([{"message": "setting 'distance' must be at least 1", "value": {"nodes": [["s", "distance"]],
+  d["checks"] = json::parse(
+      R"([{"message": "setting 'distance' must be at least 1", "value": {"nodes": [["s", "distance"]],
       "outputs": [0]}, "lower": 1, "upper": null}])");
   const ProblemInfo info = problem_info_from_json(d, "doc");
   Settings s(info.settings);
@@ -224,7 +226,8 @@ Problem two_phase_orbit_raising(int segments_each) {
     Phase ph(name, OrbitRaising{});
     ph.states({{"r", 0.5, 5}, {"theta", -1, 20}, {"vr", -5, 5}, {"vt", -5, 5}})
         .controls({{"u1", -1.1, 1.1}, {"u2", -1.1, 1.1}})
-        .path("unit thrust", [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1]; }, 1, 1)
+        .path(
+            "unit thrust", [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1]; }, 1, 1)
         .segments(segments_each);
     PhaseTrajectory g;
     g.name = name;
@@ -242,19 +245,21 @@ Problem two_phase_orbit_raising(int segments_each) {
   Phase second = transfer("second", 5, 10);
   second.initial_time(0.0, tf, tf / 2)
       .final_time(tf, tf)
-      .final("circular", [](auto x, auto) { return x[3] - 1.0 / sqrt(x[0]); }, 0, 0)
+      .final(
+          "circular", [](auto x, auto) { return x[3] - 1.0 / sqrt(x[0]); }, 0, 0)
       .final_state("vr", 0);
   Problem p;
   p.add(std::move(first)).add(std::move(second));
-  p.link("first", "second", "junction", 5,
-         [](const auto* xa, const auto& ta, const auto* xb, const auto& tb, const auto*, auto* out) {
-           out[0] = xb[0] - xa[0];
-           out[1] = xb[1] - xa[1];
-           out[2] = xb[2] - xa[2];
-           out[3] = xb[0] * xb[3] - xa[0] * xa[3];
-           out[4] = tb - ta;
-         },
-         std::vector<double>(5, 0.0), std::vector<double>(5, 0.0));
+  p.link(
+      "first", "second", "junction", 5,
+      [](const auto* xa, const auto& ta, const auto* xb, const auto& tb, const auto*, auto* out) {
+        out[0] = xb[0] - xa[0];
+        out[1] = xb[1] - xa[1];
+        out[2] = xb[2] - xa[2];
+        out[3] = xb[0] * xb[3] - xa[0] * xa[3];
+        out[4] = tb - ta;
+      },
+      std::vector<double>(5, 0.0), std::vector<double>(5, 0.0));
   p.maximize(final_value("second", "r"));
   return p;
 }
@@ -266,8 +271,8 @@ void PrintTo(const Pair& p, std::ostream* os) { *os << p.file; }
 
 class PythonExample : public ::testing::TestWithParam<std::tuple<Pair, std::string>> {};
 
-SolveOutcome solve_pair_side(const std::string& name, const std::string& transcription, const std::string& solver,
-                             std::vector<int> segments) {
+SolveOutcome solve_pair_side(const std::string& name, const std::string& transcription,
+                             const std::string& solver, std::vector<int> segments) {
   SolveRequest r;
   r.problem = name;
   r.transcription = transcription;
@@ -341,7 +346,8 @@ INSTANTIATE_TEST_SUITE_P(HermiteSimpson, PythonExampleOtherBackEnds, ::testing::
 
 INSTANTIATE_TEST_SUITE_P(AllTranscriptions, PythonExample,
                          ::testing::Combine(::testing::ValuesIn(kPairs),
-                                            ::testing::Values("trapezoid", "hermite-simpson", "gauss-lobatto-7")),
+                                            ::testing::Values("trapezoid", "hermite-simpson",
+                                                              "gauss-lobatto-7")),
                          [](const auto& info) {
                            std::string t = std::get<1>(info.param);
                            for (char& c : t)
