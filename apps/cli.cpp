@@ -1,7 +1,5 @@
 #include "apps/cli.h"
 
-#include "apps/arguments.h"
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/arguments.h"
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
 #include "framework/interrupt.h"
@@ -87,28 +86,31 @@ int cmd_list() {
 
 void print_summary(std::FILE* f, const SolveOutcome& o) {
   std::fprintf(f, "problem        %s%s\n", o.request.problem.c_str(),
-              o.request.case_name.empty() ? "" : (" (case " + o.request.case_name + ")").c_str());
+               o.request.case_name.empty() ? "" : (" (case " + o.request.case_name + ")").c_str());
   std::fprintf(f, "transcription  %s, segments", o.transcription.c_str());
   for (int s : o.segments) std::fprintf(f, " %d", s);
   std::fprintf(f, "\nsolver         %s: %s\n", o.request.solver.c_str(), o.result.message.c_str());
   std::fprintf(f, "status         %s\n", to_string(o.result.status).c_str());
   std::fprintf(f, "objective      %.10g", o.objective);
   if (auto p = o.problem.published_value())
-    std::fprintf(f, "   (published %.8g, relative error %.2e)", *p, std::abs(o.objective - *p) / std::abs(*p));
+    std::fprintf(f, "   (published %.8g, relative error %.2e)", *p,
+                 std::abs(o.objective - *p) / std::abs(*p));
   std::fprintf(f, "\niterations     %d\n", o.result.iterations);
   const double share = o.result.wall_seconds > 0 ? o.result.eval_seconds / o.result.wall_seconds : 0;
-  std::fprintf(f, "time           %.3f s (%.0f%% in NLP evaluations, %.0f%% in derivatives)\n", o.result.wall_seconds,
-              100 * share, o.result.wall_seconds > 0 ? 100 * o.result.derivative_seconds / o.result.wall_seconds : 0);
-  std::fprintf(f, "NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n", o.variables,
-              o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
+  std::fprintf(f, "time           %.3f s (%.0f%% in NLP evaluations, %.0f%% in derivatives)\n",
+               o.result.wall_seconds, 100 * share,
+               o.result.wall_seconds > 0 ? 100 * o.result.derivative_seconds / o.result.wall_seconds : 0);
+  std::fprintf(f, "NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n",
+               o.variables, o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
   std::fprintf(f, "max violation  %.2e\n", o.result.max_violation);
   if (o.presolve_violation_before >= 0)
     std::fprintf(f, "presolve       %s: scaled max violation %.2e -> %.2e\n", o.request.presolve.c_str(),
-                o.presolve_violation_before, o.presolve_violation_after);
+                 o.presolve_violation_before, o.presolve_violation_after);
   for (const auto& v : o.verification) {
     auto it = std::max_element(v.max_error.begin(), v.max_error.end());
     const size_t k = it - v.max_error.begin();
-    std::fprintf(f, "verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it, v.states[k].c_str());
+    std::fprintf(f, "verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it,
+                 v.states[k].c_str());
   }
   if (!o.summary.empty()) {
     const ProblemInfo info = find_problem(o.request.problem);

@@ -3,10 +3,15 @@
 // best-resolved solve, and the re-integration (verification) error. Writes compare.csv,
 // compare.md and log-log plots (gnuplot), and says what each transcription needs for a target
 // accuracy.
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,15 +19,10 @@
 #include <optional>
 #include <sstream>
 
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include "apps/gnuplot.h"
 #include "apps/arguments.h"
-#include "framework/problem_file.h"
+#include "apps/gnuplot.h"
 #include "framework/errors.h"
+#include "framework/problem_file.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"

@@ -10,8 +10,8 @@
 #include "apps/sweep_local.h"
 #include "apps/sweep_mpi.h"
 #include "apps/sweep_plan.h"
-#include "framework/problem_file.h"
 #include "framework/errors.h"
+#include "framework/problem_file.h"
 
 namespace lobatto {
 

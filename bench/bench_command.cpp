@@ -11,9 +11,9 @@
 
 #include "apps/arguments.h"
 #include "apps/csv_field.h"
-#include "framework/problem_file.h"
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
+#include "framework/problem_file.h"
 #include "framework/scaling.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"

@@ -205,7 +205,8 @@ std::vector<Phase::BoundaryPiece> Phase::boundary_constraints(int np) const {
   return r;
 }
 
-Phase::Phase(std::string name, PrebuiltFunction dynamics) : name_(std::move(name)), dynamics_(std::move(dynamics.make)) {}
+Phase::Phase(std::string name, PrebuiltFunction dynamics)
+    : name_(std::move(name)), dynamics_(std::move(dynamics.make)) {}
 
 Phase& Phase::path(const std::string& name, PrebuiltFunction g, double lower, double upper) {
   path_.push_back({name, std::move(g.make), lower, upper});

@@ -80,7 +80,9 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   std::filesystem::rename(tmp, path);
 }
 
-void write_solution(const SolveOutcome& o, const std::string& dir) { write_solution_json(solution_json(o), dir); }
+void write_solution(const SolveOutcome& o, const std::string& dir) {
+  write_solution_json(solution_json(o), dir);
+}
 
 void write_solution_json(const nlohmann::json& solution, const std::string& dir) {
   const Trajectory t = trajectory_from_json(solution, "the solution");
@@ -162,12 +164,14 @@ Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& orig
   for (const auto& p : t.phases) {
     for (const auto& row : p.states)
       if (row.size() != p.state_names.size())
-        throw InputError(origin + ": phase '" + p.name + "' has a state row of " + std::to_string(row.size()) +
-                         " values for " + std::to_string(p.state_names.size()) + " states");
+        throw InputError(origin + ": phase '" + p.name + "' has a state row of " +
+                         std::to_string(row.size()) + " values for " + std::to_string(p.state_names.size()) +
+                         " states");
     for (const auto& row : p.controls)
       if (row.size() != p.control_names.size())
-        throw InputError(origin + ": phase '" + p.name + "' has a control row of " + std::to_string(row.size()) +
-                         " values for " + std::to_string(p.control_names.size()) + " controls");
+        throw InputError(origin + ": phase '" + p.name + "' has a control row of " +
+                         std::to_string(row.size()) + " values for " +
+                         std::to_string(p.control_names.size()) + " controls");
   }
   return t;
 }
