@@ -35,12 +35,15 @@ if(LOBATTO_SANITIZE)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${LOBATTO_SANITIZE_SCRIPT}")
 endif()
 
-# The command line, end to end. The solution-format validator lives in ../shared/tools.
+# The command line, end to end. Solutions are checked by the repository's own
+# tests/tools/check_solution.py, and by ../shared/tools/validate-solution.py as well where a checkout
+# has it beside it (a clone with nothing beside it passes without).
+set(LOBATTO_CHECK_SOLUTION "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_solution.py")
 set(LOBATTO_VALIDATOR "${PROJECT_SOURCE_DIR}/../shared/tools/validate-solution.py" CACHE FILEPATH
-    "validate-solution.py from the shared folder")
-add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_VALIDATOR})
+    "validate-solution.py from the shared folder (optional)")
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_CHECK_SOLUTION} ${LOBATTO_VALIDATOR})
 # lobatto sweep on one machine (worker processes, resume, crashes, Ctrl-C), end to end.
-add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_VALIDATOR})
+add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:lobatto_cli> ${LOBATTO_CHECK_SOLUTION} ${LOBATTO_VALIDATOR})
 set_tests_properties(sweep PROPERTIES TIMEOUT 180)
 # The same grid under mpirun gives the same rows as the local run (only with MPI support).
 if(LOBATTO_WITH_MPI)
@@ -72,3 +75,6 @@ if(LOBATTO_SANITIZE)
     set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV_NO_LEAKS}")
   endif()
 endif()
+
+# The repository's own solution-format check finds the defects it is for.
+add_test(NAME check_solution COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools)

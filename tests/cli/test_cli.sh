@@ -4,7 +4,15 @@
 # failed solve exits 1, keeps its last iterate and never overwrites a converged result.
 set -u
 LOBATTO=$1
-VALIDATE=$2
+VALIDATE=$2        # tests/tools/check_solution.py, the repository's own
+SHARED=${3:-}      # ../shared/tools/validate-solution.py: run as well where it exists
+validate() {  # solution.json [--problem NAME]
+  python3 "$VALIDATE" "$@" || return 1
+  if [ -n "$SHARED" ] && [ -f "$SHARED" ]; then python3 "$SHARED" "$@" || return 1; fi
+}
+if [ -n "$SHARED" ] && [ ! -f "$SHARED" ]; then
+  echo "note: $SHARED is absent; solutions are checked by $VALIDATE alone"
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -56,7 +64,7 @@ nothing_written "$d" "bad input"
 
 ok=$work/ok
 check solve 0 "" -- "$LOBATTO" solve orbit-raising --transcription hermite-simpson --out "$ok" --quiet
-if python3 "$VALIDATE" "$ok/solution.json" >"$work/v" 2>&1; then passes=$((passes + 1)); else
+if validate "$ok/solution.json" >"$work/v" 2>&1; then passes=$((passes + 1)); else
   echo "FAIL validate:"; cat "$work/v"; failures=$((failures + 1)); fi
 grep -q '"status": "optimal"' "$ok/solution.json" && [ -s "$ok/transfer.csv" ] && passes=$((passes + 1)) ||
   { echo "FAIL solve: no optimal status or CSV"; failures=$((failures + 1)); }
@@ -98,7 +106,7 @@ if [ "$got" -eq 1 ] && grep -q '"status": "interrupted"' "$int/solution.json"; t
 
 lunar=$work/lunar
 check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
-if python3 "$VALIDATE" "$lunar/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then passes=$((passes + 1)); else
+if validate "$lunar/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then passes=$((passes + 1)); else
   echo "FAIL validate lunar:"; cat "$work/v"; failures=$((failures + 1)); fi
 grep -q "Herman & Conway (1998), Table 1" "$work/out" && grep -q "tof_days" "$work/out" && passes=$((passes + 1)) ||
   { echo "FAIL lunar summary lacks the Table 1 column"; cat "$work/out"; failures=$((failures + 1)); }

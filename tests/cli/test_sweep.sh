@@ -5,10 +5,18 @@
 # a garbage result record is not trusted; a sweep killed with SIGKILL resumes; a point whose
 # process is killed is a `crashed` row; Ctrl-C leaves `interrupted` rows; one sweep per folder.
 #
-# usage: test_sweep.sh LOBATTO VALIDATOR
+# usage: test_sweep.sh LOBATTO CHECK_SOLUTION [SHARED_VALIDATOR]
 set -u
 LOBATTO=$1
-VALIDATE=$2
+VALIDATE=$2        # tests/tools/check_solution.py, the repository's own
+SHARED=${3:-}      # ../shared/tools/validate-solution.py: run as well where it exists
+validate() {  # solution.json [--problem NAME]
+  python3 "$VALIDATE" "$@" || return 1
+  if [ -n "$SHARED" ] && [ -f "$SHARED" ]; then python3 "$SHARED" "$@" || return 1; fi
+}
+if [ -n "$SHARED" ] && [ ! -f "$SHARED" ]; then
+  echo "note: $SHARED is absent; solutions are checked by $VALIDATE alone"
+fi
 work=$(mktemp -d)
 bg=""
 trap '[ -n "$bg" ] && kill -KILL $bg 2>/dev/null; rm -rf "$work"' EXIT
@@ -94,7 +102,7 @@ head -1 "$s/sweep.csv" | grep -q "^id,isp,final_radius,status,start,objective,it
 [ "$(column "$s/sweep.csv" status | sort -u)" = optimal ] && pass || { fail "statuses:"; column "$s/sweep.csv" status; }
 n=0
 for id in "isp=5000,final_radius=2" "isp=5000,final_radius=2.1" "isp=5200,final_radius=2" "isp=5200,final_radius=2.1"; do
-  if python3 "$VALIDATE" "$s/points/$id/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then n=$((n + 1)); else
+  if validate "$s/points/$id/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then n=$((n + 1)); else
     fail "validate $id:"; cat "$work/v"; fi
 done
 [ "$n" -eq 4 ] && pass

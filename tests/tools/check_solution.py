@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Checks a solution.json against docs/solution-format.md ("lobatto-solution/1"): every documented
+field with its type, consistent sizes, increasing times, finite points, the mesh fractions, the
+verification's shape. The repository's own check, so that its tests need nothing outside it;
+../shared/tools/validate-solution.py, where present, is run as well (tests/cli/validate.sh).
+
+usage: check_solution.py SOLUTION.json [--problem NAME]
+Exit 0 and "ok: ..." when the file has the documented shape, else 1 and one line per defect.
+The numbers themselves are not judged, only their form."""
+import json
+import math
+import sys
+
+STATUSES = {"optimal", "acceptable", "infeasible", "iteration_limit", "time_limit", "interrupted", "failed"}
+TOP = {"format": str, "problem": str, "case": str, "settings": dict, "transcription": str, "solver": str,
+       "status": str, "message": str, "objective": (int, float, type(None)), "iterations": int,
+       "solve_seconds": (int, float), "max_violation": (int, float, type(None)), "nlp": dict,
+       "largest_violations": list, "phases": list, "parameters": list, "verification": dict, "summary": dict}
+NLP = ("variables", "constraints", "jacobian_nonzeros", "hessian_nonzeros")
+# What lunar-transfer's summary and phases hold (docs/lunar-transfer.md).
+LUNAR_SUMMARY = ("tof_days", "mass_ratio", "departure_days_after_perigee", "arrival_days_after_perigee",
+                 "earth_revolutions", "moon_revolutions")
+LUNAR_STATES = ["a", "l", "P1", "P2", "Q1", "Q2", "Gamma"]
+PHASE = {"name": str, "segments": int, "time": list, "state_names": list, "control_names": list, "states": list,
+         "controls": list, "mesh": list}
+
+
+def is_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def check(s, problem=None):
+    bad = []
+    if not isinstance(s, dict):
+        return ["the document is not a JSON object"]
+    for k, kind in TOP.items():
+        if k not in s:
+            bad.append("missing field '%s'" % k)
+        elif not isinstance(s[k], kind) or isinstance(s[k], bool):
+            bad.append("'%s' is a %s" % (k, type(s[k]).__name__))
+    if s.get("format") != "lobatto-solution/1":
+        bad.append("format is %r, expected 'lobatto-solution/1'" % s.get("format"))
+    if s.get("status") not in STATUSES:
+        bad.append("status %r is none of %s" % (s.get("status"), ", ".join(sorted(STATUSES))))
+    if problem is not None and s.get("problem") != problem:
+        bad.append("problem is %r, expected %r" % (s.get("problem"), problem))
+    if any(not isinstance(v, str) for v in s.get("settings", {}).values()):
+        bad.append("a setting's value is not a string")
+    for k in NLP:
+        v = s.get("nlp", {}).get(k) if isinstance(s.get("nlp"), dict) else None
+        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+            bad.append("nlp.%s is not a non-negative integer" % k)
+    for i, w in enumerate(s.get("largest_violations", [])):
+        if not (isinstance(w, dict) and isinstance(w.get("name"), str) and is_number(w.get("value")) and w["value"] > 0):
+            bad.append("largest_violations[%d] is not {name, positive value}" % i)
+    if any(not is_number(v) for v in s.get("parameters", [])):
+        bad.append("a parameter is not a number")
+    names = []
+    for i, p in enumerate(s.get("phases", [])):
+        where = "phases[%d]" % i
+        if not isinstance(p, dict):
+            bad.append("%s is not an object" % where)
+            continue
+        names.append(p.get("name"))
+        where += " (%s)" % p.get("name")
+        for k, kind in PHASE.items():
+            if not isinstance(p.get(k), kind):
+                bad.append("%s: '%s' missing or not a %s" % (where, k, kind.__name__))
+        t, xs, us = p.get("time", []), p.get("states", []), p.get("controls", [])
+        if not (len(t) == len(xs) == len(us)) or len(t) < 2:
+            bad.append("%s: time/states/controls lengths %d/%d/%d" % (where, len(t), len(xs), len(us)))
+        if not all(is_number(v) and math.isfinite(v) for v in t):
+            bad.append("%s: a time is not a finite number" % where)
+        elif any(b <= a for a, b in zip(t, t[1:])):
+            bad.append("%s: time is not strictly increasing" % where)
+        nx, nu = len(p.get("state_names", [])), len(p.get("control_names", []))
+        if len(set(p.get("state_names", []) + p.get("control_names", []))) != nx + nu:
+            bad.append("%s: state and control names are not distinct" % where)
+        if any(not isinstance(x, list) or len(x) != nx for x in xs) or any(not isinstance(u, list) or len(u) != nu for u in us):
+            bad.append("%s: a state or control row does not match its names" % where)
+        elif any(not (is_number(v) and math.isfinite(v)) for row in xs + us for v in row):
+            bad.append("%s: non-finite numbers in the states or controls" % where)
+        mesh = p.get("mesh", [])
+        if isinstance(mesh, list) and mesh:
+            if len(mesh) != p.get("segments") or any(not is_number(f) or f <= 0 for f in mesh) or abs(sum(mesh) - 1) > 1e-9:
+                bad.append("%s: mesh is not %s positive fractions summing to 1" % (where, p.get("segments")))
+    if s.get("problem") == "lunar-transfer":
+        if names != ["earth-departure", "lunar-arrival"]:
+            bad.append("lunar-transfer phases are %s, expected earth-departure, lunar-arrival" % names)
+        bad += ["summary lacks '%s'" % k for k in LUNAR_SUMMARY if k not in s.get("summary", {})]
+        bad += ["%s: state_names %s" % (p.get("name"), p.get("state_names"))
+                for p in s.get("phases", []) if isinstance(p, dict) and p.get("state_names") != LUNAR_STATES]
+    ver = s.get("verification", {})
+    for phase, v in ver.items() if isinstance(ver, dict) else []:
+        if phase not in names:
+            bad.append("verification names a phase '%s' that the solution does not have" % phase)
+        for k in ("max_abs_error", "final_abs_error"):
+            errors = v.get(k) if isinstance(v, dict) else None
+            if not isinstance(errors, dict) or any(not (is_number(e) or e is None) for e in errors.values()):
+                bad.append("verification.%s.%s is not an object of numbers" % (phase, k))
+    return bad
+
+
+def main(argv):
+    if len(argv) < 2 or (len(argv) > 2 and (len(argv) != 4 or argv[2] != "--problem")):
+        print(__doc__.strip())
+        return 2
+    try:
+        with open(argv[1]) as f:
+            s = json.load(f)
+    except (OSError, ValueError) as e:
+        print("cannot read %s: %s" % (argv[1], e))
+        return 1
+    bad = check(s, argv[3] if len(argv) == 4 else None)
+    for b in bad:
+        print(b)
+    if not bad:
+        print("ok: %s, %d phases" % (s.get("problem"), len(s.get("phases", []))))
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,45 @@
+"""check_solution.py finds each kind of defect it is for, and passes a well-formed file."""
+import copy
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_solution import check  # noqa: E402
+
+GOOD = {
+    "format": "lobatto-solution/1", "problem": "p", "case": "", "settings": {"tf": "3.32"},
+    "transcription": "trapezoid", "solver": "ipopt", "status": "optimal", "message": "Ipopt: SUCCESS",
+    "objective": 1.5, "iterations": 10, "solve_seconds": 0.1, "max_violation": 1e-9,
+    "nlp": {"variables": 9, "constraints": 6, "jacobian_nonzeros": 20, "hessian_nonzeros": 10},
+    "largest_violations": [{"name": "defect x", "value": 1e-9}],
+    "phases": [{"name": "a", "segments": 2, "time": [0, 0.5, 1], "state_names": ["x"], "control_names": ["u"],
+                "states": [[0], [1], [2]], "controls": [[1], [1], [1]], "mesh": [0.5, 0.5]}],
+    "parameters": [], "verification": {"a": {"max_abs_error": {"x": 1e-9}, "final_abs_error": {"x": 1e-10}}},
+    "summary": {},
+}
+
+
+def broken(change):
+    s = copy.deepcopy(GOOD)
+    change(s)
+    return check(s)
+
+
+def test_a_well_formed_solution_passes():
+    assert check(GOOD) == []
+    assert check(GOOD, "p") == []
+
+
+def test_each_defect_is_named():
+    assert broken(lambda s: s.pop("verification")) == ["missing field 'verification'"]
+    assert "format is 'lobatto-solution/2'" in broken(lambda s: s.update(format="lobatto-solution/2"))[0]
+    assert "status 'done'" in broken(lambda s: s.update(status="done"))[0]
+    assert broken(lambda s: s["nlp"].pop("hessian_nonzeros")) == ["nlp.hessian_nonzeros is not a non-negative integer"]
+    assert "not strictly increasing" in broken(lambda s: s["phases"][0].update(time=[0, 1, 1]))[0]
+    assert "lengths 3/2/3" in broken(lambda s: s["phases"][0]["states"].pop())[0]
+    assert "does not match its names" in broken(lambda s: s["phases"][0]["controls"][1].append(2))[0]
+    assert "mesh is not 2 positive fractions" in broken(lambda s: s["phases"][0].update(mesh=[0.7, 0.7]))[0]
+    assert "a setting's value is not a string" in broken(lambda s: s["settings"].update(tf=3.32))[0]
+    assert "names a phase 'b'" in broken(lambda s: s["verification"].update(b=s["verification"]["a"]))[0]
+    assert check(GOOD, "q") == ["problem is 'p', expected 'q'"]
+    assert "lunar-transfer phases" in broken(lambda s: s.update(problem="lunar-transfer"))[0]
