@@ -43,6 +43,7 @@ endif()
 add_library(lobatto SHARED
   framework/expression_tape.cpp
   framework/nlp.cpp
+  framework/output_folder.cpp
   framework/parallel_for.cpp
   framework/phase.cpp
   framework/problem.cpp

@@ -1,5 +1,6 @@
 #include "apps/arguments.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -59,16 +60,25 @@ std::vector<int> parse_segments(const std::string& s) {
       throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
     }
   }
-  if (r.empty()) throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
+  // getline drops a trailing empty item ("10,"), so count the commas.
+  if (r.empty() || static_cast<size_t>(std::count(s.begin(), s.end(), ',')) != r.size() - 1)
+    throw InputError("--segments takes positive integers separated by commas, got '" + s + "'");
   return r;
 }
+
+namespace {
+std::string non_empty(const std::string& flag, const std::string& v) {
+  if (v.empty()) throw InputError(flag + " needs a name; 'lobatto list' shows them");
+  return v;
+}
+}  // namespace
 
 bool apply_request_flag(const std::string& a, const std::function<std::string()>& value, SolveRequest& req,
                         RefineOptions& refine) {
   if (a == "--case") req.case_name = value();
   else if (a == "--set") req.settings.push_back(key_value(a, value()));
-  else if (a == "--transcription") req.transcription = value();
-  else if (a == "--solver") req.solver = value();
+  else if (a == "--transcription") req.transcription = non_empty(a, value());
+  else if (a == "--solver") req.solver = non_empty(a, value());
   else if (a == "--segments") req.segments = parse_segments(value());
   else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
   else if (a == "--presolve") req.presolve = value();

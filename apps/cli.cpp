@@ -1,6 +1,7 @@
 #include "apps/cli.h"
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
 #include "framework/interrupt.h"
+#include "framework/output_folder.h"
 #include "framework/problem_file.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
@@ -160,6 +162,10 @@ int cmd_solve(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw InputError(a + " needs a value");
       return args[++i];
     };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
     if (apply_request_flag(a, value, req, refine)) continue;
     if (a == "--scaling") {
       const std::string v = value();
@@ -180,6 +186,15 @@ int cmd_solve(const std::vector<std::string>& args) {
   req.problem = resolve_problem(req.problem);  // a problem file: read and registered
   validate(req);
   if (plot) gnuplot::require();
+  // The output folder last of the checks (a refused solve creates nothing), and before any work.
+  check_output_folder(out);
+  for (const auto& [file, want_folder] : {std::pair{"/solution.json", false}, std::pair{"/failed", true}}) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(out + file, ec);
+    if (std::filesystem::exists(st) && std::filesystem::is_directory(st) != want_folder)
+      throw InputError("--out '" + out + "': " + out + file + " is " + (want_folder ? "a file" : "a folder") +
+                       "; the solution could not be written there");
+  }
   InterruptScope interrupt;  // Ctrl-C from here on stops the solve and keeps its last iterate
   SolveOutcome o;
   if (refine.tolerance > 0) {
@@ -198,7 +213,7 @@ int cmd_solve(const std::vector<std::string>& args) {
     o = solve(req);
   }
   print_summary(stdout, o);
-  std::filesystem::create_directories(out);
+  std::fflush(stdout);  // the summary is out before anything can fail in writing
   const std::string target = out + "/solution.json";
   std::string written = target;
   if (!o.converged() && !force && existing_is_converged(target)) {
@@ -247,7 +262,10 @@ int run_command(const std::vector<std::string>& arguments) {
   }
   const std::string cmd = args[0];
   args.erase(args.begin());
-  if (cmd == "list") return cmd_list();
+  if (cmd == "list") {
+    if (!args.empty()) throw InputError("list takes no arguments, got '" + args[0] + "'");
+    return cmd_list();
+  }
   if (cmd == "solve") return cmd_solve(args);
   if (cmd == "bench") return run_bench(args);
   if (cmd == "plot") return run_plot(args);
@@ -257,6 +275,9 @@ int run_command(const std::vector<std::string>& arguments) {
 }
 
 int run_cli(int argc, char** argv) {
+  // Output to a closed pipe (`lobatto solve ... | head -1`) is an error of that write, not the
+  // end of the process: the solve goes on and its files are written.
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     return run_command(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const InputError& e) {

@@ -22,6 +22,7 @@
 #include "apps/arguments.h"
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
+#include "framework/output_folder.h"
 #include "framework/problem_file.h"
 #include "framework/refine.h"
 #include "framework/solution_io.h"
@@ -68,6 +69,8 @@ double median(std::vector<double> v) {
 std::vector<std::vector<int>> parse_mesh_list(const std::string& s) {
   std::vector<std::vector<int>> r;
   const std::string what = "--segments takes meshes separated by ';', each N or N,M,... (positive integers), got '" + s + "'";
+  if (s.empty() || s.front() == ';' || s.back() == ';' || s.find(";;") != std::string::npos)
+    throw InputError(what);  // an empty mesh is a mistake, not one to leave out
   for (const auto& spec : split(s, ';')) {
     std::vector<int> m;
     for (const auto& item : split(spec, ',')) {
@@ -361,6 +364,8 @@ int run_compare(const std::vector<std::string>& args) {
     for (int ip = 0; ip < p.num_phases(); ++ip)
       for (const auto& n : p.phase(ip).state_names()) has_a = has_a || n == "a";
   }
+
+  check_output_folder(out);  // last of the checks: a refused command creates no folder
 
   std::vector<Row> rows;
   const auto started = Clock::now();

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "apps/gnuplot.h"
+#include "framework/output_folder.h"
 #include "framework/errors.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
@@ -429,6 +430,7 @@ int run_plot(const std::vector<std::string>& args) {
     const auto parent = std::filesystem::path(solution).parent_path();
     out = (parent.empty() ? std::string(".") : parent.string()) + "/plots";
   }
+  check_output_folder(out);  // a folder that cannot be written is bad input (exit 2), not a gnuplot failure
   try {
     for (const auto& f : plot_solution(solution, out)) std::printf("written        %s\n", f.c_str());
   } catch (const InputError&) {

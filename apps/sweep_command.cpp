@@ -11,6 +11,7 @@
 #include "apps/sweep_mpi.h"
 #include "apps/sweep_plan.h"
 #include "framework/errors.h"
+#include "framework/output_folder.h"
 #include "framework/problem_file.h"
 
 namespace lobatto {
@@ -74,6 +75,7 @@ int run_sweep(const std::vector<std::string>& args) {
   base.solver_options.quiet = true;  // many solves at once: progress per point, not per iteration
   SweepPlan plan = make_plan(base, grid, out);
   plan.refine = refine;
+  check_output_folder(out);  // last of the checks: a refused sweep creates no folder
   return launched_by_mpi() ? run_sweep_mpi(plan, jobs, jobs_given) : run_sweep_local(plan, jobs);
 }
 

@@ -13,6 +13,7 @@
 #include "apps/csv_field.h"
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
+#include "framework/output_folder.h"
 #include "framework/problem_file.h"
 #include "framework/scaling.h"
 #include "framework/solution_io.h"
@@ -175,6 +176,7 @@ int run_bench(const std::vector<std::string>& args) {
     make_solver(spec.name)->check_options(check);
     specs.push_back(std::move(spec));
   }
+  if (!out.empty()) check_output_folder(out);  // before any solve, after every other check
 
   std::ostringstream csv, md;
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"

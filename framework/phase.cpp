@@ -145,10 +145,20 @@ Phase& Phase::mesh(std::vector<double> fractions) {
   if (fractions.empty()) throw InputError("phase '" + name_ + "': a mesh needs at least one segment");
   double sum = 0;
   for (double f : fractions) {
-    if (!(f > 0)) throw InputError("phase '" + name_ + "': mesh fractions must be positive");
+    if (!(f > 0) || !std::isfinite(f))
+      throw InputError("phase '" + name_ + "': mesh fractions must be positive finite numbers, got " +
+                       std::to_string(f));
     sum += f;
   }
-  for (double& f : fractions) f /= sum;
+  // A floor on the normalised lengths: a segment of 1e-300 of the phase is a zero-length segment
+  // to the transcription (its defects and its re-integration divide by its length).
+  constexpr double kSmallest = 1e-9;
+  for (double& f : fractions) {
+    f /= sum;
+    if (!(f >= kSmallest))
+      throw InputError("phase '" + name_ + "': a mesh fraction is " + std::to_string(f) +
+                       " of the phase after normalisation; each must be at least 1e-9");
+  }
   mesh_ = std::move(fractions);
   return *this;
 }

@@ -5,7 +5,16 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+
 #include "framework/errors.h"
+#include "framework/output_folder.h"
 
 namespace lobatto {
 
@@ -69,16 +78,46 @@ nlohmann::json solution_json(const SolveOutcome& o) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError("cannot write '" + tmp + "'");
-    f << content;
-    f.flush();
-    if (!f) throw InputError("failed writing '" + tmp + "'");
+  // A temporary name of this process's own (two writers of one file never share one), removed
+  // on every failure; every failure an InputError with the system's reason.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError("cannot write '" + path + "': " + std::strerror(errno));
+  size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = std::strerror(n < 0 ? errno : ENOSPC);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError("cannot write '" + path + "': " + reason);
+    }
+    done += static_cast<size_t>(n);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write '" + path + "': " + reason);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write '" + path + "': " + reason);
+  }
 }
+
+namespace {
+// FNV-1a, 64 bits: enough to tell one run's file from another's.
+std::string fnv1a64(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+}  // namespace
 
 void write_solution(const SolveOutcome& o, const std::string& dir) {
   write_solution_json(solution_json(o), dir);
@@ -86,8 +125,12 @@ void write_solution(const SolveOutcome& o, const std::string& dir) {
 
 void write_solution_json(const nlohmann::json& solution, const std::string& dir) {
   const Trajectory t = trajectory_from_json(solution, "the solution");
-  std::filesystem::create_directories(dir);
-  write_file_atomically(dir + "/solution.json", solution.dump(1) + "\n");
+  check_output_folder(dir);
+  const OutputLock lock(dir);  // another solve into this folder writes its set before or after
+  // The CSVs first, solution.json last, listing them with their checksums: a reader pairs a CSV
+  // with the solution only when they match, so a set cut short (a kill, a full disk) never passes
+  // for one run's files.
+  nlohmann::json files = nlohmann::json::object();
   for (const auto& p : t.phases) {
     std::ostringstream csv;
     csv.precision(17);
@@ -102,7 +145,11 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
       csv << "\n";
     }
     write_file_atomically(dir + "/" + p.name + ".csv", csv.str());
+    files[p.name + ".csv"] = {{"bytes", csv.str().size()}, {"fnv1a64", fnv1a64(csv.str())}};
   }
+  nlohmann::json j = solution;
+  j["files"] = files;
+  write_file_atomically(dir + "/solution.json", j.dump(1) + "\n");
 }
 
 std::vector<std::vector<double>> read_mesh(const std::string& path) {
@@ -120,6 +167,7 @@ std::vector<std::vector<double>> read_mesh(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError("'" + path + "' has no mesh: " + e.what());
   }
+  if (mesh.empty()) throw InputError("'" + path + "' has no phases, so no mesh");
   for (const auto& m : mesh)
     if (m.empty()) throw InputError("'" + path + "' has a phase with an empty mesh");
   return mesh;

@@ -27,6 +27,14 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
   }
   for (const auto& [k, v] : request.settings) settings.set(k, v);
   Problem problem = info.make(settings);
+  for (int i = 0; i < problem.num_phases(); ++i) {
+    // A phase that cannot last any time is a mistake of its settings (a final time of 0 or below).
+    const Phase& ph = problem.phase(i);
+    if (!(ph.tf().upper > ph.t0().lower))
+      throw InputError("phase '" + ph.name() + "' cannot have a positive duration: its final time is at most " +
+                       std::to_string(ph.tf().upper) + " and its initial time at least " +
+                       std::to_string(ph.t0().lower));
+  }
   const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
   std::vector<int> segments = request.segments;
   const bool defaults = segments.empty();
@@ -75,7 +83,21 @@ void validate(const SolveRequest& request) {
     throw InputError("threads must be 0 (one per hardware thread) or a positive count, got " +
                      std::to_string(request.threads));
   const ProblemInfo info = find_problem(request.problem);
-  build_problem(request);
+  const Problem problem = build_problem(request);
+  if (request.guess) {  // a guess of other phases is refused now, not when it is read into the NLP
+    const auto& g = request.guess->phases;
+    if (static_cast<int>(g.size()) != problem.num_phases())
+      throw InputError("the guess has " + std::to_string(g.size()) + " phases, the problem " +
+                       std::to_string(problem.num_phases()));
+    for (int i = 0; i < problem.num_phases(); ++i) {
+      const Phase& ph = problem.phase(i);
+      if (!g[i].name.empty() && g[i].name != ph.name())
+        throw InputError("the guess's phase " + std::to_string(i) + " is '" + g[i].name + "', the problem's '" +
+                         ph.name() + "'");
+      if (g[i].state_names != ph.state_names() || g[i].control_names != ph.control_names())
+        throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
+    }
+  }
   make_transcription(request.transcription.empty() ? info.default_transcription : request.transcription);
   make_solver(request.solver)->check_options(request.solver_options);
 }

@@ -1459,6 +1459,9 @@ void CollocationNlp::set_initial_point(const Trajectory& guess) {
     const PhaseData& pd = phases_[ip];
     const PhaseTrajectory& gp = guess.phases[ip];
     const Phase& ph = problem_.phase(ip);
+    if (!gp.name.empty() && gp.name != ph.name())
+      throw InputError("the guess's phase " + std::to_string(ip) + " is '" + gp.name + "', the problem's '" +
+                       ph.name() + "'");
     if (gp.state_names != ph.state_names() || gp.control_names != ph.control_names())
       throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
     const double t0 = gp.initial_time(), tf = gp.final_time();

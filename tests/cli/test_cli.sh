@@ -79,6 +79,35 @@ grep -q '"status": "iteration_limit"' "$ok/failed/solution.json" && passes=$((pa
 grep -q "largest violations:" "$work/out" && passes=$((passes + 1)) ||
   { echo "FAIL failed solve did not list the largest violations"; failures=$((failures + 1)); }
 
+# Issue 26: settings outside their domain, meshes and guesses that do not fit, empty names, output
+# folders that cannot take the files: each refused before any work (exit 2, nothing written).
+check tf-zero 2 "setting 'tf' must be in (0, 13.35" -- "$LOBATTO" solve orbit-raising --set tf=0 --out "$d"
+check tf-negative 2 "setting 'tf' must be in (0," -- "$LOBATTO" solve orbit-raising --set tf=-1 --out "$d"
+check tf-past-the-mass 2 "the mass is spent" -- "$LOBATTO" solve orbit-raising --set tf=20 --out "$d"
+check trailing-comma 2 "--segments takes positive integers separated by commas, got '10,'" -- \
+  "$LOBATTO" solve orbit-raising --segments 10, --out "$d"
+check empty-transcription 2 "--transcription needs a name" -- "$LOBATTO" solve orbit-raising --transcription "" --out "$d"
+check empty-solver 2 "--solver needs a name" -- "$LOBATTO" solve orbit-raising --solver "" --out "$d"
+check list-extra 2 "list takes no arguments, got 'orbit-raising'" -- "$LOBATTO" list orbit-raising
+check empty-mesh-in-list 2 "--segments takes meshes separated by ';'" -- \
+  "$LOBATTO" compare orbit-raising --segments '10;;20' --out "$d"
+echo '{"format": "lobatto-solution/1", "phases": []}' >"$work/nophases.json"
+check mesh-no-phases 2 "has no phases, so no mesh" -- "$LOBATTO" solve orbit-raising --mesh "$work/nophases.json" --out "$d"
+touch "$work/a-file"
+check out-under-a-file 2 "cannot be created" -- "$LOBATTO" solve orbit-raising --out "$work/a-file/sub"
+check out-is-a-file 2 "is not a folder" -- "$LOBATTO" solve orbit-raising --out "$work/a-file"
+check out-empty 2 "--out needs a folder name" -- "$LOBATTO" solve orbit-raising --out ""
+mkdir -p "$work/jsondir/solution.json"
+check solution-json-a-folder 2 "solution.json is a folder" -- "$LOBATTO" solve orbit-raising --out "$work/jsondir"
+check plot-bad-out 2 "is not a folder" -- "$LOBATTO" plot "$work/nophases.json" --out "$work/a-file"
+check compare-bad-out 2 "is not a folder" -- "$LOBATTO" compare orbit-raising --segments 5 --out "$work/a-file"
+check bench-bad-out 2 "is not a folder" -- "$LOBATTO" bench --problems brachistochrone --out "$work/a-file"
+check sweep-bad-out 2 "is not a folder" -- "$LOBATTO" sweep orbit-raising --grid tf=3,3.1 --out "$work/a-file"
+check solve-help 0 "" -- "$LOBATTO" solve --help
+grep -q "^solve options:" "$work/out" && passes=$((passes + 1)) || { echo "FAIL solve --help"; failures=$((failures + 1)); }
+nothing_written "$d" "bad input (issue 26)"
+[ -z "$(ls "$work/jsondir/solution.json")" ] && passes=$((passes + 1)) || { echo "FAIL wrote into solution.json/"; failures=$((failures + 1)); }
+
 # Mesh refinement, and a second solve on the refined mesh stored in solution.json.
 ref=$work/refine
 check refine 0 "refine: tolerance met" -- "$LOBATTO" solve orbit-raising --transcription gauss-lobatto-7 \
@@ -103,6 +132,63 @@ wait "$pid"
 got=$?
 if [ "$got" -eq 1 ] && grep -q '"status": "interrupted"' "$int/solution.json"; then passes=$((passes + 1)); else
   echo "FAIL interrupt: exit $got"; cat "$work/err"; failures=$((failures + 1)); fi
+
+# SIGTERM and SIGHUP keep the last iterate as Ctrl-C does (issue 26, item 7).
+for sig in TERM HUP; do
+  int=$work/interrupted-$sig
+  "$LOBATTO" solve lunar-transfer --case C --segments 80,60 --out "$int" --quiet >"$work/out" 2>"$work/err" &
+  pid=$!
+  sleep 2
+  kill -$sig "$pid"
+  wait "$pid"
+  got=$?
+  if [ "$got" -eq 1 ] && grep -q '"status": "interrupted"' "$int/solution.json"; then passes=$((passes + 1)); else
+    echo "FAIL SIG$sig: exit $got"; cat "$work/err"; failures=$((failures + 1)); fi
+done
+
+# A closed pipe on stdout (a reader that stops after a line) does not cost the solution.
+pipe=$work/pipe
+"$LOBATTO" solve orbit-raising --out "$pipe" 2>/dev/null | head -1 >/dev/null
+got=${PIPESTATUS[0]}
+if [ "$got" -eq 0 ] && grep -q '"status": "optimal"' "$pipe/solution.json"; then passes=$((passes + 1)); else
+  echo "FAIL closed stdout: exit $got"; failures=$((failures + 1)); fi
+
+# A guess whose phase is named otherwise is refused, not read into the wrong phase.
+python3 - "$ok/solution.json" "$work/renamed.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["phases"][0]["name"] = "elsewhere"
+json.dump(j, open(sys.argv[2], "w"))
+PY
+check guess-phase-name 2 "the guess's phase 0 is 'elsewhere', the problem's 'transfer'" -- \
+  "$LOBATTO" solve orbit-raising --guess "$work/renamed.json" --out "$work/renamed"
+nothing_written "$work/renamed" "guess of another phase"
+
+# Two solves into one folder at once: each leaves its own complete set (the manifest in
+# solution.json matches the CSVs), no temporary file, no abort (issue 26, items 1-2).
+pair=$work/pair
+for k in 1 2 3 4 5; do
+  "$LOBATTO" solve brachistochrone --quiet --out "$pair" >/dev/null 2>&1 &
+  a=$!
+  "$LOBATTO" solve bryson-denham --quiet --out "$pair" >/dev/null 2>&1 &
+  b=$!
+  wait $a; ea=$?
+  wait $b; eb=$?
+  if [ "$ea" -eq 0 ] && [ "$eb" -eq 0 ]; then passes=$((passes + 1)); else
+    echo "FAIL concurrent solves: exits $ea $eb"; failures=$((failures + 1)); fi
+  python3 - "$pair" <<'PY' && passes=$((passes + 1)) || { echo "FAIL concurrent solves left a mixed set"; failures=$((failures + 1)); }
+import glob, json, os, sys
+d = sys.argv[1]
+j = json.load(open(os.path.join(d, "solution.json")))
+for name, f in j["files"].items():
+    data = open(os.path.join(d, name), "rb").read()
+    h = 14695981039346656037
+    for c in data:
+        h = ((h ^ c) * 1099511628211) % 2**64
+    assert len(data) == f["bytes"] and "%016x" % h == f["fnv1a64"], name
+assert not glob.glob(os.path.join(d, "*.tmp*")), glob.glob(os.path.join(d, "*.tmp*"))
+PY
+done
 
 lunar=$work/lunar
 check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
