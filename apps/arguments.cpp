@@ -66,6 +66,21 @@ std::vector<int> parse_segments(const std::string& s) {
   return r;
 }
 
+double byte_count(const std::string& flag, const std::string& v) {
+  // A number with an optional K, M or G (powers of 1024).
+  size_t used = 0;
+  double n = -1;
+  try {
+    n = std::stod(v, &used);
+  } catch (const std::logic_error&) {
+  }
+  const std::string unit = used < v.size() ? v.substr(used) : "";
+  const double scale = unit.empty() ? 1 : unit == "K" ? 1024.0 : unit == "M" ? 1024.0 * 1024 : unit == "G" ? 1024.0 * 1024 * 1024 : -1;
+  if (!(n > 0) || !std::isfinite(n) || scale < 0)
+    throw InputError(flag + " takes a size in bytes, with an optional K, M or G (e.g. 8G), got '" + v + "'");
+  return n * scale;
+}
+
 namespace {
 std::string non_empty(const std::string& flag, const std::string& v) {
   if (v.empty()) throw InputError(flag + " needs a name; 'lobatto list' shows them");
@@ -86,6 +101,7 @@ bool apply_request_flag(const std::string& a, const std::function<std::string()>
   else if (a == "--refine") refine.tolerance = positive_number(a, value());
   else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
   else if (a == "--threads") req.threads = thread_count(a, value());
+  else if (a == "--max-memory") req.max_memory = byte_count(a, value());
   else return false;
   return true;
 }

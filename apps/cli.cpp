@@ -64,6 +64,8 @@ solve options:
   --refine-passes N            at most N re-solves when refining (default 6)
   --mesh FILE                  the segment fractions of every phase from a solution.json
   --threads N                  threads for the derivative evaluations (default 1; 0: all)
+  --max-memory BYTES           the memory the NLP may take (K, M, G suffixes; default: what is
+                               available now); a mesh estimated above it is refused
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
 )";
 

@@ -34,6 +34,7 @@ const char* kSweepUsage =
   --refine TOL             refine each point's mesh until every segment's re-integration error <= TOL
   --refine-passes N        at most N re-solves per point when refining (default 6)
   --threads N              threads for each solve's derivative evaluations (default 1)
+  --max-memory BYTES       the memory each point's NLP may take (default: what is available)
   --out DIR                where sweep.csv and points/<id>/ go (default: .); a rerun resumes
   --jobs N                 points solved at once, each in its own process (default: 1; not under mpirun)
 exit codes: 0 every point converged, 1 some did not (or Ctrl-C), 2 bad input (nothing solved)

@@ -127,6 +127,12 @@ Phase& Phase::default_mesh_scale(double k) {
 
 Phase& Phase::segments(int n) {
   if (n < 1) throw InputError("phase '" + name_ + "': segments must be at least 1, got " + std::to_string(n));
+  // Far above any NLP this machine could hold (validate() estimates the NLP's memory); the cap only
+  // keeps the mesh's own vector from being what runs out of memory first.
+  constexpr int kMostSegments = 10'000'000;
+  if (n > kMostSegments)
+    throw InputError("phase '" + name_ + "': at most " + std::to_string(kMostSegments) + " segments, got " +
+                     std::to_string(n));
   mesh_.assign(n, 1.0 / n);
   if (grading_) {
     for (int k = 0; k < n; ++k) mesh_[k] = grading_((k + 1.0) / n) - grading_(static_cast<double>(k) / n);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -109,6 +110,19 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 }
 
 namespace {
+// Temporary files (NAME.tmp.PID.N) of writers that died before renaming them (SIGKILL, a power
+// cut): removed by the next writer, under the folder's lock.
+void remove_orphaned_temporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos) continue;
+    const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+  }
+}
+
 // FNV-1a, 64 bits: enough to tell one run's file from another's.
 std::string fnv1a64(const std::string& s) {
   std::uint64_t h = 14695981039346656037ull;
@@ -127,6 +141,7 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
   const Trajectory t = trajectory_from_json(solution, "the solution");
   check_output_folder(dir);
   const OutputLock lock(dir);  // another solve into this folder writes its set before or after
+  remove_orphaned_temporaries(dir);
   // The CSVs first, solution.json last, listing them with their checksums: a reader pairs a CSV
   // with the solution only when they match, so a set cut short (a kill, a full disk) never passes
   // for one run's files.

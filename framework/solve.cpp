@@ -1,5 +1,12 @@
 #include "framework/solve.h"
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -77,6 +84,46 @@ void check_presolve(const std::string& presolve) {
 }
 }  // namespace
 
+NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription, const std::string& solver) {
+  auto size_with = [&](int grown_phase) {
+    Problem p = problem;
+    for (int i = 0; i < p.num_phases(); ++i) p.phase(i).segments(i == grown_phase ? 2 : 1);
+    const auto nlp = make_transcription(transcription)->transcribe(p);
+    return NlpSizeEstimate{double(nlp->num_variables()), double(nlp->jacobian_nonzeros()),
+                           double(nlp->hessian_nonzeros())};
+  };
+  const NlpSizeEstimate base = size_with(-1);
+  NlpSizeEstimate e = base;
+  for (int i = 0; i < problem.num_phases(); ++i) {
+    const NlpSizeEstimate grown = size_with(i);
+    const double more = problem.phase(i).num_segments() - 1.0;
+    e.variables += more * (grown.variables - base.variables);
+    e.jacobian_nonzeros += more * (grown.jacobian_nonzeros - base.jacobian_nonzeros);
+    e.hessian_nonzeros += more * (grown.hessian_nonzeros - base.hessian_nonzeros);
+  }
+  // Per non-zero: the NLP's own arrays, the scaled copies and Ipopt's KKT matrix with MUMPS' fill
+  // (the lunar case A: 124k non-zeros, 30 MB above the process's start); NLopt's algorithms keep
+  // dense n x n matrices.
+  e.bytes = 400.0 * (e.jacobian_nonzeros + e.hessian_nonzeros) + 1000.0 * e.variables;
+  if (solver == "nlopt") e.bytes += 24.0 * e.variables * e.variables;
+  return e;
+}
+
+double available_memory() {
+  double bytes = std::numeric_limits<double>::infinity();
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    double kb = 0;
+    meminfo >> kb;
+    if (key == "MemAvailable:") bytes = kb * 1024.0;
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    bytes = std::min(bytes, static_cast<double>(limit.rlim_cur));
+  return bytes;
+}
+
 void validate(const SolveRequest& request) {
   check_presolve(request.presolve);
   if (request.threads < 0)
@@ -98,8 +145,21 @@ void validate(const SolveRequest& request) {
         throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
     }
   }
-  make_transcription(request.transcription.empty() ? info.default_transcription : request.transcription);
+  const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  make_transcription(transcription);
   make_solver(request.solver)->check_options(request.solver_options);
+  // Too large for the machine: refused now, with the estimate, instead of growing until it is killed.
+  const NlpSizeEstimate size = estimate_nlp_size(problem, transcription, request.solver);
+  const double limit = request.max_memory > 0 ? request.max_memory : available_memory();
+  if (size.bytes > limit) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "this mesh's NLP would take about %.3g GB (%.3g variables, %.3g Jacobian and %.3g Hessian "
+                  "non-zeros), more than the %.3g GB %s; use fewer segments, or --max-memory BYTES to allow it",
+                  size.bytes / 1e9, size.variables, size.jacobian_nonzeros, size.hessian_nonzeros, limit / 1e9,
+                  request.max_memory > 0 ? "that --max-memory allows" : "available now");
+    throw InputError(text);
+  }
 }
 
 SolveOutcome solve(const SolveRequest& request) {

@@ -27,6 +27,7 @@ struct SolveRequest {
   std::optional<Trajectory> guess;
   std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
   int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
+  double max_memory = 0;  // bytes the NLP may take (estimated from the mesh); 0: the memory available now
 };
 
 struct SolveOutcome {
@@ -50,6 +51,14 @@ struct SolveOutcome {
 Problem build_problem(const SolveRequest& request, std::map<std::string, std::string>* effective = nullptr);
 // Checks every name and value of a request without solving; throws InputError.
 void validate(const SolveRequest& request);
+// The memory an NLP of the request's mesh would take, estimated before it is built from its size
+// per segment (measured on one- and two-segment copies of each phase) and the back end.
+struct NlpSizeEstimate {
+  double variables = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0, bytes = 0;
+};
+NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription, const std::string& solver);
+// MemAvailable of /proc/meminfo, or the address-space limit when that is lower (bytes).
+double available_memory();
 //
 // Periodic controls (VariableSpec::period): when a solution has one on a bound (or a guess has
 // one outside them, once unwrapped), that phase's bounds of it are widened by one period on each

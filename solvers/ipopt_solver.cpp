@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <dlfcn.h>
+
 #include <sstream>
 
 #include "framework/errors.h"
@@ -188,6 +190,16 @@ bool apply_option(Ipopt::IpoptApplication& app, const std::string& key, const st
         std::string valid;
         for (const auto& e : reg->GetValidStrings()) valid += (valid.empty() ? "" : ", ") + e.value_;
         throw InputError("Ipopt option '" + key + "' does not take '" + value + "'; valid: " + valid);
+      }
+      if (key == "linear_solver" && value != "mumps") {
+        // Ipopt lists every solver it can call, but the HSL and Pardiso ones are libraries it loads
+        // at the first solve: offer them only when they load here.
+        const char* library = value == "pardiso" ? "libpardiso.so" : "libhsl.so";
+        void* handle = dlopen(library, RTLD_LAZY | RTLD_LOCAL);
+        if (!handle)
+          throw InputError("Ipopt option 'linear_solver' " + value + " needs " + library +
+                           ", which does not load here; valid here: mumps");
+        dlclose(handle);
       }
       return app.Options()->SetStringValue(key, value);
     }

@@ -103,6 +103,15 @@ check plot-bad-out 2 "is not a folder" -- "$LOBATTO" plot "$work/nophases.json" 
 check compare-bad-out 2 "is not a folder" -- "$LOBATTO" compare orbit-raising --segments 5 --out "$work/a-file"
 check bench-bad-out 2 "is not a folder" -- "$LOBATTO" bench --problems brachistochrone --out "$work/a-file"
 check sweep-bad-out 2 "is not a folder" -- "$LOBATTO" sweep orbit-raising --grid tf=3,3.1 --out "$work/a-file"
+check hsl-not-installed 2 "linear_solver' ma27 needs libhsl.so, which does not load here; valid here: mumps" -- \
+  "$LOBATTO" solve orbit-raising --solver-option linear_solver=ma27 --out "$d"
+check huge-mesh 2 "at most 10000000 segments, got 2147483647" -- "$LOBATTO" solve orbit-raising --segments 2147483647 --out "$d"
+check large-mesh 2 "this mesh's NLP would take about" -- "$LOBATTO" solve orbit-raising --segments 5000000 --out "$d"
+check huge-mesh-sweep 2 "use fewer segments, or --max-memory BYTES" -- \
+  "$LOBATTO" sweep orbit-raising --grid tf=3,3.1 --segments 1000000 --out "$d"
+check small-max-memory 2 "more than the 0.001 GB that --max-memory allows" -- \
+  "$LOBATTO" solve orbit-raising --max-memory 1000000 --out "$d"
+check bad-max-memory 2 "--max-memory takes a size in bytes" -- "$LOBATTO" solve orbit-raising --max-memory 8X --out "$d"
 check solve-help 0 "" -- "$LOBATTO" solve --help
 grep -q "^solve options:" "$work/out" && passes=$((passes + 1)) || { echo "FAIL solve --help"; failures=$((failures + 1)); }
 nothing_written "$d" "bad input (issue 26)"
@@ -167,7 +176,7 @@ nothing_written "$work/renamed" "guess of another phase"
 # Two solves into one folder at once: each leaves its own complete set (the manifest in
 # solution.json matches the CSVs), no temporary file, no abort (issue 26, items 1-2).
 pair=$work/pair
-for k in 1 2 3 4 5; do
+for k in $(seq 20); do
   "$LOBATTO" solve brachistochrone --quiet --out "$pair" >/dev/null 2>&1 &
   a=$!
   "$LOBATTO" solve bryson-denham --quiet --out "$pair" >/dev/null 2>&1 &
@@ -189,6 +198,37 @@ for name, f in j["files"].items():
 assert not glob.glob(os.path.join(d, "*.tmp*")), glob.glob(os.path.join(d, "*.tmp*"))
 PY
 done
+
+# Solves killed at random moments: solution.json always parses, and a CSV that its manifest
+# accepts holds that solution's own points (never another run's); orphaned temporaries are gone
+# after the next complete solve.
+kd=$work/killed
+for k in $(seq 10); do
+  "$LOBATTO" solve orbit-raising --segments $((10 + k)) --quiet --out "$kd" >/dev/null 2>&1 &
+  pid=$!
+  sleep "0.$((RANDOM % 9 + 1))"
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  [ -e "$kd/solution.json" ] || continue
+  python3 - "$kd" <<'PY' && passes=$((passes + 1)) || { echo "FAIL killed solve left a set that passes for one run"; failures=$((failures + 1)); }
+import csv, json, os, sys
+d = sys.argv[1]
+j = json.load(open(os.path.join(d, "solution.json")))
+for name, f in j.get("files", {}).items():
+    data = open(os.path.join(d, name), "rb").read()
+    h = 14695981039346656037
+    for c in data:
+        h = ((h ^ c) * 1099511628211) % 2**64
+    if len(data) != f["bytes"] or "%016x" % h != f["fnv1a64"]:
+        continue  # the manifest refuses it: a reader does not pair them
+    rows = list(csv.reader(data.decode().splitlines()))[1:]
+    phase = [p for p in j["phases"] if p["name"] + ".csv" == name][0]
+    assert len(rows) == len(phase["time"]), name
+    assert all(abs(float(r[0]) - t) <= 1e-12 * max(1, abs(t)) for r, t in zip(rows, phase["time"])), name
+PY
+done
+"$LOBATTO" solve orbit-raising --segments 8 --quiet --out "$kd" >/dev/null 2>&1
+ls "$kd" | grep -q "\.tmp\." && { echo "FAIL orphaned temporaries stayed"; ls "$kd"; failures=$((failures + 1)); } || passes=$((passes + 1))
 
 lunar=$work/lunar
 check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
