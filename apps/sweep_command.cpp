@@ -76,7 +76,8 @@ int run_sweep(const std::vector<std::string>& args) {
   base.solver_options.quiet = true;  // many solves at once: progress per point, not per iteration
   SweepPlan plan = make_plan(base, grid, out);
   plan.refine = refine;
-  check_output_folder(out);  // last of the checks: a refused sweep creates no folder
+  // Last of the checks, so a refused sweep creates no folder (under mpirun rank 0 checks --jobs first).
+  if (!launched_by_mpi()) check_output_folder(out);
   return launched_by_mpi() ? run_sweep_mpi(plan, jobs, jobs_given) : run_sweep_local(plan, jobs);
 }
 

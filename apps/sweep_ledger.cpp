@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "apps/sweep_record.h"
 #include "framework/errors.h"
 #include "framework/solution_io.h"
 
@@ -43,11 +45,14 @@ SweepLedger::SweepLedger(const SweepPlan& plan)
   }
   const std::string identity_path = out + "/sweep.json";
   const nlohmann::json identity = plan.identity();
+  const std::string sweep_hash = plan.identity_hash();
   if (fs::exists(identity_path)) {
     nlohmann::json stored;
-    try {
-      std::ifstream f(identity_path);
-      f >> stored;
+    try {  // the whole file: trailing text after the JSON makes it not a sweep.json
+      std::ifstream f(identity_path, std::ios::binary);
+      std::ostringstream text;
+      text << f.rdbuf();
+      stored = nlohmann::json::parse(text.str());
     } catch (const std::exception&) {
       stored = nullptr;
     }
@@ -61,8 +66,12 @@ SweepLedger::SweepLedger(const SweepPlan& plan)
   }
   for (size_t i = 0; i < plan.points.size(); ++i) {
     auto r = read_record(plan.record_path(i));
-    // A record of another point (a hash collision, a hand-copied folder) is not trusted.
+    // A record of another point (a hash collision, a hand-copied folder), of another sweep (its
+    // sweep.json deleted and the folder reused with other options), or whose solution.json is not
+    // the one it wrote (truncated, deleted, replaced) is not trusted: the point is solved again.
     if (!r || r->id != plan.points[i].id || r->settings != plan.points[i].settings) continue;
+    if (r->sweep != sweep_hash) continue;
+    if (!r->solution.empty() && file_checksum(plan.solution_path(i)) != r->solution) continue;
     if (r->final()) ++skipped_;
     records_[i] = std::move(*r);
   }

@@ -130,6 +130,7 @@ int coordinate(const SweepPlan& plan, int workers) {
         const auto neighbour = ledger->neighbour_for(i);
         const nlohmann::json a = {{"index", i},
                                   {"id", plan.points[i].id},
+                                  {"sweep", plan.identity_hash()},
                                   {"neighbour", neighbour ? static_cast<long long>(*neighbour) : -1LL}};
         send_text(from, kTagAssignment, a.dump());
         assigned[from] = i;
@@ -164,6 +165,10 @@ int work(const SweepPlan& plan) {
       if (i >= plan.points.size() || plan.points[i].id != a.at("id").get<std::string>())
         throw std::runtime_error(
             "rank 0 and this rank disagree on the grid (were they given the same arguments?)");
+      // The whole identity, not only the grid: ranks launched with other solve options (MPMD).
+      if (a.value("sweep", std::string()) != plan.identity_hash())
+        throw std::runtime_error("rank 0 and this rank disagree on the sweep's options (problem, settings, "
+                                 "transcription, mesh, solver options): were they given the same arguments?");
       const long long n = a.at("neighbour").get<long long>();
       const std::optional<size_t> neighbour =
           n >= 0 && static_cast<size_t>(n) < plan.points.size() ? std::optional<size_t>(n) : std::nullopt;

@@ -1,5 +1,6 @@
 #include "apps/sweep_plan.h"
 
+#include "apps/sweep_record.h"
 #include "framework/errors.h"
 
 namespace lobatto {
@@ -38,6 +39,8 @@ nlohmann::json SweepPlan::identity() const {
   if (refine.tolerance > 0) id["refine"] = {{"tolerance", refine.tolerance}, {"max_passes", refine.max_passes}};
   return id;
 }
+
+std::string SweepPlan::identity_hash() const { return fnv1a64_text(identity().dump()); }
 
 SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs,
                     const std::string& out) {

@@ -29,6 +29,9 @@ struct SweepPlan {
   // in the same folder with another problem, transcription, ... is refused instead of mixing
   // results. The values may change (an extended grid reuses the finished points).
   nlohmann::json identity() const;
+  // A checksum of identity(): every point's record carries it, so records of another sweep (one
+  // whose sweep.json was deleted, other options) are redone, not adopted.
+  std::string identity_hash() const;
 };
 
 // The plan of `base` over `grid_specs` (the --grid values), with every point's request checked

@@ -31,6 +31,7 @@ PointRecord blank_record(const SweepPlan& plan, size_t i) {
   PointRecord r;
   r.id = plan.points[i].id;
   r.settings = plan.points[i].settings;
+  r.sweep = plan.identity_hash();
   return r;
 }
 
@@ -50,7 +51,7 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
 // The child's whole life: never returns, never runs the parent's exit handlers (an MPI rank's
 // among them), only _exit()s.
 [[noreturn]] void run_child(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour,
-                            pid_t parent) {
+                            pid_t parent, int attempts) {
   setpgid(0, 0);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(4);  // the parent died before prctl took effect
@@ -117,13 +118,19 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
       outcome = solve(req);
     }
     write_solution(*outcome, dir);
+    rec.solution = file_checksum(dir + "/solution.json");
     fill_from(rec, *outcome);
     if (!warm_note.empty() && rec.start == "default-after-neighbour")
       rec.message = warm_note + "; then " + rec.message;
+  } catch (const std::bad_alloc& e) {  // out of memory: perhaps only now (other jobs), so tried again
+    rec.status = "error";
+    rec.message = std::string("out of memory (") + e.what() + ")";
+    rec.transient = true;
   } catch (const std::exception& e) {
     rec.status = "error";
     rec.message = e.what();
   }
+  rec.attempts = attempts;
   rec.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
   int code = 0;
   try {
@@ -140,12 +147,15 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
 
 pid_t start_point(const SweepPlan& plan, size_t i, const std::optional<size_t>& neighbour) {
   std::error_code ignored;
-  std::filesystem::remove(plan.record_path(i), ignored);  // a stale (crashed, interrupted) record
+  // The stale record (crashed, interrupted, a transient failure) counts the attempts so far.
+  const auto stale = read_record(plan.record_path(i));
+  const int attempts = stale && stale->transient ? stale->attempts + 1 : 1;
+  std::filesystem::remove(plan.record_path(i), ignored);
   std::fflush(nullptr);  // the child must not write the parent's buffered output again
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) run_child(plan, i, neighbour, parent);
+  if (pid == 0) run_child(plan, i, neighbour, parent, attempts);
   setpgid(pid, pid);  // also here: the parent may forward a signal before the child ran setpgid
   return pid;
 }

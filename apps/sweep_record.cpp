@@ -1,5 +1,8 @@
 #include "apps/sweep_record.h"
 
+#include <cstdint>
+#include <cstdio>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -48,7 +51,28 @@ nlohmann::json record_json(const PointRecord& r) {
           {"wall_seconds", r.wall_seconds},
           {"max_verification_error", number_or_null(r.max_verification_error)},
           {"summary", summary},
-          {"message", r.message}};
+          {"message", r.message},
+          {"sweep", r.sweep},
+          {"solution", r.solution},
+          {"transient", r.transient},
+          {"attempts", r.attempts}};
+}
+
+std::string fnv1a64_text(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+std::string file_checksum(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return "";
+  std::ostringstream text;
+  text << f.rdbuf();
+  if (!f && !f.eof()) return "";
+  return fnv1a64_text(text.str());
 }
 
 std::optional<PointRecord> parse_record(const std::string& text) {
@@ -69,6 +93,11 @@ std::optional<PointRecord> parse_record(const std::string& text) {
     r.max_verification_error = number_from(j.at("max_verification_error"));
     for (const auto& [k, v] : j.at("summary").items()) r.summary[k] = number_from(v);
     r.message = j.at("message").get<std::string>();
+    // Records of an earlier lobatto have none of these: they belong to no sweep, so are redone.
+    r.sweep = j.value("sweep", std::string());
+    r.solution = j.value("solution", std::string());
+    r.transient = j.value("transient", false);
+    r.attempts = j.value("attempts", 1);
     if (r.id.empty() || r.status.empty()) return std::nullopt;
     return r;
   } catch (const std::exception&) {  // not JSON, a missing field, a field of another type

@@ -24,13 +24,24 @@ struct PointRecord {
   double max_verification_error = std::numeric_limits<double>::quiet_NaN();  // NaN: not verified
   std::map<std::string, double> summary;  // the numeric fields of the problem's summary
   std::string message;                    // the solver's words, the error, or the signal
+  std::string sweep;                      // the sweep's identity (SweepPlan::identity_hash) it belongs to
+  std::string solution;                   // FNV-1a of the point's solution.json as written, "" without one
+  bool transient = false;                 // the point ran out of memory: worth one more attempt
+  int attempts = 1;
 
   bool converged() const { return status == "optimal"; }
-  // Crashed and interrupted points are redone by a rerun; every other status is final.
-  bool final() const { return status != "crashed" && status != "interrupted"; }
+  // Crashed and interrupted points are redone by a rerun, a transient failure once more; every
+  // other status is final.
+  bool final() const {
+    return status != "crashed" && status != "interrupted" && !(transient && attempts < 2);
+  }
 };
 
 nlohmann::json record_json(const PointRecord& record);
+// FNV-1a (64 bits, 16 hex digits) of a text: the records' checksums.
+std::string fnv1a64_text(const std::string& bytes);
+// The checksum of the file at `path`, "" when it cannot be read.
+std::string file_checksum(const std::string& path);
 // The record in `text`, or none when it is not a complete lobatto-sweep-point/1 record.
 std::optional<PointRecord> parse_record(const std::string& text);
 // The record at `path`, or none when the file is missing, unreadable, or not a complete record.

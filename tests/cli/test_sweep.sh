@@ -136,6 +136,25 @@ echo '{"format": "lobatto-sweep-point/1", "id": 3}' >"$s/points/isp=5000,final_r
 check garbage-record 0 "sweep: skipped 2 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
 [ "$(column "$s/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "after garbage records:"; cat "$s/sweep.csv"; }
 
+# --- issue 26: a solution.json truncated or deleted is solved again; trailing text after the
+# JSON of sweep.json makes it not a sweep.json; with sweep.json deleted, a sweep of other options
+# does not adopt the records (they carry the sweep's identity) ---------------------------------
+head -c 100 "$s/points/isp=5200,final_radius=2/solution.json" >"$work/t" && mv "$work/t" "$s/points/isp=5200,final_radius=2/solution.json"
+rm "$s/points/isp=5000,final_radius=2/solution.json"
+check truncated-solution 0 "sweep: skipped 2 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+validate "$s/points/isp=5200,final_radius=2/solution.json" --problem lunar-transfer >"$work/v" 2>&1 && pass ||
+  { fail "the truncated point was not solved again:"; cat "$work/v"; }
+cp "$s/sweep.json" "$work/sweep.json.good"
+echo "garbage" >>"$s/sweep.json"
+check sweep-json-trailing-text 2 "is not a lobatto-sweep/1 file" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+cp "$work/sweep.json.good" "$s/sweep.json"
+o=$work/other-options
+cp -r "$s" "$o"
+rm "$o/sweep.json"
+check other-options 0 "sweep: 4/4 done" -- "$LOBATTO" sweep "${grid[@]}" --transcription hermite-simpson --jobs 2 --out "$o"
+grep -q "skipped" "$work/err" && fail "a sweep of other options adopted the records" || pass
+[ "$(column "$o/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "other options:"; cat "$o/sweep.csv"; }
+
 # --- another sweep in the same folder is refused --------------------------------------------
 check other-sweep 2 "holds another sweep (segments is" -- \
   "$LOBATTO" sweep lunar-transfer --grid isp=5000 --grid final_radius=2 --out "$s"
