@@ -75,7 +75,11 @@ double byte_count(const std::string& flag, const std::string& v) {
   } catch (const std::logic_error&) {
   }
   const std::string unit = used < v.size() ? v.substr(used) : "";
-  const double scale = unit.empty() ? 1 : unit == "K" ? 1024.0 : unit == "M" ? 1024.0 * 1024 : unit == "G" ? 1024.0 * 1024 * 1024 : -1;
+  const double scale = unit.empty()  ? 1
+                       : unit == "K" ? 1024.0
+                       : unit == "M" ? 1024.0 * 1024
+                       : unit == "G" ? 1024.0 * 1024 * 1024
+                                     : -1;
   if (!(n > 0) || !std::isfinite(n) || scale < 0)
     throw InputError(flag + " takes a size in bytes, with an optional K, M or G (e.g. 8G), got '" + v + "'");
   return n * scale;
@@ -92,8 +96,10 @@ bool apply_request_flag(const std::string& a, const std::function<std::string()>
                         RefineOptions& refine) {
   if (a == "--case") req.case_name = value();
   else if (a == "--set") req.settings.push_back(key_value(a, value()));
-  else if (a == "--transcription") req.transcription = non_empty(a, value());
-  else if (a == "--solver") req.solver = non_empty(a, value());
+  else if (a == "--transcription")
+    req.transcription = non_empty(a, value());
+  else if (a == "--solver")
+    req.solver = non_empty(a, value());
   else if (a == "--segments") req.segments = parse_segments(value());
   else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
   else if (a == "--presolve") req.presolve = value();
@@ -101,7 +107,8 @@ bool apply_request_flag(const std::string& a, const std::function<std::string()>
   else if (a == "--refine") refine.tolerance = positive_number(a, value());
   else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
   else if (a == "--threads") req.threads = thread_count(a, value());
-  else if (a == "--max-memory") req.max_memory = byte_count(a, value());
+  else if (a == "--max-memory")
+    req.max_memory = byte_count(a, value());
   else return false;
   return true;
 }

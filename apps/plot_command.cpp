@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "apps/gnuplot.h"
-#include "framework/output_folder.h"
 #include "framework/errors.h"
+#include "framework/output_folder.h"
 #include "framework/solution_io.h"
 #include "framework/solve.h"
 

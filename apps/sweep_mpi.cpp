@@ -167,8 +167,9 @@ int work(const SweepPlan& plan) {
             "rank 0 and this rank disagree on the grid (were they given the same arguments?)");
       // The whole identity, not only the grid: ranks launched with other solve options (MPMD).
       if (a.value("sweep", std::string()) != plan.identity_hash())
-        throw std::runtime_error("rank 0 and this rank disagree on the sweep's options (problem, settings, "
-                                 "transcription, mesh, solver options): were they given the same arguments?");
+        throw std::runtime_error(
+            "rank 0 and this rank disagree on the sweep's options (problem, settings, "
+            "transcription, mesh, solver options): were they given the same arguments?");
       const long long n = a.at("neighbour").get<long long>();
       const std::optional<size_t> neighbour =
           n >= 0 && static_cast<size_t>(n) < plan.points.size() ? std::optional<size_t>(n) : std::nullopt;

@@ -1,9 +1,7 @@
 #include "apps/sweep_record.h"
 
-#include <cstdint>
-#include <cstdio>
-
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <set>

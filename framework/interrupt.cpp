@@ -28,7 +28,8 @@ bool interrupt_requested() { return requested != 0; }
 InterruptScope::InterruptScope() {
   if (depth++ > 0) return;
   requested = 0;
-  for (size_t k = 0; k < std::size(kSignals); ++k) previous_[k] = std::signal(kSignals[k], on_interrupt_signal);
+  for (size_t k = 0; k < std::size(kSignals); ++k)
+    previous_[k] = std::signal(kSignals[k], on_interrupt_signal);
 }
 
 InterruptScope::~InterruptScope() {

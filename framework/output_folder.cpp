@@ -41,8 +41,8 @@ void check_output_folder(const std::string& dir, const std::string& flag) {
     const double free_bytes = static_cast<double>(fsinfo.f_bavail) * static_cast<double>(fsinfo.f_frsize);
     if (free_bytes < kMinimumFreeBytes)
       throw InputError(where + " has " + std::to_string(static_cast<long long>(free_bytes / 1024)) +
-                       " KB free; at least " + std::to_string(static_cast<long long>(kMinimumFreeBytes / 1024)) +
-                       " KB are needed");
+                       " KB free; at least " +
+                       std::to_string(static_cast<long long>(kMinimumFreeBytes / 1024)) + " KB are needed");
   }
 }
 

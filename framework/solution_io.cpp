@@ -1,10 +1,5 @@
 #include "framework/solution_io.h"
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -12,7 +7,11 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "framework/errors.h"
 #include "framework/output_folder.h"
@@ -119,7 +118,8 @@ void remove_orphaned_temporaries(const std::string& dir) {
     const auto at = name.rfind(".tmp.");
     if (at == std::string::npos) continue;
     const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(e.path(), ec);
   }
 }
 

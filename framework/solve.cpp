@@ -3,12 +3,10 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
-
-#include <cmath>
-#include <cstdio>
 #include <tuple>
 
 #include "framework/errors.h"
@@ -38,9 +36,9 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
     // A phase that cannot last any time is a mistake of its settings (a final time of 0 or below).
     const Phase& ph = problem.phase(i);
     if (!(ph.tf().upper > ph.t0().lower))
-      throw InputError("phase '" + ph.name() + "' cannot have a positive duration: its final time is at most " +
-                       std::to_string(ph.tf().upper) + " and its initial time at least " +
-                       std::to_string(ph.t0().lower));
+      throw InputError(
+          "phase '" + ph.name() + "' cannot have a positive duration: its final time is at most " +
+          std::to_string(ph.tf().upper) + " and its initial time at least " + std::to_string(ph.t0().lower));
   }
   const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
   std::vector<int> segments = request.segments;
@@ -84,7 +82,8 @@ void check_presolve(const std::string& presolve) {
 }
 }  // namespace
 
-NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription, const std::string& solver) {
+NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription,
+                                  const std::string& solver) {
   auto size_with = [&](int grown_phase) {
     Problem p = problem;
     for (int i = 0; i < p.num_phases(); ++i) p.phase(i).segments(i == grown_phase ? 2 : 1);
@@ -139,13 +138,14 @@ void validate(const SolveRequest& request) {
     for (int i = 0; i < problem.num_phases(); ++i) {
       const Phase& ph = problem.phase(i);
       if (!g[i].name.empty() && g[i].name != ph.name())
-        throw InputError("the guess's phase " + std::to_string(i) + " is '" + g[i].name + "', the problem's '" +
-                         ph.name() + "'");
+        throw InputError("the guess's phase " + std::to_string(i) + " is '" + g[i].name +
+                         "', the problem's '" + ph.name() + "'");
       if (g[i].state_names != ph.state_names() || g[i].control_names != ph.control_names())
         throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
     }
   }
-  const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  const std::string transcription =
+      request.transcription.empty() ? info.default_transcription : request.transcription;
   make_transcription(transcription);
   make_solver(request.solver)->check_options(request.solver_options);
   // Too large for the machine: refused now, with the estimate, instead of growing until it is killed.
@@ -153,11 +153,12 @@ void validate(const SolveRequest& request) {
   const double limit = request.max_memory > 0 ? request.max_memory : available_memory();
   if (size.bytes > limit) {
     char text[400];
-    std::snprintf(text, sizeof text,
-                  "this mesh's NLP would take about %.3g GB (%.3g variables, %.3g Jacobian and %.3g Hessian "
-                  "non-zeros), more than the %.3g GB %s; use fewer segments, or --max-memory BYTES to allow it",
-                  size.bytes / 1e9, size.variables, size.jacobian_nonzeros, size.hessian_nonzeros, limit / 1e9,
-                  request.max_memory > 0 ? "that --max-memory allows" : "available now");
+    std::snprintf(
+        text, sizeof text,
+        "this mesh's NLP would take about %.3g GB (%.3g variables, %.3g Jacobian and %.3g Hessian "
+        "non-zeros), more than the %.3g GB %s; use fewer segments, or --max-memory BYTES to allow it",
+        size.bytes / 1e9, size.variables, size.jacobian_nonzeros, size.hessian_nonzeros, limit / 1e9,
+        request.max_memory > 0 ? "that --max-memory allows" : "available now");
     throw InputError(text);
   }
 }

@@ -56,7 +56,8 @@ void validate(const SolveRequest& request);
 struct NlpSizeEstimate {
   double variables = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0, bytes = 0;
 };
-NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription, const std::string& solver);
+NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription,
+                                  const std::string& solver);
 // MemAvailable of /proc/meminfo, or the address-space limit when that is lower (bytes).
 double available_memory();
 //

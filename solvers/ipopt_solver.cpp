@@ -1,13 +1,13 @@
 #include "solvers/ipopt_solver.h"
 
+#include <dlfcn.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <dlfcn.h>
-
 #include <sstream>
 
 #include "framework/errors.h"

@@ -22,8 +22,9 @@ struct OrbitRaising {
 Problem make_orbit_raising(const Settings& s) {
   const double tf = s.number("tf"), spent = 1.0 / OrbitRaising{}.mass_rate;
   if (!(tf > 0 && tf < spent))
-    throw InputError("setting 'tf' must be in (0, " + std::to_string(spent) + "): the mass is spent at t = 1 / " +
-                     std::to_string(OrbitRaising{}.mass_rate) + ", got " + s.text("tf"));
+    throw InputError("setting 'tf' must be in (0, " + std::to_string(spent) +
+                     "): the mass is spent at t = 1 / " + std::to_string(OrbitRaising{}.mass_rate) +
+                     ", got " + s.text("tf"));
   Phase phase("transfer", OrbitRaising{});
   phase.states({{"r", 0.5, 5}, {"theta", -1, 20}, {"vr", -5, 5}, {"vt", -5, 5}})
       .controls({{"u1", -1.1, 1.1}, {"u2", -1.1, 1.1}})
