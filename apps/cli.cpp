@@ -283,7 +283,10 @@ int run_cli(int argc, char** argv) {
   try {
     return run_command(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const InputError& e) {
-    std::fprintf(stderr, "lobatto: %s\n", e.what());
+    // Under mpirun every rank reads the same arguments and finds the same mistake: rank 0 says it.
+    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+    if (!rank) rank = std::getenv("PMI_RANK");
+    if (!rank || std::string(rank) == "0") std::fprintf(stderr, "lobatto: %s\n", e.what());
     return 2;
   }
 }

@@ -112,16 +112,19 @@ void SweepLedger::flush() {
   csv_pending_ = false;
 }
 
+// An interrupted point is neither done nor failed: a rerun solves it.
 size_t SweepLedger::done() const {
   size_t n = 0;
-  for (size_t i = 0; i < records_.size(); ++i) n += records_[i] && (records_[i]->final() || fresh_[i]);
+  for (size_t i = 0; i < records_.size(); ++i)
+    n += records_[i] && (records_[i]->final() || fresh_[i]) && records_[i]->status != "interrupted";
   return n;
 }
 
 size_t SweepLedger::failed() const {
   size_t n = 0;
   for (size_t i = 0; i < records_.size(); ++i)
-    n += records_[i] && (records_[i]->final() || fresh_[i]) && !records_[i]->converged();
+    n += records_[i] && (records_[i]->final() || fresh_[i]) && !records_[i]->converged() &&
+         records_[i]->status != "interrupted";
   return n;
 }
 

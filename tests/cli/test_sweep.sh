@@ -213,6 +213,9 @@ bg=""
 [ "$(column "$i/sweep.csv" status)" = interrupted ] &&
   grep -q '"status": "interrupted"' "$i/points/final_radius=2,isp=5000/solution.json" && pass ||
   { fail "interrupt: no interrupted row"; cat "$i/sweep.csv"; }
+# An interrupted point is counted as not done, not as failed (issue 26, item 8).
+grep -q "1 points: 0 converged, 0 not converged, 1 not done (interrupted)" "$work/i.out" && pass ||
+  { fail "interrupt: the summary counts the interrupted point as failed:"; cat "$work/i.out"; }
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

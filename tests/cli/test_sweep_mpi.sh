@@ -46,6 +46,8 @@ grep -q "sweep: skipped 6 of 6 points" "$work/err" && cmp -s "$work/first.csv" "
 "${mpi[@]}" -np 2 "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$work/jobs" >"$work/out" 2>"$work/err"
 [ $? -ne 0 ] && grep -q "\-\-jobs is for one machine" "$work/err" && [ ! -e "$work/jobs" ] && pass ||
   { fail "--jobs under mpirun was not refused"; cat "$work/err"; }
+[ "$(grep -c "\-\-jobs is for one machine" "$work/err")" -eq 1 ] && pass ||
+  { fail "the bad-input message was printed by more than one rank"; cat "$work/err"; }
 
 # One worker rank, two slow points: each point process is killed as it appears; the worker
 # survives both and the job ends with two crashed rows (exit 1).
