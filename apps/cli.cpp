@@ -140,18 +140,6 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
   }
 }
 
-bool existing_is_converged(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) return false;
-  try {
-    nlohmann::json j;
-    f >> j;
-    return j.value("status", "") == "optimal";
-  } catch (...) {
-    return false;
-  }
-}
-
 int cmd_solve(const std::vector<std::string>& args) {
   SolveRequest req;
   std::string out = ".";
@@ -217,17 +205,11 @@ int cmd_solve(const std::vector<std::string>& args) {
   print_summary(stdout, o);
   std::fflush(stdout);  // the summary is out before anything can fail in writing
   const std::string target = out + "/solution.json";
-  std::string written = target;
-  if (!o.converged() && !force && existing_is_converged(target)) {
-    const std::string alt = out + "/failed";
-    write_solution(o, alt);
-    written = alt + "/solution.json";
-    std::printf("written        %s/solution.json (kept the converged %s; --force overwrites it)\n", alt.c_str(),
-                target.c_str());
-  } else {
-    write_solution(o, out);
+  const std::string written = write_solution_keeping_converged(o, out, force);
+  if (written != target)
+    std::printf("written        %s (kept the converged %s; --force overwrites it)\n", written.c_str(), target.c_str());
+  else
     std::printf("written        %s\n", target.c_str());
-  }
   if (plot) {
     std::fflush(stdout);
     try {

@@ -1,6 +1,6 @@
 #include "apps/sweep_plan.h"
 
-#include "apps/sweep_record.h"
+#include "framework/solution_io.h"
 #include "framework/errors.h"
 
 namespace lobatto {
@@ -40,7 +40,7 @@ nlohmann::json SweepPlan::identity() const {
   return id;
 }
 
-std::string SweepPlan::identity_hash() const { return fnv1a64_text(identity().dump()); }
+std::string SweepPlan::identity_hash() const { return fnv1a64(identity().dump()); }
 
 SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& grid_specs,
                     const std::string& out) {

@@ -1,5 +1,7 @@
 #include "apps/sweep_record.h"
 
+#include "framework/solution_io.h"
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -56,21 +58,13 @@ nlohmann::json record_json(const PointRecord& r) {
           {"attempts", r.attempts}};
 }
 
-std::string fnv1a64_text(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
-
 std::string file_checksum(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return "";
   std::ostringstream text;
   text << f.rdbuf();
   if (!f && !f.eof()) return "";
-  return fnv1a64_text(text.str());
+  return fnv1a64(text.str());
 }
 
 std::optional<PointRecord> parse_record(const std::string& text) {

@@ -38,8 +38,6 @@ struct PointRecord {
 };
 
 nlohmann::json record_json(const PointRecord& record);
-// FNV-1a (64 bits, 16 hex digits) of a text: the records' checksums.
-std::string fnv1a64_text(const std::string& bytes);
 // The checksum of the file at `path`, "" when it cannot be read.
 std::string file_checksum(const std::string& path);
 // The record in `text`, or none when it is not a complete lobatto-sweep-point/1 record.

@@ -108,6 +108,14 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+std::string fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
 namespace {
 // Temporary files (NAME.tmp.PID.N) of writers that died before renaming them (SIGKILL, a power
 // cut): removed by the next writer, under the folder's lock.
@@ -123,18 +131,31 @@ void remove_orphaned_temporaries(const std::string& dir) {
   }
 }
 
-// FNV-1a, 64 bits: enough to tell one run's file from another's.
-std::string fnv1a64(const std::string& s) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
+bool is_converged_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return false;
+  try {
+    nlohmann::json j;
+    f >> j;
+    return j.value("status", "") == "optimal";
+  } catch (...) {
+    return false;
+  }
 }
 }  // namespace
 
 void write_solution(const SolveOutcome& o, const std::string& dir) {
   write_solution_json(solution_json(o), dir);
+}
+
+std::string write_solution_keeping_converged(const SolveOutcome& o, const std::string& dir, bool force) {
+  const std::string target = dir + "/solution.json";
+  if (!o.converged() && !force && is_converged_file(target)) {
+    write_solution(o, dir + "/failed");
+    return dir + "/failed/solution.json";
+  }
+  write_solution(o, dir);
+  return target;
 }
 
 void write_solution_json(const nlohmann::json& solution, const std::string& dir) {

@@ -12,6 +12,12 @@ namespace lobatto {
 nlohmann::json solution_json(const SolveOutcome& outcome);
 // Writes DIR/solution.json and DIR/<phase>.csv, each atomically (temporary file, then rename).
 void write_solution(const SolveOutcome& outcome, const std::string& dir);
+// The failed-solve rule (docs/solution-format.md): a solve that did not converge never replaces a
+// converged DIR/solution.json unless `force`; it goes to DIR/failed instead. Returns the path of
+// the solution.json written.
+std::string write_solution_keeping_converged(const SolveOutcome& outcome, const std::string& dir, bool force);
+// FNV-1a, 64 bits, as 16 hex digits: the checksums of the manifests and of the sweep records.
+std::string fnv1a64(const std::string& bytes);
 // The same files from a solution.json's content (a solution read back, or built elsewhere).
 void write_solution_json(const nlohmann::json& solution, const std::string& dir);
 // The segment fractions of every phase of a solution.json (to repeat a solve on its mesh).

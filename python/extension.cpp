@@ -4,7 +4,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -118,18 +117,6 @@ ParsedRequest parse_request(const py::dict& d) {
   return r;
 }
 
-bool is_converged_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) return false;
-  try {
-    nlohmann::json j;
-    f >> j;
-    return j.value("status", "") == "optimal";
-  } catch (...) {
-    return false;
-  }
-}
-
 }  // namespace
 
 PYBIND11_MODULE(_lobatto, m) {
@@ -153,14 +140,7 @@ PYBIND11_MODULE(_lobatto, m) {
       .def(
           "save",
           [](const SolveOutcome& o, const std::string& dir, bool force) {
-            // As `lobatto solve --out DIR`: a failed solve never replaces a converged solution.
-            const std::string target = dir + "/solution.json";
-            if (!o.converged() && !force && is_converged_file(target)) {
-              write_solution(o, dir + "/failed");
-              return dir + "/failed/solution.json";
-            }
-            write_solution(o, dir);
-            return target;
+            return write_solution_keeping_converged(o, dir, force);  // as `lobatto solve --out DIR`
           },
           py::arg("dir"), py::arg("force") = false);
 

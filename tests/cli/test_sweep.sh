@@ -10,13 +10,7 @@ set -u
 LOBATTO=$1
 VALIDATE=$2        # tests/tools/check_solution.py, the repository's own
 SHARED=${3:-}      # ../shared/tools/validate-solution.py: run as well where it exists
-validate() {  # solution.json [--problem NAME]
-  python3 "$VALIDATE" "$@" || return 1
-  if [ -n "$SHARED" ] && [ -f "$SHARED" ]; then python3 "$SHARED" "$@" || return 1; fi
-}
-if [ -n "$SHARED" ] && [ ! -f "$SHARED" ]; then
-  echo "note: $SHARED is absent; solutions are checked by $VALIDATE alone"
-fi
+source "$(dirname "$0")/validate.sh"
 work=$(mktemp -d)
 bg=""
 trap '[ -n "$bg" ] && kill -KILL $bg 2>/dev/null; rm -rf "$work"' EXIT
