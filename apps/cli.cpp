@@ -207,7 +207,8 @@ int cmd_solve(const std::vector<std::string>& args) {
   const std::string target = out + "/solution.json";
   const std::string written = write_solution_keeping_converged(o, out, force);
   if (written != target)
-    std::printf("written        %s (kept the converged %s; --force overwrites it)\n", written.c_str(), target.c_str());
+    std::printf("written        %s (kept the converged %s; --force overwrites it)\n", written.c_str(),
+                target.c_str());
   else
     std::printf("written        %s\n", target.c_str());
   if (plot) {

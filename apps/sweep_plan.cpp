@@ -1,7 +1,7 @@
 #include "apps/sweep_plan.h"
 
-#include "framework/solution_io.h"
 #include "framework/errors.h"
+#include "framework/solution_io.h"
 
 namespace lobatto {
 

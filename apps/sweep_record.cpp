@@ -1,7 +1,5 @@
 #include "apps/sweep_record.h"
 
-#include "framework/solution_io.h"
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
