@@ -271,16 +271,10 @@ void PrintTo(const Pair& p, std::ostream* os) { *os << p.file; }
 
 class PythonExample : public ::testing::TestWithParam<std::tuple<Pair, std::string>> {};
 
+// One side of a pair: a registered problem (a file's or a compiled one) by name.
 SolveOutcome solve_pair_side(const std::string& name, const std::string& transcription,
                              const std::string& solver, std::vector<int> segments) {
-  SolveRequest r;
-  r.problem = name;
-  r.transcription = transcription;
-  r.solver = solver;
-  r.segments = std::move(segments);
-  r.verify = false;
-  r.solver_options.quiet = true;
-  return solve(r);
+  return test::solve_named(name, transcription, std::move(segments), false, solver);
 }
 
 SolveOutcome solve_compiled(const Pair& p, const std::string& transcription, const std::string& solver,

@@ -31,10 +31,12 @@ inline SolveOutcome solve_with(const Problem& p, const std::string& transcriptio
 }
 
 inline SolveOutcome solve_named(const std::string& problem, const std::string& transcription,
-                                std::vector<int> segments = {}, bool verify = false) {
+                                std::vector<int> segments = {}, bool verify = false,
+                                const std::string& solver = "ipopt") {
   SolveRequest r;
   r.problem = problem;
   r.transcription = transcription;
+  r.solver = solver;
   r.segments = std::move(segments);
   r.verify = verify;
   r.solver_options.quiet = true;
