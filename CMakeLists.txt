@@ -54,6 +54,7 @@ add_library(lobatto SHARED
   framework/registry.cpp
   framework/scaling.cpp
   framework/settings.cpp
+  framework/setting_domain.cpp
   framework/solution_io.cpp
   framework/solve.cpp
   framework/trajectory.cpp

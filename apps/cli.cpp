@@ -75,9 +75,12 @@ int cmd_list() {
     const ProblemInfo info = e->factory();
     // The registration's one-line description; the ProblemInfo's longer one when it has one.
     std::printf("  %-18s %s\n", e->name.c_str(), (info.description.empty() ? e->description : info.description).c_str());
-    for (const auto& s : info.settings)
-      std::printf("      setting %-20s default %-10s %s\n", s.name.c_str(), s.default_value.c_str(),
-                  s.description.c_str());
+    for (const auto& s : info.settings) {
+      const std::string domain = s.domain.describe();
+      std::printf("      setting %-20s default %-10s %s%s\n", s.name.c_str(), s.default_value.c_str(),
+                  s.description.c_str(), domain == "any text" ? "" : ("; " + domain).c_str());
+    }
+    for (const auto& r : info.relations) std::printf("      relation %s\n", r.statement.c_str());
     for (const auto& c : info.cases) std::printf("      case %-23s %s\n", c.name.c_str(), c.description.c_str());
   }
   std::printf("transcriptions:\n");
@@ -263,6 +266,9 @@ int run_cli(int argc, char** argv) {
   // Output to a closed pipe (`lobatto solve ... | head -1`) is an error of that write, not the
   // end of the process: the solve goes on and its files are written.
   std::signal(SIGPIPE, SIG_IGN);
+  // Likewise a file-size limit (ulimit -f): the write fails with EFBIG and is reported, instead of
+  // a kill that leaves a temporary file behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run_command(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const InputError& e) {

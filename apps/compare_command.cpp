@@ -674,10 +674,13 @@ int run_compare(const std::vector<std::string>& args) {
   figure("objective-error-vs-segments", "objective error against mesh size (the reference row is left out)",
          "segments (total over the phases)", "relative objective error against the reference", true, true,
          lines({{5, ""}}, "3"));
+  // The tables and figures as one set under the folder's lock, compare.files.json last.
+  OutputSet set(out, "compare.files.json", "lobatto compare");
   std::vector<std::string> files;
   try {
     for (const auto& f : figures) {
       auto w = gnuplot::render(f, out);
+      for (const auto& file : w) set.add_written(std::filesystem::path(file).filename().string());
       files.insert(files.end(), w.begin(), w.end());
     }
   } catch (const std::runtime_error& e) {
@@ -686,10 +689,13 @@ int run_compare(const std::vector<std::string>& args) {
   md << "\nPlots:";
   for (const auto& f : figures) md << " [" << f.name << "](" << f.name << ".png)";
   md << "\n";
-  write_file_atomically(out + "/compare.csv", csv.str());
-  write_file_atomically(out + "/compare.md", md.str());
+  set.add("compare.csv", csv.str());
+  set.add("compare.md", md.str());
+  set.commit();
   std::fputs(md.str().c_str(), stdout);
-  std::printf("written        %s/compare.csv\nwritten        %s/compare.md\n", out.c_str(), out.c_str());
+  std::printf(
+      "written        %s/compare.csv\nwritten        %s/compare.md\nwritten        %s/compare.files.json\n",
+      out.c_str(), out.c_str(), out.c_str());
   for (const auto& f : files) std::printf("written        %s\n", f.c_str());
   return 0;
 }

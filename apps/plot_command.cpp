@@ -398,12 +398,15 @@ std::vector<std::string> plot_solution(const std::string& path, const std::strin
   if (problem.series()) series = problem.series()(trajectory);
   const std::string title = title_of(j);
   const std::vector<Figure> figures = series.empty() ? plain_figures(trajectory, title) : series_figures(series, title);
-  std::filesystem::create_directories(dir);
+  OutputSet set(dir, "plots.files.json", "lobatto plot");
   std::vector<std::string> files;
   for (const auto& f : figures) {
     auto w = gnuplot::render(f, dir);
+    for (const auto& file : w) set.add_written(std::filesystem::path(file).filename().string());
     files.insert(files.end(), w.begin(), w.end());
   }
+  set.commit();
+  files.push_back(dir + "/plots.files.json");
   return files;
 }
 

@@ -150,7 +150,14 @@ pid_t start_point(const SweepPlan& plan, size_t i, const std::optional<size_t>& 
   // The stale record (crashed, interrupted, a transient failure) counts the attempts so far.
   const auto stale = read_record(plan.record_path(i));
   const int attempts = stale && stale->transient ? stale->attempts + 1 : 1;
-  std::filesystem::remove(plan.record_path(i), ignored);
+  // The point's folder is the sweep's own: whatever stands where its files go (a folder named
+  // result.json or solution.json, a file named like the point's folder) is stale and goes.
+  namespace fs = std::filesystem;
+  if (fs::exists(plan.point_dir(i), ignored) && !fs::is_directory(plan.point_dir(i), ignored))
+    fs::remove(plan.point_dir(i), ignored);
+  fs::remove_all(plan.record_path(i), ignored);
+  if (fs::exists(plan.solution_path(i), ignored) && !fs::is_regular_file(plan.solution_path(i), ignored))
+    fs::remove_all(plan.solution_path(i), ignored);
   std::fflush(nullptr);  // the child must not write the parent's buffered output again
   const pid_t parent = getpid();
   const pid_t pid = fork();

@@ -312,16 +312,16 @@ int run_bench(const std::vector<std::string>& args) {
   std::fputs(md.str().c_str(), stdout);
   std::fputs(("\n" + points_md.str()).c_str(), stdout);
   if (!out.empty()) {
-    std::filesystem::create_directories(out);
-    write_file_atomically(out + "/bench.csv", csv.str());
-    write_file_atomically(out + "/points.csv", points_csv.str());
-    write_file_atomically(out + "/bench.md",
-                          "Medians over " + std::to_string(repeat) + " runs, " +
-                              std::to_string(resolve_threads(threads)) + " evaluation thread(s).\n\n" +
-                              md.str() +
-                              "\nPer point (each phase's dynamics at the middle of the guess, one "
-                              "thread):\n\n" +
-                              points_md.str());
+    OutputSet set(out, "bench.files.json", "lobatto bench");
+    set.add("bench.csv", csv.str());
+    set.add("points.csv", points_csv.str());
+    set.add("bench.md", "Medians over " + std::to_string(repeat) + " runs, " +
+                            std::to_string(resolve_threads(threads)) + " evaluation thread(s).\n\n" +
+                            md.str() +
+                            "\nPer point (each phase's dynamics at the middle of the guess, one "
+                            "thread):\n\n" +
+                            points_md.str());
+    set.commit();
   }
   return 0;
 }

@@ -27,6 +27,8 @@ struct ProblemCase {
 struct ProblemInfo {
   std::string name, description;
   std::vector<SettingSpec> settings;
+  // Conditions on several settings together, checked before make() with each setting's domain.
+  std::vector<SettingRelation> relations = {};
   std::vector<ProblemCase> cases;
   std::function<Problem(const Settings&)> make;
   std::string default_transcription = "hermite-simpson";

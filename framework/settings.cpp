@@ -60,6 +60,16 @@ bool Settings::flag(const std::string& name) const {
   throw InputError("setting '" + name + "' must be true or false, got '" + v + "'");
 }
 
+void Settings::check(const std::vector<SettingRelation>& relations) const {
+  for (const auto& s : specs_) s.domain.check(s.name, text(s.name));
+  for (const auto& r : relations) {
+    if (r.holds(*this)) continue;
+    std::string values;
+    for (const auto& n : r.names) values += (values.empty() ? "" : ", ") + n + "=" + text(n);
+    throw InputError("settings: " + r.statement + (values.empty() ? "" : ", got " + values));
+  }
+}
+
 std::map<std::string, std::string> Settings::all() const {
   std::map<std::string, std::string> r;
   for (const auto& s : specs_) r[s.name] = text(s.name);

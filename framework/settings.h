@@ -5,12 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "framework/setting_domain.h"
+
 namespace lobatto {
 
 struct SettingSpec {
   std::string name;
   std::string default_value;
   std::string description;
+  // The values it may take, checked by check() before the problem is built (any text if omitted).
+  SettingDomain domain = {};
 };
 
 class Settings {
@@ -26,6 +30,9 @@ class Settings {
   bool flag(const std::string& name) const;
   // The effective value of every declared setting, defaults included.
   std::map<std::string, std::string> all() const;
+  // Checks every effective value (defaults included) against its declared domain, then each
+  // relation; throws InputError naming the first setting outside and its domain.
+  void check(const std::vector<SettingRelation>& relations = {}) const;
   const std::vector<SettingSpec>& specs() const { return specs_; }
 
  private:

@@ -77,60 +77,7 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   return j;
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  // A temporary name of this process's own (two writers of one file never share one), removed
-  // on every failure; every failure an InputError with the system's reason.
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError("cannot write '" + path + "': " + std::strerror(errno));
-  size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string reason = std::strerror(n < 0 ? errno : ENOSPC);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw InputError("cannot write '" + path + "': " + reason);
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + path + "': " + reason);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw InputError("cannot write '" + path + "': " + reason);
-  }
-}
-
-std::string fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
-
 namespace {
-// Temporary files (NAME.tmp.PID.N) of writers that died before renaming them (SIGKILL, a power
-// cut): removed by the next writer, under the folder's lock.
-void remove_orphaned_temporaries(const std::string& dir) {
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    const auto at = name.rfind(".tmp.");
-    if (at == std::string::npos) continue;
-    const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
-      std::filesystem::remove(e.path(), ec);
-  }
-}
-
 bool is_converged_file(const std::string& path) {
   std::ifstream f(path);
   if (!f) return false;
@@ -163,9 +110,10 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
   check_output_folder(dir);
   const OutputLock lock(dir);  // another solve into this folder writes its set before or after
   remove_orphaned_temporaries(dir);
-  // The CSVs first, solution.json last, listing them with their checksums: a reader pairs a CSV
-  // with the solution only when they match, so a set cut short (a kill, a full disk) never passes
-  // for one run's files.
+  // Every file is written before any replaces its predecessor (a full disk replaces none), then
+  // renamed CSVs first, solution.json last listing them with their checksums: a reader pairs a CSV
+  // with the solution only when they match, so a set cut short by a kill never passes for one run's.
+  StagedFiles staged;
   nlohmann::json files = nlohmann::json::object();
   for (const auto& p : t.phases) {
     std::ostringstream csv;
@@ -180,12 +128,13 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
       for (double v : p.controls[k]) csv << "," << v;
       csv << "\n";
     }
-    write_file_atomically(dir + "/" + p.name + ".csv", csv.str());
+    staged.stage(dir + "/" + p.name + ".csv", csv.str());
     files[p.name + ".csv"] = {{"bytes", csv.str().size()}, {"fnv1a64", fnv1a64(csv.str())}};
   }
   nlohmann::json j = solution;
   j["files"] = files;
-  write_file_atomically(dir + "/solution.json", j.dump(1) + "\n");
+  staged.stage(dir + "/solution.json", j.dump(1) + "\n");
+  staged.publish();
 }
 
 std::vector<std::vector<double>> read_mesh(const std::string& path) {

@@ -1,10 +1,10 @@
 // solution.json ("lobatto-solution/1") and one CSV per phase.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "framework/output_folder.h"  // write_file_atomically, fnv1a64
 #include "framework/solve.h"
 
 namespace lobatto {
@@ -16,8 +16,6 @@ void write_solution(const SolveOutcome& outcome, const std::string& dir);
 // converged DIR/solution.json unless `force`; it goes to DIR/failed instead. Returns the path of
 // the solution.json written.
 std::string write_solution_keeping_converged(const SolveOutcome& outcome, const std::string& dir, bool force);
-// FNV-1a, 64 bits, as 16 hex digits: the checksums of the manifests and of the sweep records.
-std::string fnv1a64(const std::string& bytes);
 // The same files from a solution.json's content (a solution read back, or built elsewhere).
 void write_solution_json(const nlohmann::json& solution, const std::string& dir);
 // The segment fractions of every phase of a solution.json (to repeat a solve on its mesh).
@@ -26,6 +24,5 @@ std::vector<std::vector<double>> read_mesh(const std::string& path);
 Trajectory read_trajectory(const std::string& path);
 // The same from a solution.json's content; `origin` names it in messages.
 Trajectory trajectory_from_json(const nlohmann::json& solution, const std::string& origin);
-void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace lobatto

@@ -31,6 +31,7 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
     for (const auto& [k, v] : found->settings) settings.set(k, v);
   }
   for (const auto& [k, v] : request.settings) settings.set(k, v);
+  settings.check(info.relations);
   Problem problem = info.make(settings);
   for (int i = 0; i < problem.num_phases(); ++i) {
     // A phase that cannot last any time is a mistake of its settings (a final time of 0 or below).

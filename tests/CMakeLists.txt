@@ -15,6 +15,7 @@ add_executable(lobatto_tests
   test_input_subset.cpp
   test_expression_tape.cpp
   test_problem_files.cpp
+  test_setting_domain.cpp
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
 )

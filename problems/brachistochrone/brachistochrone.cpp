@@ -20,7 +20,6 @@ struct Brachistochrone {
 Problem make_brachistochrone(const Settings& s) {
   Brachistochrone dyn;
   dyn.g = s.number("g");
-  if (!(dyn.g > 0)) throw InputError("setting 'g' must be positive, got " + s.text("g"));
   Phase phase("descent", dyn);
   phase.states({{"x", 0, 10}, {"y", 0, 10}, {"v", 0, 100}})
       .controls({{"theta", 0, M_PI}})
@@ -44,7 +43,7 @@ Problem make_brachistochrone(const Settings& s) {
 ProblemInfo info() {
   ProblemInfo i;
   i.description = "brachistochrone, minimum time from (0,10) to x=10, y=5 (published tf = 1.80160 s)";
-  i.settings = {{"g", "9.80665", "gravitational acceleration, m/s^2"}};
+  i.settings = {{"g", "9.80665", "gravitational acceleration, m/s^2", SettingDomain::positive()}};
   i.make = make_brachistochrone;
   return i;
 }

@@ -8,8 +8,6 @@ namespace {
 
 Problem make_bryson_denham(const Settings& s) {
   const double l = s.number("limit");
-  if (!(l > 0 && l <= 1.0 / 6.0))
-    throw InputError("setting 'limit' must be in (0, 1/6] (the constrained-arc regime), got " + s.text("limit"));
   Phase phase("arc", [](const auto* x, const auto* u, const auto&, auto* dx) {
     dx[0] = x[1];
     dx[1] = u[0];
@@ -31,7 +29,10 @@ Problem make_bryson_denham(const Settings& s) {
 ProblemInfo info() {
   ProblemInfo i;
   i.description = "Bryson-Denham state-constrained double integrator (J* = 4/(9 l) = 4 for l = 1/9)";
-  i.settings = {{"limit", "0.111111111111111111", "the bound l on x"}};
+  i.settings = {{"limit", "0.111111111111111111", "the bound l on x",
+                 SettingDomain::interval(0, 1.0 / 6.0, SettingDomain::Ends::open_lower)
+                     .shown_as("(0, 1/6]")
+                     .because("the constrained-arc regime")}};
   i.make = make_bryson_denham;
   return i;
 }

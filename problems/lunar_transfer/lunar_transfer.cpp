@@ -257,31 +257,7 @@ Problem make_lunar_transfer(const Settings& s) {
   const double r0 = s.number("initial_radius"), inc0 = s.number("initial_inclination");
   const double gamma0 = s.number("gamma0"), inc_moon = s.number("moon_inclination");
   const double switch_radius = s.number("switch_radius"), departure_guess = s.number("departure_guess");
-  if (!(isp > 0)) throw InputError("setting 'isp' must be positive (seconds), got " + s.text("isp"));
-  if (!(rf > 1))
-    throw InputError("setting 'final_radius' must exceed 1 R_M (the moon's surface), got " +
-                     s.text("final_radius"));
-  if (!(r0 > 1))
-    throw InputError("setting 'initial_radius' must exceed 1 R_E (the Earth's surface), got " +
-                     s.text("initial_radius"));
-  for (auto [name, v] :
-       {std::pair{"final_inclination", incf}, {"initial_inclination", inc0}, {"moon_inclination", inc_moon}})
-    if (!(v >= 0 && v <= 180))
-      throw InputError(std::string("setting '") + name + "' must be in [0, 180] degrees, got " +
-                       std::to_string(v));
-  if (incf >= 180 || inc0 >= 180)
-    throw InputError("inclinations of 180 degrees are singular in equinoctial elements");
-  const double grading = s.number("mesh_grading");
-  if (!(grading >= 0 && grading <= 1))
-    throw InputError("setting 'mesh_grading' must be in [0, 1], got " + s.text("mesh_grading"));
-  if (!(gamma0 > 0)) throw InputError("setting 'gamma0' must be positive, got " + s.text("gamma0"));
-  if (!(switch_radius > rf))
-    throw InputError("setting 'switch_radius' must exceed final_radius, got " + s.text("switch_radius"));
   const std::string eph = s.text("ephemeris"), ctl = s.text("control");
-  if (eph != "paper" && eph != "consistent")
-    throw InputError("setting 'ephemeris' takes paper or consistent, got '" + eph + "'");
-  if (ctl != "angles" && ctl != "unit-vector")
-    throw InputError("setting 'control' takes angles or unit-vector, got '" + ctl + "'");
 
   auto model = std::make_shared<Model>();
   model->moon.inclination = inc_moon * pi / 180.0;
@@ -473,19 +449,32 @@ Problem make_lunar_transfer(const Settings& s) {
 ProblemInfo info() {
   ProblemInfo i;
   i.description = "Herman & Conway (1998) low-thrust Earth-moon transfer, minimum time (Table 1)";
-  i.settings = {{"isp", "5000", "specific impulse, s"},
-                {"final_radius", "2", "final circular lunar orbit radius, R_M"},
-                {"final_inclination", "90", "final inclination to the moon's orbital plane, deg"},
-                {"initial_radius", "6.63", "initial circular orbit radius, R_E"},
-                {"initial_inclination", "28.5", "initial inclination, deg"},
-                {"third_body", "true", "moon gravity in the departure, Earth gravity in the arrival"},
-                {"gamma0", "1e-4", "initial thrust acceleration, Earth LU/TU^2 (= g)"},
-                {"moon_inclination", "25", "inclination of the moon's orbit, deg"},
-                {"switch_radius", "25", "distance from the moon where the phases switch, R_M"},
-                {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)"},
-                {"departure_guess", "5.3", "departure guess, days after lunar perigee"},
-                {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)"},
-                {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral"}};
+  using D = SettingDomain;
+  // 180 degrees is the retrograde singularity of the equinoctial elements.
+  const D inclination =
+      D::interval(0, 180, D::Ends::open_upper).because("180 is singular in equinoctial elements");
+  i.settings = {
+      {"isp", "5000", "specific impulse, s", D::positive()},
+      {"final_radius", "2", "final circular lunar orbit radius, R_M",
+       D::above(1).because("the moon's surface")},
+      {"final_inclination", "90", "final inclination to the moon's orbital plane, deg", inclination},
+      {"initial_radius", "6.63", "initial circular orbit radius, R_E",
+       D::above(1).because("the Earth's surface")},
+      {"initial_inclination", "28.5", "initial inclination, deg", inclination},
+      {"third_body", "true", "moon gravity in the departure, Earth gravity in the arrival", D::boolean()},
+      {"gamma0", "1e-4", "initial thrust acceleration, Earth LU/TU^2 (= g)", D::positive()},
+      {"moon_inclination", "25", "inclination of the moon's orbit, deg", D::interval(0, 180)},
+      {"switch_radius", "25", "distance from the moon where the phases switch, R_M", D::number()},
+      {"ephemeris", "paper", "paper: n_M = sqrt(mu_E/a^3); consistent: sqrt((mu_E+mu_M)/a^3)",
+       D::one_of({"paper", "consistent"})},
+      {"departure_guess", "5.3", "departure guess, days after lunar perigee", D::number()},
+      {"control", "angles", "angles (alpha, beta) or unit-vector (uR, uT, uN)",
+       D::one_of({"angles", "unit-vector"})},
+      {"mesh_grading", "0.5", "0 uniform in time; 1 equal revolutions per segment on a spiral",
+       D::interval(0, 1)}};
+  i.relations = {{"switch_radius must exceed final_radius",
+                  {"switch_radius", "final_radius"},
+                  [](const Settings& s) { return s.number("switch_radius") > s.number("final_radius"); }}};
   const std::string table = "Herman & Conway (1998), Table 1";
   i.cases = {{"A",
               "three-body, Isp 5000 s, 2 R_M (Table 1: 94.2 %, 33.54 days)",

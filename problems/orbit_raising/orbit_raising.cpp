@@ -20,11 +20,6 @@ struct OrbitRaising {
 };
 
 Problem make_orbit_raising(const Settings& s) {
-  const double tf = s.number("tf"), spent = 1.0 / OrbitRaising{}.mass_rate;
-  if (!(tf > 0 && tf < spent))
-    throw InputError("setting 'tf' must be in (0, " + std::to_string(spent) +
-                     "): the mass is spent at t = 1 / " + std::to_string(OrbitRaising{}.mass_rate) +
-                     ", got " + s.text("tf"));
   Phase phase("transfer", OrbitRaising{});
   phase.states({{"r", 0.5, 5}, {"theta", -1, 20}, {"vr", -5, 5}, {"vt", -5, 5}})
       .controls({{"u1", -1.1, 1.1}, {"u2", -1.1, 1.1}})
@@ -52,7 +47,9 @@ Problem make_orbit_raising(const Settings& s) {
 ProblemInfo info() {
   ProblemInfo i;
   i.description = "Bryson & Ho orbit raising: maximise r(tf), tf = 3.32 (published r_f = 1.52528)";
-  i.settings = {{"tf", "3.32", "final time (canonical units)"}};
+  i.settings = {{"tf", "3.32", "final time (canonical units)",
+                 SettingDomain::interval(0, 1.0 / OrbitRaising{}.mass_rate, SettingDomain::Ends::open)
+                     .because("the mass is spent at t = 1 / mass rate")}};
   i.make = make_orbit_raising;
   return i;
 }

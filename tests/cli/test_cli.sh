@@ -224,6 +224,19 @@ done
 "$LOBATTO" solve orbit-raising --segments 8 --quiet --out "$kd" >/dev/null 2>&1
 ls "$kd" | grep -q "\.tmp\." && { echo "FAIL orphaned temporaries stayed"; ls "$kd"; failures=$((failures + 1)); } || passes=$((passes + 1))
 
+# A write that fails part-way through a set (here a file-size limit, as a full disk would) replaces
+# none of the previous set's files: every file is written before any is renamed into place.
+full=$work/full
+"$LOBATTO" solve orbit-raising --out "$full" --quiet >/dev/null 2>&1
+cp "$full/solution.json" "$work/full-before.json"
+(ulimit -f 12; "$LOBATTO" solve orbit-raising --set tf=3.3 --out "$full" --quiet >"$work/out" 2>"$work/err"; echo $? >"$work/code")
+[ "$(cat "$work/code")" -eq 2 ] && grep -q "cannot write '$full/solution.json': File too large" "$work/err" &&
+  passes=$((passes + 1)) || { echo "FAIL a write past the file-size limit: exit $(cat "$work/code")"; cat "$work/err"; failures=$((failures + 1)); }
+cmp -s "$full/solution.json" "$work/full-before.json" && validate "$full/solution.json" >"$work/v" 2>&1 &&
+  passes=$((passes + 1)) || { echo "FAIL a failed write changed the previous set:"; cat "$work/v"; failures=$((failures + 1)); }
+ls -a "$full" | grep -q "\.tmp\." && { echo "FAIL a failed write left temporaries"; ls -a "$full"; failures=$((failures + 1)); } ||
+  passes=$((passes + 1))
+
 lunar=$work/lunar
 check lunar 0 "" -- "$LOBATTO" solve lunar-transfer --case A --out "$lunar" --quiet
 if validate "$lunar/solution.json" --problem lunar-transfer >"$work/v" 2>&1; then passes=$((passes + 1)); else
@@ -232,6 +245,19 @@ grep -q "Herman & Conway (1998), Table 1" "$work/out" && grep -q "tof_days" "$wo
   { echo "FAIL lunar summary lacks the Table 1 column"; cat "$work/out"; failures=$((failures + 1)); }
 check lunar-bad-isp 2 "setting 'isp' must be positive" -- "$LOBATTO" solve lunar-transfer --set isp=-1 --out "$work/x"
 nothing_written "$work/x" "lunar bad input"
+# Domains declared with the settings (SettingDomain, SettingRelation), checked before the problem is built.
+check lunar-bad-word 2 "setting 'ephemeris' must be one of paper, consistent, got 'exact'" -- \
+  "$LOBATTO" solve lunar-transfer --set ephemeris=exact --out "$work/x"
+check lunar-bad-flag 2 "setting 'third_body' must be true or false, got 'maybe'" -- \
+  "$LOBATTO" solve lunar-transfer --set third_body=maybe --out "$work/x"
+check lunar-retrograde 2 "setting 'final_inclination' must be in [0, 180) (180 is singular" -- \
+  "$LOBATTO" solve lunar-transfer --set final_inclination=180 --out "$work/x"
+check lunar-relation 2 "settings: switch_radius must exceed final_radius, got switch_radius=3, final_radius=5" -- \
+  "$LOBATTO" solve lunar-transfer --set final_radius=5 --set switch_radius=3 --out "$work/x"
+nothing_written "$work/x" "lunar settings outside their domains"
+"$LOBATTO" list >"$work/list" 2>&1 && grep -qF "in (0, 1/6] (the constrained-arc regime)" "$work/list" &&
+  grep -qF "relation switch_radius must exceed final_radius" "$work/list" && passes=$((passes + 1)) ||
+  { echo "FAIL list does not show the settings' domains and relations"; cat "$work/list"; failures=$((failures + 1)); }
 
 # lobatto bench writes its tables: one solve row per combination, one per-point row per phase.
 bench=$work/bench
@@ -253,6 +279,17 @@ row = dict(zip(*list(csv.reader(open(sys.argv[1], newline="")))[:2]))
 assert row["algorithm"] == "interior point, exact Hessian" and row["threads"] == "1", row
 PY
 then passes=$((passes + 1)); else echo "FAIL bench.csv columns:"; cat "$bench/bench.csv"; failures=$((failures + 1)); fi
+manifest=$(dirname "$0")/../tools/check_manifest.py
+python3 "$manifest" "$bench/bench.files.json" bench.csv points.csv bench.md >"$work/m" 2>&1 && passes=$((passes + 1)) ||
+  { echo "FAIL bench's files do not match bench.files.json:"; cat "$work/m"; failures=$((failures + 1)); }
+# Two benches into one folder take turns under its lock: both finish, and the set left is one
+# run's whole (the manifest matches every file).
+for k in 1 2; do
+  "$LOBATTO" bench --problems brachistochrone --transcriptions trapezoid --segments $((4 + k)) --repeat 1 \
+    --out "$work/bench-pair" >"$work/pair$k" 2>&1 &
+done
+wait %1 && wait %2 && python3 "$manifest" "$work/bench-pair/bench.files.json" >"$work/m" 2>&1 && passes=$((passes + 1)) ||
+  { echo "FAIL two benches into one folder:"; cat "$work/m" "$work/pair1" "$work/pair2"; failures=$((failures + 1)); }
 check bench-bad-repeat 2 "--repeat" -- "$LOBATTO" bench --repeat 0
 # A back end with options of its own: two variants of one back end side by side.
 bench2=$work/bench2

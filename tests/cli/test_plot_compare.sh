@@ -28,6 +28,9 @@ if "$LOBATTO" compare orbit-raising --segments "5;10" --out "$d" >"$work/out" 2>
   fail "compare exited $?"; cat "$work/err"; fi
 rows=$(($(wc -l <"$d/compare.csv") - 1))
 [ "$rows" -eq 6 ] && ok || fail "compare.csv has $rows data rows, expected 6"
+manifest=$(dirname "$0")/../tools/check_manifest.py
+python3 "$manifest" "$d/compare.files.json" compare.csv compare.md verification-vs-variables.png >"$work/m" 2>&1 && ok ||
+  { fail "compare's files do not match compare.files.json:"; cat "$work/m"; }
 head -1 "$d/compare.csv" | grep -q "transcription,order,segments" && ok || fail "compare.csv header: $(head -1 "$d/compare.csv")"
 nonempty compare "$d/compare.md" "$d/verification-vs-variables.png" "$d/verification-vs-time.png" \
   "$d/objective-vs-segments.png" "$d/verification-vs-variables.svg"
@@ -42,6 +45,8 @@ grep -q "^target 1e-06" "$work/out" && ok || fail "compare prints no target summ
 b=$work/brach
 "$LOBATTO" solve brachistochrone --segments 10 --quiet --out "$b" >/dev/null 2>&1 || fail "brachistochrone solve"
 if "$LOBATTO" plot "$b/solution.json" >"$work/out" 2>"$work/err"; then ok; else fail "plot exited $?"; cat "$work/err"; fi
+python3 "$manifest" "$b/plots/plots.files.json" states-descent.png states-descent.gp >"$work/m" 2>&1 && ok ||
+  { fail "the plots do not match plots.files.json:"; cat "$work/m"; }
 nonempty plot "$b/plots/states-descent.png" "$b/plots/controls-descent.png" "$b/plots/states-descent.svg"
 grep -q "written.*states-descent.png" "$work/out" && ok || fail "plot does not list the files written"
 "$LOBATTO" plot "$work/none.json" >/dev/null 2>"$work/err"

@@ -138,6 +138,15 @@ rm "$s/points/isp=5000,final_radius=2/solution.json"
 check truncated-solution 0 "sweep: skipped 2 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
 validate "$s/points/isp=5200,final_radius=2/solution.json" --problem lunar-transfer >"$work/v" 2>&1 && pass ||
   { fail "the truncated point was not solved again:"; cat "$work/v"; }
+# A record or a solution that is a folder, or a point's folder that is a file, is not trusted
+# either: solved again.
+rm "$s/points/isp=5200,final_radius=2/result.json" && mkdir "$s/points/isp=5200,final_radius=2/result.json"
+rm "$s/points/isp=5000,final_radius=2/solution.json" && mkdir "$s/points/isp=5000,final_radius=2/solution.json"
+rm -r "$s/points/isp=5000,final_radius=2.1" && echo "not a folder" >"$s/points/isp=5000,final_radius=2.1"
+check folder-record 0 "sweep: skipped 1 of 4 points" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
+[ -f "$s/points/isp=5200,final_radius=2/result.json" ] && [ -f "$s/points/isp=5000,final_radius=2/solution.json" ] &&
+  [ -f "$s/points/isp=5000,final_radius=2.1/solution.json" ] && pass ||
+  fail "a point whose result.json or solution.json was a folder (or whose folder was a file) was not solved again"
 cp "$s/sweep.json" "$work/sweep.json.good"
 echo "garbage" >>"$s/sweep.json"
 check sweep-json-trailing-text 2 "is not a lobatto-sweep/1 file" -- "$LOBATTO" sweep "${grid[@]}" --jobs 2 --out "$s"
@@ -145,7 +154,10 @@ cp "$work/sweep.json.good" "$s/sweep.json"
 o=$work/other-options
 cp -r "$s" "$o"
 rm "$o/sweep.json"
-check other-options 0 "sweep: 4/4 done" -- "$LOBATTO" sweep "${grid[@]}" --transcription hermite-simpson --jobs 2 --out "$o"
+# (Hermite-Simpson on the grid's 10,8 segments is too coarse for the lunar case: a point's solve
+# then turns on round-off.)
+check other-options 0 "sweep: 4/4 done" -- "$LOBATTO" sweep "${grid[@]}" --transcription hermite-simpson \
+  --segments 40,30 --jobs 2 --out "$o"
 grep -q "skipped" "$work/err" && fail "a sweep of other options adopted the records" || pass
 [ "$(column "$o/sweep.csv" status | grep -c optimal)" -eq 4 ] && pass || { fail "other options:"; cat "$o/sweep.csv"; }
 

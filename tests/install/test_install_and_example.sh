@@ -97,7 +97,7 @@ if "$example" solve double-integrator --set distance=6 --set vmax=1.5 --transcri
      --quiet --out "$out2" >"$work/log" 2>&1; then pass; else fail "example solve with settings"; fi
 if check_optimum "$out2" >"$work/log" 2>&1; then pass; cat "$work/log"; else fail "optimum with settings"; fi
 "$example" solve double-integrator --set distance=1 --out "$work/bad" >"$work/log" 2>&1
-[ $? -eq 2 ] && grep -q "setting 'distance' must be at least" "$work/log" && [ ! -e "$work/bad" ] && pass ||
+[ $? -eq 2 ] && grep -q "settings: distance must be at least" "$work/log" && [ ! -e "$work/bad" ] && pass ||
   fail "bad setting not refused"
 
 echo "$passes passed, $failures failed"

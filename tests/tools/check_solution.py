@@ -9,7 +9,11 @@ Exit 0 and "ok: ..." when the file has the documented shape, else 1 and one line
 The numbers themselves are not judged, only their form."""
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_manifest import fnv1a64  # noqa: E402
 
 STATUSES = {"optimal", "acceptable", "infeasible", "iteration_limit", "time_limit", "interrupted", "failed"}
 TOP = {"format": str, "problem": str, "case": str, "settings": dict, "transcription": str, "solver": str,
@@ -101,6 +105,27 @@ def check(s, problem=None):
     return bad
 
 
+def check_files(s, folder):
+    """The CSVs beside a solution.json are its own: each listed in its `files` with that size and
+    FNV-1a checksum (a set cut short or mixed with another run's fails here)."""
+    files = s.get("files") if isinstance(s, dict) else None
+    if files is None:
+        return []
+    if not isinstance(files, dict):
+        return ["files is not an object"]
+    bad = []
+    for name, entry in files.items():
+        try:
+            with open(os.path.join(folder, name), "rb") as f:
+                data = f.read()
+        except OSError as e:
+            bad.append("files.%s: %s" % (name, e))
+            continue
+        if not isinstance(entry, dict) or len(data) != entry.get("bytes") or fnv1a64(data) != entry.get("fnv1a64"):
+            bad.append("files.%s: %s does not match the solution's manifest" % (name, name))
+    return bad
+
+
 def main(argv):
     if len(argv) < 2 or (len(argv) > 2 and (len(argv) != 4 or argv[2] != "--problem")):
         print(__doc__.strip())
@@ -111,7 +136,7 @@ def main(argv):
     except (OSError, ValueError) as e:
         print("cannot read %s: %s" % (argv[1], e))
         return 1
-    bad = check(s, argv[3] if len(argv) == 4 else None)
+    bad = check(s, argv[3] if len(argv) == 4 else None) + check_files(s, os.path.dirname(argv[1]))
     for b in bad:
         print(b)
     if not bad:

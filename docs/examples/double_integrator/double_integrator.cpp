@@ -28,11 +28,6 @@ double optimum(double L, double vmax) { return L / vmax + 4.0 * std::sqrt(2.0) /
 
 Problem make_double_integrator(const Settings& s) {
   const double L = s.number("distance"), vmax = s.number("vmax");
-  if (!(vmax > 0)) throw InputError("setting 'vmax' must be positive, got " + s.text("vmax"));
-  if (!(L >= 4.0 * std::sqrt(2.0) / 3.0 * vmax * vmax))
-    throw InputError("setting 'distance' must be at least (4 sqrt 2 / 3) vmax^2 = " +
-                     std::to_string(4.0 * std::sqrt(2.0) / 3.0 * vmax * vmax) +
-                     " (so that the speed limit is reached), got " + s.text("distance"));
 
   Phase phase("move", Cart{});
   phase.states({{"x", -L, 2 * L}, {"v", -2 * vmax, 2 * vmax}})
@@ -54,8 +49,15 @@ Problem make_double_integrator(const Settings& s) {
 ProblemInfo info() {
   ProblemInfo i;
   i.description = "double integrator, min T + (1/2) int u^2, |v| <= vmax (J* = 4 + 4 sqrt2/3 = 5.885618)";
-  i.settings = {{"distance", "4", "distance L to travel, rest to rest"},
-                {"vmax", "1", "speed limit"}};
+  i.settings = {{"distance", "4", "distance L to travel, rest to rest", SettingDomain::positive()},
+                {"vmax", "1", "speed limit", SettingDomain::positive()}};
+  // Checked with the settings' own domains before make() is called.
+  i.relations = {{"distance must be at least (4 sqrt 2 / 3) vmax^2 (so that the speed limit is reached)",
+                  {"distance", "vmax"},
+                  [](const Settings& s) {
+                    return s.number("distance") >=
+                           4.0 * std::sqrt(2.0) / 3.0 * s.number("vmax") * s.number("vmax");
+                  }}};
   i.make = make_double_integrator;
   return i;
 }
