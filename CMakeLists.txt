@@ -18,11 +18,16 @@ include(cmake/Dependencies.cmake)
 include(cmake/Sanitizers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The project's own build (make run, make test, CI) treats warnings as errors; a build of the
+# package elsewhere, with another compiler's new warnings, need not.
+option(LOBATTO_WERROR "Treat compiler warnings as errors" OFF)
+if(LOBATTO_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # The derivative types (framework/second_order_jet.h, ceres::Jet) are loops over small fixed
-# arrays that the compiler vectorises with the machine's widest registers: on this project's
-# 2-core AVX-512 machine the lunar Hessian costs half as much with -march=native (docs/solvers.md).
-# Turn it off for a binary that must run on another CPU.
+# arrays that the compiler vectorises with the machine's widest registers (docs/solvers.md has
+# what it is worth). Turn it off for a binary that must run on another CPU.
 option(LOBATTO_NATIVE "Compile for the CPU of the build machine (-march=native)" ON)
 if(LOBATTO_NATIVE)
   include(CheckCXXCompilerFlag)
@@ -39,34 +44,64 @@ if(LOBATTO_NATIVE)
 endif()
 
 # One shared library: problems, transcriptions and solvers register themselves from static
-# initialisers, which a shared library runs on load (a static archive would drop them).
-add_library(lobatto SHARED
+# initialisers, which a shared library runs on load (a static archive would drop them). It is
+# made of one object library per layer (docs/architecture.md), bottom to top: the model
+# (framework/), then transcriptions/, solvers/ and problems/, each on the model alone, then the
+# driver (driver/: solve, refine, solution files), then the commands (apps/, bench/). Each
+# layer's target names the layers it may use; tests/tools/check_layers.py fails the tests when a file
+# includes a header from a layer above its own (or a sibling's).
+add_library(lobatto SHARED)
+function(lobatto_layer name)
+  add_library(${name} OBJECT ${ARGN})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} SYSTEM PUBLIC $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
+  target_sources(lobatto PRIVATE $<TARGET_OBJECTS:${name}>)
+endfunction()
+
+lobatto_layer(lobatto_model
   framework/expression_tape.cpp
+  framework/interrupt.cpp
+  framework/named_registry.cpp
   framework/nlp.cpp
-  framework/output_folder.cpp
   framework/parallel_for.cpp
   framework/phase.cpp
   framework/problem.cpp
   framework/problem_file.cpp
-  framework/interrupt.cpp
+  framework/problem_registry.cpp
   framework/propagate.cpp
-  framework/refine.cpp
-  framework/registry.cpp
   framework/scaling.cpp
-  framework/settings.cpp
   framework/setting_domain.cpp
-  framework/solution_io.cpp
-  framework/solve.cpp
-  framework/trajectory.cpp
+  framework/settings.cpp
+  framework/trajectory.cpp)
+lobatto_layer(lobatto_transcriptions
   transcriptions/collocation_nlp.cpp
   transcriptions/collocation_scheme.cpp
   transcriptions/local_collocation.cpp
-  solvers/solver.cpp
+  transcriptions/transcription_registry.cpp)
+target_link_libraries(lobatto_transcriptions PUBLIC lobatto_model)
+lobatto_layer(lobatto_solvers
+  solvers/ceres_feasibility.cpp
+  solvers/ceres_solver.cpp
   solvers/ipopt_solver.cpp
   solvers/nlopt_solver.cpp
-  solvers/ceres_solver.cpp
-  solvers/ceres_feasibility.cpp
-  apps/arguments.cpp
+  solvers/presolve_registry.cpp
+  solvers/solver.cpp
+  solvers/solver_registry.cpp)
+target_link_libraries(lobatto_solvers PUBLIC lobatto_model PRIVATE PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
+# A problem is a folder under problems/ and nothing else: its sources are found here.
+file(GLOB LOBATTO_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/problems/*/*.cpp)
+lobatto_layer(lobatto_problems ${LOBATTO_PROBLEM_SOURCES})
+target_link_libraries(lobatto_problems PUBLIC lobatto_model)
+lobatto_layer(lobatto_driver
+  driver/arguments.cpp
+  driver/output_folder.cpp
+  driver/refine.cpp
+  driver/solution_io.cpp
+  driver/solve.cpp)
+target_link_libraries(lobatto_driver PUBLIC lobatto_model lobatto_transcriptions lobatto_solvers)
+lobatto_layer(lobatto_commands
   apps/cli.cpp
   apps/plot_command.cpp
   apps/compare_command.cpp
@@ -79,11 +114,9 @@ add_library(lobatto SHARED
   apps/sweep_progress.cpp
   apps/sweep_record.cpp
   apps/sweep_signals.cpp
-  bench/bench_command.cpp
-)
-# A problem is a folder under problems/ and nothing else: its sources are found here.
-file(GLOB LOBATTO_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/problems/*/*.cpp)
-target_sources(lobatto PRIVATE ${LOBATTO_PROBLEM_SOURCES})
+  bench/bench_command.cpp)
+target_link_libraries(lobatto_commands PUBLIC lobatto_driver)
+
 add_library(lobatto::lobatto ALIAS lobatto)
 # SOVERSION: a reinstall over an older build replaces libraries by their ABI version.
 set_target_properties(lobatto PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -113,7 +146,7 @@ if(LOBATTO_WITH_MPI)
   target_sources(lobatto PRIVATE $<TARGET_OBJECTS:lobatto_mpi>)
   target_link_libraries(lobatto PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
 else()
-  target_sources(lobatto PRIVATE apps/sweep_mpi.cpp)
+  target_sources(lobatto_commands PRIVATE apps/sweep_mpi.cpp)
 endif()
 
 add_executable(lobatto_cli apps/main.cpp)

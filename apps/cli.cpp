@@ -9,15 +9,16 @@
 #include <iostream>
 #include <sstream>
 
-#include "apps/arguments.h"
+#include "driver/arguments.h"
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
 #include "framework/interrupt.h"
-#include "framework/output_folder.h"
+#include "driver/output_folder.h"
 #include "framework/problem_file.h"
-#include "framework/refine.h"
-#include "framework/solution_io.h"
-#include "framework/solve.h"
+#include "driver/refine.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
+#include "solvers/presolve_registry.h"
 
 namespace lobatto {
 
@@ -88,6 +89,8 @@ int cmd_list() {
     std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
   std::printf("solvers:\n");
   for (const auto* e : solver_registry().list()) std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
+  std::printf("presolves:\n");
+  for (const auto* e : presolve_registry().list()) std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
   return 0;
 }
 

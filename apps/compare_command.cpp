@@ -19,14 +19,14 @@
 #include <optional>
 #include <sstream>
 
-#include "apps/arguments.h"
+#include "driver/arguments.h"
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
-#include "framework/output_folder.h"
+#include "driver/output_folder.h"
 #include "framework/problem_file.h"
-#include "framework/refine.h"
-#include "framework/solution_io.h"
-#include "framework/solve.h"
+#include "driver/refine.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
 
 namespace lobatto {
 

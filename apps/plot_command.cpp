@@ -13,9 +13,9 @@
 
 #include "apps/gnuplot.h"
 #include "framework/errors.h"
-#include "framework/output_folder.h"
-#include "framework/solution_io.h"
-#include "framework/solve.h"
+#include "driver/output_folder.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
 
 namespace lobatto {
 

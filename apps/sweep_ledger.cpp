@@ -10,7 +10,7 @@
 
 #include "apps/sweep_record.h"
 #include "framework/errors.h"
-#include "framework/solution_io.h"
+#include "driver/solution_io.h"
 
 namespace lobatto {
 

@@ -1,7 +1,7 @@
 #include "apps/sweep_plan.h"
 
 #include "framework/errors.h"
-#include "framework/solution_io.h"
+#include "driver/solution_io.h"
 
 namespace lobatto {
 
@@ -56,7 +56,7 @@ SweepPlan make_plan(const SolveRequest& base, const std::vector<std::string>& gr
   plan.points = grid_points(plan.axes);
   for (size_t i = 0; i < plan.points.size(); ++i) {
     try {
-      validate(plan.request(i));  // builds the problem: ~3 ms a point for the lunar transfer
+      validate(plan.request(i));  // builds the problem (cheap next to a solve)
     } catch (const InputError& e) {
       throw InputError("grid point " + plan.points[i].id + ": " + e.what());
     }

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "apps/sweep_grid.h"
-#include "framework/refine.h"
-#include "framework/solve.h"
+#include "driver/refine.h"
+#include "driver/solve.h"
 
 namespace lobatto {
 

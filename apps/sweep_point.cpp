@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include "framework/interrupt.h"
-#include "framework/solution_io.h"
+#include "driver/solution_io.h"
 
 namespace lobatto {
 

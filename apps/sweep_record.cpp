@@ -7,8 +7,8 @@
 #include <set>
 #include <sstream>
 
-#include "apps/csv_field.h"
-#include "framework/solution_io.h"
+#include "driver/csv_field.h"
+#include "driver/solution_io.h"
 
 namespace lobatto {
 

@@ -9,15 +9,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "apps/arguments.h"
-#include "apps/csv_field.h"
+#include "driver/arguments.h"
+#include "driver/csv_field.h"
 #include "framework/errors.h"
-#include "framework/output_folder.h"
+#include "driver/output_folder.h"
 #include "framework/parallel_for.h"
 #include "framework/problem_file.h"
 #include "framework/scaling.h"
-#include "framework/solution_io.h"
-#include "framework/solve.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
 
 namespace lobatto {
 

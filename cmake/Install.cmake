@@ -1,6 +1,6 @@
 # `cmake --install build --prefix PREFIX` installs
-#   PREFIX/include/lobatto/{framework,transcriptions,solvers}/*.h, apps/cli.h and
-#     problems/lunar_transfer/lunar_model.h (relative paths kept: #include "framework/registry.h"),
+#   PREFIX/include/lobatto/: the public headers listed below (relative paths kept:
+#     #include "framework/problem_registry.h"),
 #   PREFIX/lib/liblobatto.so, PREFIX/bin/lobatto (RPATH $ORIGIN/../lib),
 #   PREFIX/lib/cmake/lobatto/: find_package(lobatto CONFIG REQUIRED) -> target lobatto::lobatto,
 #     which re-finds the public dependencies (Eigen3, Ceres, nlohmann_json, Boost headers).
@@ -27,14 +27,28 @@ install(TARGETS lobatto EXPORT lobattoTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS lobatto_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Headers: every *.h of these folders (globbed at install time, so new ones are picked up).
-foreach(dir framework transcriptions solvers)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION include/lobatto/${dir}
-          FILES_MATCHING PATTERN "*.h")
+# The public headers: what a problem author and a driver need (docs/architecture.md). Everything
+# else (the collocation NLP, the back ends' classes, the commands' parts) stays internal, so it
+# can change without changing the API. The install test compiles every installed header alone.
+set(LOBATTO_PUBLIC_HEADERS
+  framework/autodiff.h framework/errors.h framework/input_subset.h framework/interrupt.h
+  framework/named_registry.h framework/nlp.h framework/phase.h framework/problem.h
+  framework/problem_file.h framework/problem_registry.h framework/propagate.h
+  framework/second_order_jet.h framework/setting_domain.h framework/settings.h
+  framework/smooth_function.h framework/trajectory.h
+  # compatibility: old paths that forward to the new ones
+  framework/registry.h framework/solve.h framework/refine.h framework/solution_io.h
+  framework/output_folder.h
+  transcriptions/transcription.h transcriptions/transcription_registry.h
+  solvers/solver.h solvers/solver_registry.h solvers/presolve_registry.h
+  driver/solve.h driver/refine.h driver/solution_io.h driver/output_folder.h
+  apps/cli.h
+  problems/lunar_transfer/lunar_model.h)
+foreach(header ${LOBATTO_PUBLIC_HEADERS})
+  get_filename_component(_lobatto_dir ${header} DIRECTORY)
+  install(FILES ${PROJECT_SOURCE_DIR}/${header} DESTINATION include/lobatto/${_lobatto_dir})
 endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/apps/cli.h DESTINATION include/lobatto/apps)
-install(FILES ${PROJECT_SOURCE_DIR}/problems/lunar_transfer/lunar_model.h
-        DESTINATION include/lobatto/problems/lunar_transfer)
+unset(_lobatto_dir)
 
 install(EXPORT lobattoTargets NAMESPACE lobatto:: FILE lobattoTargets.cmake
         DESTINATION ${LOBATTO_INSTALL_CMAKEDIR})

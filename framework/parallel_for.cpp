@@ -14,10 +14,10 @@ namespace {
 // body then runs serially (and never touches the caller mutex its own thread holds).
 thread_local bool inside_pool = false;
 
-// Waking a blocked thread costs 25-70 µs on this project's virtual machine, as much as a
-// tenth of an NLP evaluation, which calls parallel_for several times in a row: so a worker spins
-// for a while before it blocks, the caller does not wait for workers that have not woken by the
-// time it has taken the last item, and it spins briefly for those still running.
+// Waking a blocked thread costs a sizeable part of an NLP evaluation, which calls parallel_for
+// several times in a row: so a worker spins for a while before it blocks, the caller does not
+// wait for workers that have not woken by the time it has taken the last item, and it spins
+// briefly for those still running.
 constexpr auto kSpin = std::chrono::microseconds(200);
 
 inline void cpu_relax() {

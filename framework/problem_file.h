@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 
 namespace lobatto {
 

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "apps/arguments.h"
+#include "driver/arguments.h"
 #include "apps/cli.h"
 #include "framework/errors.h"
 #include "framework/interrupt.h"
 #include "framework/problem_file.h"
-#include "framework/refine.h"
-#include "framework/solution_io.h"
-#include "framework/solve.h"
+#include "driver/refine.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
 
 namespace py = pybind11;
 using namespace lobatto;

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config ccache
+  build-essential cmake pkg-config ccache clang-format clang-tidy
   libeigen3-dev
   coinor-libipopt-dev
   libnlopt-cxx-dev

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "framework/interrupt.h"
+#include "solvers/presolve_registry.h"
 #include "solvers/upper_vector_state.h"
 
 namespace lobatto {
@@ -575,3 +576,7 @@ std::vector<double> ceres_feasibility(Nlp& nlp, const std::vector<double>& x0, b
 }
 
 }  // namespace lobatto
+
+LOBATTO_REGISTER_PRESOLVE("ceres-feasibility",
+                          "least-squares constraint violation (Levenberg-Marquardt, Ceres) from the guess",
+                          lobatto::ceres_feasibility);

@@ -65,7 +65,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
-#include "framework/registry.h"
+#include "solvers/solver_registry.h"
 #include "solvers/ceres_feasibility.h"
 
 namespace lobatto {

@@ -12,7 +12,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
-#include "framework/registry.h"
+#include "solvers/solver_registry.h"
 #include "solvers/upper_vector_state.h"
 
 namespace lobatto {
@@ -45,6 +45,31 @@ std::vector<std::string> closest_names(const std::string& name, const std::vecto
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// By a switch, not an index into a list: a status added or reordered by another Ipopt cannot be
+// printed as its neighbour's name.
+const char* status_name(Ipopt::SolverReturn status) {
+  switch (status) {
+    case Ipopt::SUCCESS: return "SUCCESS";
+    case Ipopt::MAXITER_EXCEEDED: return "MAXITER_EXCEEDED";
+    case Ipopt::CPUTIME_EXCEEDED: return "CPUTIME_EXCEEDED";
+    case Ipopt::STOP_AT_TINY_STEP: return "STOP_AT_TINY_STEP";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "STOP_AT_ACCEPTABLE_POINT";
+    case Ipopt::LOCAL_INFEASIBILITY: return "LOCAL_INFEASIBILITY";
+    case Ipopt::USER_REQUESTED_STOP: return "USER_REQUESTED_STOP";
+    case Ipopt::FEASIBLE_POINT_FOUND: return "FEASIBLE_POINT_FOUND";
+    case Ipopt::DIVERGING_ITERATES: return "DIVERGING_ITERATES";
+    case Ipopt::RESTORATION_FAILURE: return "RESTORATION_FAILURE";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "ERROR_IN_STEP_COMPUTATION";
+    case Ipopt::INVALID_NUMBER_DETECTED: return "INVALID_NUMBER_DETECTED";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case Ipopt::INVALID_OPTION: return "INVALID_OPTION";
+    case Ipopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
+    case Ipopt::INTERNAL_ERROR: return "INTERNAL_ERROR";
+    case Ipopt::UNASSIGNED: return "UNASSIGNED";
+  }
+  return "an unknown status";
+}
 
 class Adapter : public Ipopt::TNLP {
  public:
@@ -140,13 +165,7 @@ class Adapter : public Ipopt::TNLP {
       case Ipopt::USER_REQUESTED_STOP: r_.status = SolveStatus::interrupted; break;
       default: r_.status = SolveStatus::failed;
     }
-    static const char* names[] = {"SUCCESS", "MAXITER_EXCEEDED", "CPUTIME_EXCEEDED", "STOP_AT_TINY_STEP",
-                                  "STOP_AT_ACCEPTABLE_POINT", "LOCAL_INFEASIBILITY", "USER_REQUESTED_STOP",
-                                  "FEASIBLE_POINT_FOUND", "DIVERGING_ITERATES", "RESTORATION_FAILURE",
-                                  "ERROR_IN_STEP_COMPUTATION", "INVALID_NUMBER_DETECTED",
-                                  "TOO_FEW_DEGREES_OF_FREEDOM", "INVALID_OPTION", "OUT_OF_MEMORY",
-                                  "INTERNAL_ERROR", "UNASSIGNED"};
-    r_.message = std::string("Ipopt: ") + names[static_cast<int>(status)];
+    r_.message = std::string("Ipopt: ") + status_name(status);
   }
 
  private:

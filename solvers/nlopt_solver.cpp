@@ -11,7 +11,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
-#include "framework/registry.h"
+#include "solvers/solver_registry.h"
 #include "solvers/upper_vector_state.h"
 
 namespace lobatto {

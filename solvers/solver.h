@@ -30,12 +30,10 @@ struct NlpResult {
   double derivative_seconds = 0.0;   // of which Jacobian and Hessian evaluations
 };
 
-// The evaluations are compiled for this machine (-march=native: AVX-512 on it), the back ends
-// by Debian for baseline x86-64 (SSE2). Going back into their code with the upper halves of the
-// vector registers in use makes its SSE instructions pay for the transition: measured, Ipopt's
-// linear algebra took 1.5 times as long over a whole solve when an evaluation had left them so
-// (a Hessian pass that scaled its blocks itself; the compiler had not cleared them on return).
-// Every back end's callbacks therefore clear them on the way out.
+// The evaluations are compiled for this machine (-march=native), the back ends by Debian for
+// baseline x86-64 (SSE2): returning into their code with the upper halves of the vector registers
+// in use makes their SSE instructions pay a transition penalty (docs/solvers.md), so every back
+// end's callbacks clear them on the way out.
 inline void clear_upper_vector_state() {
 #ifdef __AVX__
   __builtin_ia32_vzeroupper();

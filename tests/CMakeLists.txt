@@ -77,5 +77,13 @@ if(LOBATTO_SANITIZE)
   endif()
 endif()
 
-# The repository's own solution-format check finds the defects it is for.
+# The repository's own checkers (solution format, manifests, layers) find the defects they are for.
 add_test(NAME check_solution COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+
+# No file includes a header from a layer above its own (tests/tools/check_layers.py, whose own
+# tests are in the check_solution run above).
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+# Every C++ file formatted as .clang-format says (scripts/check-format.sh --fix rewrites them).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+# The core's functions within .clang-tidy's size limits, or on the shrinking list of exceptions.
+add_test(NAME tidy COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-tidy.sh ${PROJECT_BINARY_DIR})

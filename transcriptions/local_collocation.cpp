@@ -1,5 +1,5 @@
 // Registers the three local collocation transcriptions.
-#include "framework/registry.h"
+#include "transcriptions/transcription_registry.h"
 #include "transcriptions/collocation_nlp.h"
 
 namespace lobatto {

@@ -1,7 +1,7 @@
 // The brachistochrone in the Bryson & Ho / Dymos form: a bead slides from (0, 10) to x = 10,
 // y = 5 under gravity in least time; theta is the wire's angle from the downward vertical.
 #include "framework/errors.h"
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 
 namespace lobatto {
 namespace {

@@ -1,7 +1,7 @@
 // Bryson-Denham: a double integrator that must turn around within x <= l; minimise
 // (1/2) integral of u^2. For l <= 1/6 the optimum is J* = 4 / (9 l).
 #include "framework/errors.h"
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 
 namespace lobatto {
 namespace {

@@ -9,7 +9,7 @@
 #include "framework/errors.h"
 #include "framework/input_subset.h"
 #include "framework/propagate.h"
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 #include "problems/lunar_transfer/lunar_model.h"
 
 namespace lobatto {

@@ -1,7 +1,7 @@
 // Bryson & Ho's orbit raising: maximise the final radius reached in a fixed time tf = 3.32
 // with constant thrust of free direction, from the circular orbit r = 1 to a circular orbit.
 #include "framework/errors.h"
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 
 namespace lobatto {
 namespace {

@@ -71,6 +71,26 @@ grep -i "warning" "$work/log" && fail "warnings configuring the example" || pass
 if locked "$CMAKE" --build "$ex" -j2 >"$work/log" 2>&1; then pass; else fail "build the example"; fi
 example=$ex/double_integrator
 
+# Every installed header compiles on its own against the prefix: a public header includes only
+# public headers (docs/architecture.md), and nothing internal is installed by mistake.
+hd=$work/headers
+mkdir -p "$hd/src"
+: >"$hd/sources"
+(cd "$prefix/include/lobatto" && find . -name '*.h' | sed 's|^\./||' | sort) >"$work/installed-headers"
+while read -r h; do
+  f="$hd/src/$(echo "$h" | tr '/.' '__').cpp"
+  echo "#include \"$h\"" >"$f"
+  echo "  $f" >>"$hd/sources"
+done <"$work/installed-headers"
+{ echo 'cmake_minimum_required(VERSION 3.25)'; echo 'project(headers LANGUAGES CXX)'
+  echo 'find_package(lobatto CONFIG REQUIRED)'; echo 'add_library(headers OBJECT'; cat "$hd/sources"; echo ')'
+  echo 'target_link_libraries(headers PRIVATE lobatto::lobatto)'; } >"$hd/CMakeLists.txt"
+if "$CMAKE" -S "$hd" -B "$hd/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$CXX" \
+     "${launcher_args[@]}" >"$work/log" 2>&1 && locked "$CMAKE" --build "$hd/build" -j2 >"$work/log" 2>&1; then
+  pass; else cat "$work/log" | grep -m5 -i error; fail "an installed header does not compile on its own"; fi
+grep -q "transcriptions/collocation_nlp.h\|solvers/ipopt_solver.h\|apps/sweep_plan.h" "$work/installed-headers" &&
+  fail "internal headers are installed" || pass
+
 if "$example" list >"$work/log" 2>&1 && grep -q "^  double-integrator " "$work/log" &&
    grep -q "^  orbit-raising " "$work/log"; then pass; else fail "example list lacks double-integrator or the built-in problems"; fi
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "framework/errors.h"
-#include "framework/registry.h"
+#include "framework/problem_registry.h"
 
 namespace {
 

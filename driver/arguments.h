@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/refine.h"
+#include "driver/refine.h"
 
 namespace lobatto {
 

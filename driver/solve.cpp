@@ -1,4 +1,4 @@
-#include "framework/solve.h"
+#include "driver/solve.h"
 
 #include <sys/resource.h>
 
@@ -11,7 +11,7 @@
 
 #include "framework/errors.h"
 #include "framework/scaling.h"
-#include "solvers/ceres_feasibility.h"
+#include "solvers/presolve_registry.h"
 
 namespace lobatto {
 
@@ -78,8 +78,7 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
 
 namespace {
 void check_presolve(const std::string& presolve) {
-  if (!presolve.empty() && presolve != "ceres-feasibility")
-    throw InputError("unknown presolve '" + presolve + "'; valid: ceres-feasibility");
+  if (!presolve.empty()) find_presolve(presolve);  // InputError naming the registered ones
 }
 }  // namespace
 
@@ -363,9 +362,9 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
                               : identity_scaling(*nlp);
   ScaledNlp scaled(*nlp, scaling);
   std::vector<double> y0 = scaled.to_scaled(x0);
-  if (request.presolve == "ceres-feasibility")
-    y0 = ceres_feasibility(scaled, y0, request.solver_options.quiet, &out.presolve_violation_before,
-                           &out.presolve_violation_after);
+  if (!request.presolve.empty())
+    y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet, &out.presolve_violation_before,
+                                         &out.presolve_violation_after);
   out.result = solver->solve(scaled, y0, request.solver_options);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);

@@ -1,4 +1,4 @@
-#include "framework/solution_io.h"
+#include "driver/solution_io.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "framework/errors.h"
-#include "framework/output_folder.h"
+#include "driver/output_folder.h"
 
 namespace lobatto {
 

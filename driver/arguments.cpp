@@ -1,4 +1,4 @@
-#include "apps/arguments.h"
+#include "driver/arguments.h"
 
 #include <algorithm>
 #include <cmath>

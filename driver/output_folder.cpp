@@ -1,4 +1,4 @@
-#include "framework/output_folder.h"
+#include "driver/output_folder.h"
 
 #include <fcntl.h>
 #include <signal.h>

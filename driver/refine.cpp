@@ -1,4 +1,4 @@
-#include "framework/refine.h"
+#include "driver/refine.h"
 
 #include <algorithm>
 #include <cmath>

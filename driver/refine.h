@@ -1,0 +1,37 @@
+// Mesh refinement: solve, estimate each segment's local error by re-integration, split the
+// segments above the tolerance, re-solve warm-started from the interpolated previous solution,
+// until every segment meets the tolerance or the passes run out.
+#pragma once
+
+#include <functional>
+
+#include "driver/solve.h"
+
+namespace lobatto {
+
+struct RefineOptions {
+  double tolerance = 1e-8;  // on |error| / (1 + max |x|) per segment (see segment_errors)
+  int max_passes = 6;       // re-solves after the first
+  int max_split = 4;        // pieces a segment is split into, at most
+};
+
+struct RefinePass {
+  int pass = 0;
+  std::vector<int> segments;        // per phase
+  std::vector<double> max_error;    // per phase
+  double objective = 0, seconds = 0;
+  int iterations = 0;
+  SolveStatus status = SolveStatus::failed;
+};
+
+struct RefineResult {
+  SolveOutcome outcome;             // of the last pass
+  std::vector<RefinePass> passes;
+  bool met = false;                 // every segment within the tolerance
+  std::vector<std::vector<double>> mesh;  // final segment fractions per phase
+};
+
+RefineResult solve_refined(const SolveRequest& request, const RefineOptions& options,
+                           const std::function<void(const RefinePass&)>& progress = {});
+
+}  // namespace lobatto

@@ -1,0 +1,28 @@
+// solution.json ("lobatto-solution/1") and one CSV per phase.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "driver/output_folder.h"  // write_file_atomically, fnv1a64
+#include "driver/solve.h"
+
+namespace lobatto {
+
+nlohmann::json solution_json(const SolveOutcome& outcome);
+// Writes DIR/solution.json and DIR/<phase>.csv, each atomically (temporary file, then rename).
+void write_solution(const SolveOutcome& outcome, const std::string& dir);
+// The failed-solve rule (docs/solution-format.md): a solve that did not converge never replaces a
+// converged DIR/solution.json unless `force`; it goes to DIR/failed instead. Returns the path of
+// the solution.json written.
+std::string write_solution_keeping_converged(const SolveOutcome& outcome, const std::string& dir, bool force);
+// The same files from a solution.json's content (a solution read back, or built elsewhere).
+void write_solution_json(const nlohmann::json& solution, const std::string& dir);
+// The segment fractions of every phase of a solution.json (to repeat a solve on its mesh).
+std::vector<std::vector<double>> read_mesh(const std::string& path);
+// Reads the trajectory of a solution.json (for warm starts).
+Trajectory read_trajectory(const std::string& path);
+// The same from a solution.json's content; `origin` names it in messages.
+Trajectory trajectory_from_json(const nlohmann::json& solution, const std::string& origin);
+
+}  // namespace lobatto

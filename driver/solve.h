@@ -1,0 +1,77 @@
+// One solve by names: problem (+ case and settings) -> transcription -> scaled NLP -> back end
+// -> trajectory -> verification. The CLI, the benchmarks and the tests all go through here.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framework/propagate.h"
+#include "framework/problem_registry.h"
+#include "solvers/solver_registry.h"
+#include "transcriptions/transcription_registry.h"
+
+namespace lobatto {
+
+struct SolveRequest {
+  std::string problem;
+  std::string case_name;                                      // empty: none
+  std::vector<std::pair<std::string, std::string>> settings;  // on top of the case
+  std::string transcription;                                  // empty: the problem's default
+  std::string solver = "ipopt";
+  std::vector<int> segments;  // one value for every phase, or one per phase; empty: the problem's
+  std::vector<std::vector<double>> mesh;  // segment fractions per phase (overrides segments)
+  SolverOptions solver_options;
+  bool scaling = true;
+  bool verify = true;
+  std::optional<Trajectory> guess;
+  std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
+  int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
+  double max_memory = 0;  // bytes the NLP may take (estimated from the mesh); 0: the memory available now
+};
+
+struct SolveOutcome {
+  SolveRequest request;
+  std::string transcription;
+  std::map<std::string, std::string> settings;  // effective values
+  Problem problem;
+  NlpResult result;
+  Trajectory trajectory;
+  double objective = 0;  // in the problem's own sense (maximised values are positive)
+  int variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
+  std::vector<int> segments;
+  std::vector<Violation> worst;  // the five largest violations, by name
+  std::vector<PhaseVerification> verification;
+  double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
+  nlohmann::json summary = nlohmann::json::object();
+  bool converged() const { return result.status == SolveStatus::optimal; }
+};
+
+// Builds the problem of a request (case, settings, segments), validating everything first.
+Problem build_problem(const SolveRequest& request, std::map<std::string, std::string>* effective = nullptr);
+// Checks every name and value of a request without solving; throws InputError.
+void validate(const SolveRequest& request);
+// The memory an NLP of the request's mesh would take, estimated before it is built from its size
+// per segment (measured on one- and two-segment copies of each phase) and the back end.
+struct NlpSizeEstimate {
+  double variables = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0, bytes = 0;
+};
+NlpSizeEstimate estimate_nlp_size(const Problem& problem, const std::string& transcription,
+                                  const std::string& solver);
+// MemAvailable of /proc/meminfo, or the address-space limit when that is lower (bytes).
+double available_memory();
+//
+// Periodic controls (VariableSpec::period): when a solution has one on a bound (or a guess has
+// one outside them, once unwrapped), that phase's bounds of it are widened by one period on each
+// side and the problem re-solved from the unwrapped solution. Periodic time (Phase::time_period,
+// declared by every phase): when a solution has a phase's initial or final time on a bound of its
+// window (within a thousandth of the period), all its times are shifted by one period (each
+// phase's own) away from that bound, if the shifted times fit every window, and the problem
+// re-solved from there. At most three re-solves in all; the outcome's message says what was done.
+SolveOutcome solve(const SolveRequest& request);
+// The same for a problem built in code (the request's problem/case/settings only label it).
+SolveOutcome solve(Problem problem, const SolveRequest& request);
+
+}  // namespace lobatto

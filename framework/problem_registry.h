@@ -1,0 +1,45 @@
+// The problems by name: a problem registers its ProblemInfo from its own file with
+// LOBATTO_REGISTER_PROBLEM (docs/tutorial.md).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framework/named_registry.h"
+#include "framework/problem.h"
+#include "framework/settings.h"
+
+namespace lobatto {
+
+struct ProblemCase {
+  std::string name, description;
+  std::map<std::string, std::string> settings;
+  // Published values of summary fields for this case, printed beside the solution's.
+  std::map<std::string, double> reference = {};
+  std::string reference_source = "";
+};
+
+struct ProblemInfo {
+  std::string name, description;
+  std::vector<SettingSpec> settings;
+  std::vector<ProblemCase> cases;
+  std::function<Problem(const Settings&)> make;
+  std::string default_transcription = "hermite-simpson";
+  // Default segments per phase for a transcription, when --segments is not given.
+  std::map<std::string, std::vector<int>> default_segments;
+  // Conditions on several settings together, checked before make() with each setting's domain.
+  std::vector<SettingRelation> relations = {};
+};
+
+using ProblemFactory = std::function<ProblemInfo()>;
+Registry<ProblemFactory>& problem_registry();
+// Throws InputError naming the registered problems.
+ProblemInfo find_problem(const std::string& name);
+
+}  // namespace lobatto
+
+#define LOBATTO_REGISTER_PROBLEM(name, description, info_factory)                       \
+  static const bool LOBATTO_CONCAT(lobatto_problem_, __LINE__) =                        \
+      ::lobatto::problem_registry().add(name, description, info_factory)
