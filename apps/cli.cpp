@@ -9,24 +9,25 @@
 #include <iostream>
 #include <sstream>
 
-#include "driver/arguments.h"
 #include "apps/gnuplot.h"
-#include "framework/errors.h"
-#include "framework/interrupt.h"
+#include "driver/arguments.h"
 #include "driver/output_folder.h"
-#include "framework/problem_file.h"
 #include "driver/refine.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
+#include "framework/errors.h"
+#include "framework/interrupt.h"
+#include "framework/problem_file.h"
 #include "solvers/presolve_registry.h"
 
 namespace lobatto {
 
-int run_bench(const std::vector<std::string>& args);  // bench/bench_command.cpp
-int run_plot(const std::vector<std::string>& args);   // apps/plot_command.cpp
+int run_bench(const std::vector<std::string>& args);    // bench/bench_command.cpp
+int run_plot(const std::vector<std::string>& args);     // apps/plot_command.cpp
 int run_compare(const std::vector<std::string>& args);  // apps/compare_command.cpp
 int run_sweep(const std::vector<std::string>& args);    // apps/sweep_command.cpp
-std::vector<std::string> plot_solution(const std::string& solution, const std::string& dir);  // apps/plot_command.cpp
+std::vector<std::string> plot_solution(const std::string& solution,
+                                       const std::string& dir);  // apps/plot_command.cpp
 
 namespace {
 
@@ -75,22 +76,26 @@ int cmd_list() {
   for (const auto* e : problem_registry().list()) {
     const ProblemInfo info = e->factory();
     // The registration's one-line description; the ProblemInfo's longer one when it has one.
-    std::printf("  %-18s %s\n", e->name.c_str(), (info.description.empty() ? e->description : info.description).c_str());
+    std::printf("  %-18s %s\n", e->name.c_str(),
+                (info.description.empty() ? e->description : info.description).c_str());
     for (const auto& s : info.settings) {
       const std::string domain = s.domain.describe();
       std::printf("      setting %-20s default %-10s %s%s\n", s.name.c_str(), s.default_value.c_str(),
                   s.description.c_str(), domain == "any text" ? "" : ("; " + domain).c_str());
     }
     for (const auto& r : info.relations) std::printf("      relation %s\n", r.statement.c_str());
-    for (const auto& c : info.cases) std::printf("      case %-23s %s\n", c.name.c_str(), c.description.c_str());
+    for (const auto& c : info.cases)
+      std::printf("      case %-23s %s\n", c.name.c_str(), c.description.c_str());
   }
   std::printf("transcriptions:\n");
   for (const auto* e : transcription_registry().list())
     std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
   std::printf("solvers:\n");
-  for (const auto* e : solver_registry().list()) std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
+  for (const auto* e : solver_registry().list())
+    std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
   std::printf("presolves:\n");
-  for (const auto* e : presolve_registry().list()) std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
+  for (const auto* e : presolve_registry().list())
+    std::printf("  %-18s %s\n", e->name.c_str(), e->description.c_str());
   return 0;
 }
 
@@ -167,16 +172,26 @@ int cmd_solve(const std::vector<std::string>& args) {
       const std::string v = value();
       if (v != "auto" && v != "none") throw InputError("--scaling takes auto or none, got '" + v + "'");
       req.scaling = v == "auto";
-    } else if (a == "--verify") req.verify = true;
-    else if (a == "--guess") req.guess = read_trajectory(value());
-    else if (a == "--out") out = value();
-    else if (a == "--force") force = true;
-    else if (a == "--quiet") req.solver_options.quiet = true;
-    else if (a == "--plot") plot = true;
-    else if (a == "--mesh") req.mesh = read_mesh(value());
-    else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
-    else if (req.problem.empty()) req.problem = a;
-    else throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
+    } else if (a == "--verify")
+      req.verify = true;
+    else if (a == "--guess")
+      req.guess = read_trajectory(value());
+    else if (a == "--out")
+      out = value();
+    else if (a == "--force")
+      force = true;
+    else if (a == "--quiet")
+      req.solver_options.quiet = true;
+    else if (a == "--plot")
+      plot = true;
+    else if (a == "--mesh")
+      req.mesh = read_mesh(value());
+    else if (!a.empty() && a[0] == '-')
+      throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
+    else if (req.problem.empty())
+      req.problem = a;
+    else
+      throw InputError("solve takes one problem, got '" + req.problem + "' and '" + a + "'");
   }
   if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
   req.problem = resolve_problem(req.problem);  // a problem file: read and registered
@@ -199,8 +214,8 @@ int cmd_solve(const std::vector<std::string>& args) {
       for (int n : p.segments) std::fprintf(stderr, " %d", n);
       std::fprintf(stderr, ", max segment error");
       for (double e : p.max_error) std::fprintf(stderr, " %.2e", e);
-      std::fprintf(stderr, ", objective %.10g, %s, %d iterations, %.2f s\n", p.objective, to_string(p.status).c_str(),
-                   p.iterations, p.seconds);
+      std::fprintf(stderr, ", objective %.10g, %s, %d iterations, %.2f s\n", p.objective,
+                   to_string(p.status).c_str(), p.iterations, p.seconds);
     });
     std::fprintf(stderr, "refine: %s after %zu passes\n", r.met ? "tolerance met" : "tolerance NOT met",
                  r.passes.size());
@@ -220,7 +235,8 @@ int cmd_solve(const std::vector<std::string>& args) {
   if (plot) {
     std::fflush(stdout);
     try {
-      for (const auto& f : plot_solution(written, out + "/plots")) std::printf("written        %s\n", f.c_str());
+      for (const auto& f : plot_solution(written, out + "/plots"))
+        std::printf("written        %s\n", f.c_str());
     } catch (const InputError&) {
       throw;
     } catch (const std::runtime_error& e) {

@@ -19,14 +19,14 @@
 #include <optional>
 #include <sstream>
 
-#include "driver/arguments.h"
 #include "apps/gnuplot.h"
-#include "framework/errors.h"
+#include "driver/arguments.h"
 #include "driver/output_folder.h"
-#include "framework/problem_file.h"
 #include "driver/refine.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
+#include "framework/errors.h"
+#include "framework/problem_file.h"
 
 namespace lobatto {
 
@@ -68,7 +68,8 @@ double median(std::vector<double> v) {
 
 std::vector<std::vector<int>> parse_mesh_list(const std::string& s) {
   std::vector<std::vector<int>> r;
-  const std::string what = "--segments takes meshes separated by ';', each N or N,M,... (positive integers), got '" + s + "'";
+  const std::string what =
+      "--segments takes meshes separated by ';', each N or N,M,... (positive integers), got '" + s + "'";
   if (s.empty() || s.front() == ';' || s.back() == ';' || s.find(";;") != std::string::npos)
     throw InputError(what);  // an empty mesh is a mistake, not one to leave out
   for (const auto& spec : split(s, ';')) {
@@ -206,7 +207,8 @@ std::string pairwise_rates(std::vector<std::pair<double, double>> pts) {
 // verify() in a child process, abandoned after `limit` seconds: re-integrating a solution that
 // is far from resolved (a coarse mesh's spurious optimum) can take the adaptive integrator
 // practically forever. The child sends max_error then final_error of each phase as doubles.
-std::optional<std::vector<PhaseVerification>> verify_within(const Problem& problem, const Trajectory& t, double limit) {
+std::optional<std::vector<PhaseVerification>> verify_within(const Problem& problem, const Trajectory& t,
+                                                            double limit) {
   std::fflush(nullptr);
   int fds[2];
   if (pipe(fds) != 0) return verify(problem, t);
@@ -248,8 +250,10 @@ std::optional<std::vector<PhaseVerification>> verify_within(const Problem& probl
     if (r <= 0) continue;
     char buf[65536];
     const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) bytes.append(buf, n);
-    else done = true;  // end of file (or error): the child is finished
+    if (n > 0)
+      bytes.append(buf, n);
+    else
+      done = true;  // end of file (or error): the child is finished
   }
   close(fds[0]);
   if (timed_out) kill(pid, SIGKILL);
@@ -295,23 +299,37 @@ int run_compare(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw InputError(a + " needs a value");
       return args[++i];
     };
-    if (a == "--case") base.case_name = value();
-    else if (a == "--set") base.settings.push_back(key_value(a, value()));
-    else if (a == "--transcriptions") transcriptions = split(value(), ',');
-    else if (a == "--segments") meshes = parse_mesh_list(value());
-    else if (a == "--sweep") sweep = true;
-    else if (a == "--solver") base.solver = value();
-    else if (a == "--repeat") repeat = positive_integer(a, value());
-    else if (a == "--refine") refine = positive_number(a, value());
-    else if (a == "--target") target = positive_number(a, value());
-    else if (a == "--verify-timeout") verify_limit = positive_number(a, value());
-    else if (a == "--out") out = value();
+    if (a == "--case")
+      base.case_name = value();
+    else if (a == "--set")
+      base.settings.push_back(key_value(a, value()));
+    else if (a == "--transcriptions")
+      transcriptions = split(value(), ',');
+    else if (a == "--segments")
+      meshes = parse_mesh_list(value());
+    else if (a == "--sweep")
+      sweep = true;
+    else if (a == "--solver")
+      base.solver = value();
+    else if (a == "--repeat")
+      repeat = positive_integer(a, value());
+    else if (a == "--refine")
+      refine = positive_number(a, value());
+    else if (a == "--target")
+      target = positive_number(a, value());
+    else if (a == "--verify-timeout")
+      verify_limit = positive_number(a, value());
+    else if (a == "--out")
+      out = value();
     else if (a == "--help") {
       std::fputs(kCompareUsage, stdout);
       return 0;
-    } else if (!a.empty() && a[0] == '-') throw InputError("unknown option '" + a + "' for compare; see 'lobatto compare --help'");
-    else if (base.problem.empty()) base.problem = a;
-    else throw InputError("compare takes one problem, got '" + base.problem + "' and '" + a + "'");
+    } else if (!a.empty() && a[0] == '-')
+      throw InputError("unknown option '" + a + "' for compare; see 'lobatto compare --help'");
+    else if (base.problem.empty())
+      base.problem = a;
+    else
+      throw InputError("compare takes one problem, got '" + base.problem + "' and '" + a + "'");
   }
   if (base.problem.empty()) throw InputError("compare needs a problem name; 'lobatto list' shows them");
   if (sweep && !meshes.empty()) throw InputError("--segments and --sweep exclude each other");
@@ -344,12 +362,13 @@ int run_compare(const std::vector<std::string>& args) {
       for (int level : sweep_levels(t)) {
         std::vector<int> m;
         for (int ip = 0; ip < phases; ++ip)
-          m.push_back(std::max(1, static_cast<int>(std::lround(
-                                      level * double(dflt.phase(ip).num_segments()) / dflt.phase(0).num_segments()))));
+          m.push_back(std::max(1, static_cast<int>(std::lround(level * double(dflt.phase(ip).num_segments()) /
+                                                               dflt.phase(0).num_segments()))));
         ms.push_back(m);
       }
     if (refine > 0) {  // only the smallest mesh: refinement takes it from there
-      auto smallest = std::min_element(ms.begin(), ms.end(), [](auto& x, auto& y) { return total(x) < total(y); });
+      auto smallest =
+          std::min_element(ms.begin(), ms.end(), [](auto& x, auto& y) { return total(x) < total(y); });
       ms = {*smallest};
     }
     for (const auto& m : ms) {
@@ -393,7 +412,8 @@ int run_compare(const std::vector<std::string>& args) {
         const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
         times.push_back(o.result.wall_seconds);
         seconds_per_segment[job.transcription] = wall / total(job.segments);
-        overall_rate = overall_rate == 0 ? wall / total(job.segments) : std::max(overall_rate, wall / total(job.segments));
+        overall_rate = overall_rate == 0 ? wall / total(job.segments)
+                                         : std::max(overall_rate, wall / total(job.segments));
         if (rep == repeat - 1) {
           fill_sizes(row, o);
           row.segments = o.segments;
@@ -409,7 +429,8 @@ int run_compare(const std::vector<std::string>& args) {
         for (size_t jj = j; jj < jobs.size(); ++jj) {
           const int reps = jj == j ? repeat - rep - 1 : repeat;
           auto it = seconds_per_segment.find(jobs[jj].transcription);
-          left += reps * total(jobs[jj].segments) * (it != seconds_per_segment.end() ? it->second : overall_rate);
+          left +=
+              reps * total(jobs[jj].segments) * (it != seconds_per_segment.end() ? it->second : overall_rate);
         }
         std::fprintf(stderr, "%d/%d %s %s %s %.2f s%s, ~%.0f s left\n", k, n, job.transcription.c_str(),
                      mesh_text(o.segments).c_str(), to_string(o.result.status).c_str(), o.result.wall_seconds,
@@ -433,8 +454,8 @@ int run_compare(const std::vector<std::string>& args) {
       const RefineResult res = solve_refined(r, ro, [&](const RefinePass& p) {
         double e = 0;
         for (double x : p.max_error) e = std::max(e, x);
-        std::fprintf(stderr, "%zu/%zu %s pass %d %s %s %.2f s, max segment error %.1e (%.0f s so far)\n", j + 1,
-                     jobs.size(), job.transcription.c_str(), p.pass, mesh_text(p.segments).c_str(),
+        std::fprintf(stderr, "%zu/%zu %s pass %d %s %s %.2f s, max segment error %.1e (%.0f s so far)\n",
+                     j + 1, jobs.size(), job.transcription.c_str(), p.pass, mesh_text(p.segments).c_str(),
                      to_string(p.status).c_str(), p.seconds, e,
                      std::chrono::duration<double>(Clock::now() - started).count());
       });
@@ -454,7 +475,8 @@ int run_compare(const std::vector<std::string>& args) {
         row.segment_error = p.max_error;
         if (ip + 1 == res.passes.size()) {
           fill_sizes(row, res.outcome);
-          fill_verification(row, res.outcome, verification ? *verification : std::vector<PhaseVerification>{}, phases);
+          fill_verification(row, res.outcome, verification ? *verification : std::vector<PhaseVerification>{},
+                            phases);
           row.verify_timed_out = !verification;
         } else {  // the NLP's size depends only on the segment counts
           SolveRequest s = r;
@@ -477,7 +499,8 @@ int run_compare(const std::vector<std::string>& args) {
   // The reference: the largest converged NLP of the highest-order transcription that has one.
   const Row* ref = nullptr;
   for (const auto& row : rows)
-    if (row.converged && (!ref || row.order > ref->order || (row.order == ref->order && row.variables > ref->variables)))
+    if (row.converged &&
+        (!ref || row.order > ref->order || (row.order == ref->order && row.variables > ref->variables)))
       ref = &row;
   if (ref)
     for (auto& row : rows)
@@ -487,12 +510,14 @@ int run_compare(const std::vector<std::string>& args) {
       }
   // The accuracy measure of the summary and the rates.
   auto accuracy = [&](const Row& row) { return has_a ? row.max_of(row.a_error) : row.objective_error; };
-  const std::string accuracy_name = has_a ? "relative error in the final a (re-integration)" : "relative error in the objective";
+  const std::string accuracy_name =
+      has_a ? "relative error in the final a (re-integration)" : "relative error in the objective";
 
   // Tables.
   std::ostringstream csv, md;
   csv << "transcription,order," << (refine > 0 ? "pass," : "")
-      << "segments,total_segments,variables,constraints,jacobian_nonzeros,iterations,status,median_s,min_s,max_s,"
+      << "segments,total_segments,variables,constraints,jacobian_nonzeros,iterations,status,median_s,min_s,"
+         "max_s,"
          "objective,objective_error";
   for (const auto& p : phase_names) {
     csv << "," << p << "_final_error," << p << "_max_error";
@@ -501,32 +526,36 @@ int run_compare(const std::vector<std::string>& args) {
   }
   csv << ",max_final_error,max_error" << (has_a ? ",a_final_relative_error" : "") << "\n";
   std::string command = "lobatto compare";
-  for (const auto& a : args) command += " " + (a.find_first_of(" ;") == std::string::npos ? a : "'" + a + "'");
+  for (const auto& a : args)
+    command += " " + (a.find_first_of(" ;") == std::string::npos ? a : "'" + a + "'");
   md << "`" << command << "`\n\n";
-  md << "Problem " << base.problem << (base.case_name.empty() ? "" : ", case " + base.case_name) << ", solver "
-     << base.solver << "; " << rows.size() << " rows in " << num(elapsed, "%.0f") << " s"
-     << (refine > 0 ? "; mesh refinement to " + sci(refine, 1) + " per segment" : "; times are medians over " + std::to_string(repeat) + " solve(s)")
+  md << "Problem " << base.problem << (base.case_name.empty() ? "" : ", case " + base.case_name)
+     << ", solver " << base.solver << "; " << rows.size() << " rows in " << num(elapsed, "%.0f") << " s"
+     << (refine > 0 ? "; mesh refinement to " + sci(refine, 1) + " per segment"
+                    : "; times are medians over " + std::to_string(repeat) + " solve(s)")
      << ". Objective error: relative to the reference row (**ref**: the largest converged NLP of the "
         "highest-order transcription). Re-integration: the largest state error at the phase end / over the "
         "phase, per phase"
      << (has_a ? "; final a: relative error in the final semimajor axis, per phase" : "") << ".\n\n";
   md << "| transcription | " << (refine > 0 ? "pass | " : "")
-     << "segments | NLP vars | cons | jac nnz | iter | status | solve s | objective | obj. error | re-int. end / max";
+     << "segments | NLP vars | cons | jac nnz | iter | status | solve s | objective | obj. error | re-int. "
+        "end / max";
   if (has_a) md << " | final a rel.";
   if (refine > 0) md << " | segment error";
-  md << " |\n|---|" << (refine > 0 ? "---|" : "") << "---|---|---|---|---|---|---|---|---|---|" << (has_a ? "---|" : "")
-     << (refine > 0 ? "---|" : "") << "\n";
+  md << " |\n|---|" << (refine > 0 ? "---|" : "") << "---|---|---|---|---|---|---|---|---|---|"
+     << (has_a ? "---|" : "") << (refine > 0 ? "---|" : "") << "\n";
   for (const auto& row : rows) {
     csv << row.transcription << "," << row.order << "," << (refine > 0 ? std::to_string(row.pass) + "," : "")
-        << mesh_text(row.segments) << "," << total(row.segments) << "," << row.variables << "," << row.constraints << ","
-        << row.jacobian_nonzeros << "," << row.iterations << "," << row.status << "," << num(row.median_s, "%.4f") << ","
-        << num(row.min_s, "%.4f") << "," << num(row.max_s, "%.4f") << "," << num(row.objective) << ","
-        << num(row.objective_error, "%.3e");
+        << mesh_text(row.segments) << "," << total(row.segments) << "," << row.variables << ","
+        << row.constraints << "," << row.jacobian_nonzeros << "," << row.iterations << "," << row.status
+        << "," << num(row.median_s, "%.4f") << "," << num(row.min_s, "%.4f") << "," << num(row.max_s, "%.4f")
+        << "," << num(row.objective) << "," << num(row.objective_error, "%.3e");
     std::string verif, aerr, serr;
     for (int ip = 0; ip < phases; ++ip) {
       csv << "," << num(row.final_error[ip], "%.3e") << "," << num(row.max_error[ip], "%.3e");
       if (has_a) csv << "," << num(row.a_error[ip], "%.3e");
-      if (refine > 0) csv << "," << num(ip < (int)row.segment_error.size() ? row.segment_error[ip] : kNaN, "%.3e");
+      if (refine > 0)
+        csv << "," << num(ip < (int)row.segment_error.size() ? row.segment_error[ip] : kNaN, "%.3e");
       verif += (ip ? "; " : "") + sci(row.final_error[ip], 1) + " / " + sci(row.max_error[ip], 1);
       aerr += (ip ? " / " : "") + sci(row.a_error[ip], 1);
       serr += (ip ? " / " : "") + sci(ip < (int)row.segment_error.size() ? row.segment_error[ip] : kNaN, 1);
@@ -539,8 +568,14 @@ int run_compare(const std::vector<std::string>& args) {
        << row.jacobian_nonzeros << " | " << row.iterations << " | " << row.status << " | "
        << num(row.median_s, "%.3f") << " | " << num(row.objective, "%.9g") << " | "
        << (&row == ref ? std::string("**ref**") : sci(row.objective_error, 1)) << " | "
-       << (row.verified ? verif : row.verify_timed_out ? std::string("timed out") : std::string("—"));
-    if (has_a) md << " | " << (row.verified ? aerr : row.verify_timed_out ? std::string("timed out") : std::string("—"));
+       << (row.verified           ? verif
+           : row.verify_timed_out ? std::string("timed out")
+                                  : std::string("—"));
+    if (has_a)
+      md << " | "
+         << (row.verified           ? aerr
+             : row.verify_timed_out ? std::string("timed out")
+                                    : std::string("—"));
     if (refine > 0) md << " | " << serr;
     md << " |\n";
   }
@@ -549,8 +584,8 @@ int run_compare(const std::vector<std::string>& args) {
   md << "\nObserved rates: least-squares slope of log error against log total segments over the converged "
         "rows (error ~ N^-rate), and in brackets the slopes between consecutive meshes; the "
         "transcription's order beside its name:\n\n| transcription | objective error | "
-     << (has_a ? "final a (rel.) | " : "") << "max state error over the phases |\n|---|---|" << (has_a ? "---|" : "")
-     << "---|\n";
+     << (has_a ? "final a (rel.) | " : "") << "max state error over the phases |\n|---|---|"
+     << (has_a ? "---|" : "") << "---|\n";
   std::string summary = "target " + sci(target, 0) + " (" + accuracy_name + "):";
   for (const auto& t : transcriptions) {
     std::vector<std::pair<double, double>> eo, ea, em;
@@ -575,12 +610,13 @@ int run_compare(const std::vector<std::string>& args) {
       const std::string pw = pairwise_rates(p);
       return num(observed_rate(p), "%.1f") + (pw.empty() ? "" : " (" + pw + ")");
     };
-    md << "| " << t << " (" << order << ") | " << both(eo) << " | " << (has_a ? both(ea) + " | " : std::string(""))
-       << both(em) << " |\n";
+    md << "| " << t << " (" << order << ") | " << both(eo) << " | "
+       << (has_a ? both(ea) + " | " : std::string("")) << both(em) << " |\n";
     char b[256];
     if (smallest)
-      std::snprintf(b, sizeof b, " %s needs %d variables (%s), fastest %.2f s (%s);", t.c_str(), smallest->variables,
-                    mesh_text(smallest->segments).c_str(), fastest->median_s, mesh_text(fastest->segments).c_str());
+      std::snprintf(b, sizeof b, " %s needs %d variables (%s), fastest %.2f s (%s);", t.c_str(),
+                    smallest->variables, mesh_text(smallest->segments).c_str(), fastest->median_s,
+                    mesh_text(fastest->segments).c_str());
     else
       std::snprintf(b, sizeof b, " %s not reached (best %s);", t.c_str(), sci(best, 1).c_str());
     summary += b;
@@ -608,11 +644,13 @@ int run_compare(const std::vector<std::string>& args) {
       block += std::to_string(row->variables) + " " + num(row->median_s, "%.6f") + " " +
                std::to_string(total(row->segments)) + " " + num(row->objective, "%.12g") + " " +
                positive(5, row->objective_error) + " " + positive(6, row->max_of(row->max_error)) + " " +
-               positive(7, row->max_of(row->a_error)) + " " + positive(8, row->max_of(row->segment_error)) + "\n";
+               positive(7, row->max_of(row->a_error)) + " " + positive(8, row->max_of(row->segment_error)) +
+               "\n";
     if (!block.empty()) present[{&t - transcriptions.data(), 4}] = true;
     if (!block.empty()) data["d_" + std::to_string(&t - transcriptions.data())] = block;
   }
-  const std::string title = "lobatto compare " + base.problem + (base.case_name.empty() ? "" : ", case " + base.case_name) +
+  const std::string title = "lobatto compare " + base.problem +
+                            (base.case_name.empty() ? "" : ", case " + base.case_name) +
                             (refine > 0 ? ", mesh refinement to " + sci(refine, 0) : "");
   auto lines = [&](std::vector<std::pair<int, std::string>> columns, const std::string& xcol) {
     std::vector<gnuplot::Line> ls;
@@ -625,9 +663,10 @@ int run_compare(const std::vector<std::string>& args) {
         // A column with no plottable value would make gnuplot fail: leave it out.
         const bool any = present.count({static_cast<long>(i), col}) > 0;
         if (any)
-          ls.push_back({b, xcol + ":" + std::to_string(col), transcriptions[i] + (what.empty() ? "" : ": " + what),
-                        "linespoints lw 2 pt " + std::to_string(5 + 2 * (int)i) + " ps 1.3 dt " + std::to_string(dash) +
-                            " lc rgb '" + colour + "'"});
+          ls.push_back({b, xcol + ":" + std::to_string(col),
+                        transcriptions[i] + (what.empty() ? "" : ": " + what),
+                        "linespoints lw 2 pt " + std::to_string(5 + 2 * (int)i) + " ps 1.3 dt " +
+                            std::to_string(dash) + " lc rgb '" + colour + "'"});
         ++dash;
       }
     }
@@ -638,8 +677,8 @@ int run_compare(const std::vector<std::string>& args) {
   if (refine > 0) verif_cols.push_back({8, "max segment error (refinement)"});
   const std::string verif_label = has_a ? "re-integration error (state error; relative error in final a)"
                                         : "re-integration error (largest state error)";
-  auto figure = [&](const std::string& name, const std::string& sub, const std::string& xl, const std::string& yl,
-                    bool logx, bool logy, std::vector<gnuplot::Line> ls) {
+  auto figure = [&](const std::string& name, const std::string& sub, const std::string& xl,
+                    const std::string& yl, bool logx, bool logy, std::vector<gnuplot::Line> ls) {
     if (ls.empty()) return;
     gnuplot::Figure f;
     f.name = name;
@@ -655,22 +694,25 @@ int run_compare(const std::vector<std::string>& args) {
     p.key = logy ? "inside bottom left box opaque" : "inside bottom right box opaque";
     if (!logy && ref) {  // the reference objective
       char b[160];
-      std::snprintf(b, sizeof b, "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead dt 3 lc rgb '#555555'",
-                    ref->objective, ref->objective);
+      std::snprintf(
+          b, sizeof b,
+          "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead dt 3 lc rgb '#555555'",
+          ref->objective, ref->objective);
       p.extra.push_back(b);
-      std::snprintf(b, sizeof b, "set label 'reference %.9g' at graph 0.02, first %.12g offset 0,0.7 tc rgb '#555555'",
+      std::snprintf(b, sizeof b,
+                    "set label 'reference %.9g' at graph 0.02, first %.12g offset 0,0.7 tc rgb '#555555'",
                     ref->objective, ref->objective);
       p.extra.push_back(b);
     }
     f.panels = {p};
     figures.push_back(f);
   };
-  figure("verification-vs-variables", "verification error against NLP size", "NLP variables", verif_label, true, true,
-         lines(verif_cols, "1"));
-  figure("verification-vs-time", "verification error against solve time", "solve time, s (median)", verif_label, true,
-         true, lines(verif_cols, "2"));
-  figure("objective-vs-segments", "objective against mesh size", "segments (total over the phases)", "objective", true,
-         false, lines({{4, ""}}, "3"));
+  figure("verification-vs-variables", "verification error against NLP size", "NLP variables", verif_label,
+         true, true, lines(verif_cols, "1"));
+  figure("verification-vs-time", "verification error against solve time", "solve time, s (median)",
+         verif_label, true, true, lines(verif_cols, "2"));
+  figure("objective-vs-segments", "objective against mesh size", "segments (total over the phases)",
+         "objective", true, false, lines({{4, ""}}, "3"));
   figure("objective-error-vs-segments", "objective error against mesh size (the reference row is left out)",
          "segments (total over the phases)", "relative objective error against the reference", true, true,
          lines({{5, ""}}, "3"));

@@ -11,16 +11,16 @@
 namespace lobatto::gnuplot {
 
 struct Line {
-  std::string data;           // name of a data block of the figure
-  std::string columns;        // gnuplot "using" spec, e.g. "1:2" or "1:2:3"
-  std::string title;          // legend entry ("" for none)
+  std::string data;     // name of a data block of the figure
+  std::string columns;  // gnuplot "using" spec, e.g. "1:2" or "1:2:3"
+  std::string title;    // legend entry ("" for none)
   std::string style = "lines lw 2";
 };
 
 struct Panel {
   std::string title, xlabel, ylabel, zlabel;
   bool three_d = false, logx = false, logy = false, equal_axes = false;
-  std::string key;  // gnuplot "set key" arguments; "" for the default (outside, right)
+  std::string key;                 // gnuplot "set key" arguments; "" for the default (outside, right)
   std::vector<std::string> extra;  // further gnuplot commands, before the plot
   std::vector<Line> lines;
 };

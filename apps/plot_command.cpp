@@ -12,10 +12,10 @@
 #include <sstream>
 
 #include "apps/gnuplot.h"
-#include "framework/errors.h"
 #include "driver/output_folder.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
+#include "framework/errors.h"
 
 namespace lobatto {
 
@@ -60,8 +60,9 @@ std::string quote(const std::string& s) {
 
 void require() {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    throw InputError("gnuplot is not on PATH; plots need it: install the Debian package gnuplot-nox "
-                     "(apt-get install gnuplot-nox)");
+    throw InputError(
+        "gnuplot is not on PATH; plots need it: install the Debian package gnuplot-nox "
+        "(apt-get install gnuplot-nox)");
 }
 
 const std::string& png_terminal() {
@@ -84,14 +85,21 @@ std::vector<std::string> render(const Figure& f, const std::string& dir) {
   }
   auto body = [&](std::ostream& o) {
     const bool multi = f.panels.size() > 1;
-    if (multi) o << "set multiplot layout " << f.rows << "," << f.cols << " title " << quote(f.title) << " font ',14'\n";
+    if (multi)
+      o << "set multiplot layout " << f.rows << "," << f.cols << " title " << quote(f.title)
+        << " font ',14'\n";
     for (const auto& p : f.panels) {
       o << "reset\nset grid\nset border lw 1\n"
-        << "set key " << (!p.key.empty() ? p.key : p.three_d ? "at screen 0.98, screen 0.90 right top box" : "outside right top box") << "\n";
+        << "set key "
+        << (!p.key.empty() ? p.key
+            : p.three_d    ? "at screen 0.98, screen 0.90 right top box"
+                           : "outside right top box")
+        << "\n";
       std::string title = multi ? p.title : (p.title.empty() ? f.title : f.title + "\n" + p.title);
       o << "set title " << quote(title) << (multi ? "" : " font ',13'") << "\n";
       o << "set xlabel " << quote(p.xlabel) << "\nset ylabel " << quote(p.ylabel) << "\n";
-      if (p.three_d) o << "set zlabel " << quote(p.zlabel) << " rotate parallel\nset ticslevel 0\nset view 58,30,1.25\n";
+      if (p.three_d)
+        o << "set zlabel " << quote(p.zlabel) << " rotate parallel\nset ticslevel 0\nset view 58,30,1.25\n";
       if (p.logx) o << "set logscale x\nset format x '%g'\n";
       if (p.logy) o << "set logscale y\nset format y '%.0e'\n";
       if (p.equal_axes) o << (p.three_d ? "set view equal xyz\n" : "set size ratio -1\n");
@@ -108,10 +116,12 @@ std::vector<std::string> render(const Figure& f, const std::string& dir) {
   };
   const std::string png = base + ".png", svg = base + ".svg";
   const std::string font = png_terminal() == "pngcairo" ? " font 'Sans,11'" : "";
-  gp << "set terminal " << png_terminal() << " size " << f.width << "," << f.height << " noenhanced" << font << "\n";
+  gp << "set terminal " << png_terminal() << " size " << f.width << "," << f.height << " noenhanced" << font
+     << "\n";
   gp << "set output " << quote(png + ".tmp") << "\n";
   body(gp);
-  gp << "set terminal svg size " << f.width << "," << f.height << " noenhanced font 'Sans,11' background rgb 'white'\n";
+  gp << "set terminal svg size " << f.width << "," << f.height
+     << " noenhanced font 'Sans,11' background rgb 'white'\n";
   gp << "set output " << quote(svg + ".tmp") << "\n";
   body(gp);
   gp << "unset output\n";
@@ -160,7 +170,8 @@ std::string title_of(const nlohmann::json& j) {
   t += ", " + j.value("transcription", "?");
   std::string segs;
   if (j.contains("phases"))
-    for (const auto& p : j["phases"]) segs += (segs.empty() ? "" : "+") + std::to_string(p.value("segments", 0));
+    for (const auto& p : j["phases"])
+      segs += (segs.empty() ? "" : "+") + std::to_string(p.value("segments", 0));
   if (!segs.empty()) t += " (" + segs + " segments)";
   char b[96];
   const auto& s = j.contains("summary") ? j["summary"] : nlohmann::json();
@@ -196,7 +207,8 @@ std::string axis_label(const std::vector<const Problem::Series*>& s) {
   return labels;
 }
 
-std::string rows(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>* c = nullptr) {
+std::string rows(const std::vector<double>& a, const std::vector<double>& b,
+                 const std::vector<double>* c = nullptr) {
   std::string r;
   for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
     r += number(a[k]) + " " + number(b[k]);
@@ -253,8 +265,10 @@ std::vector<Figure> series_figures(const std::vector<Problem::Series>& all, cons
         f.data["moon"] = rows(mx->values, my->values, &mz->values);
         const size_t m = mx->values.size() - 1;
         mark("moon_end", {mx->values[m], my->values[m], mz->values[m]});
-        p.lines.push_back({"moon", "1:2:3", "moon's orbit during the phase", "lines lw 2 dt 2 lc rgb '#7f7f7f'"});
-        p.lines.push_back({"moon_end", "1:2:3", "moon at the phase end", "points pt 7 ps 2 lc rgb '#7f7f7f'"});
+        p.lines.push_back(
+            {"moon", "1:2:3", "moon's orbit during the phase", "lines lw 2 dt 2 lc rgb '#7f7f7f'"});
+        p.lines.push_back(
+            {"moon_end", "1:2:3", "moon at the phase end", "points pt 7 ps 2 lc rgb '#7f7f7f'"});
       }
       p.lines.push_back({"origin", "1:2:3", "origin (central body)", "points pt 7 ps 2.5 lc rgb '#2ca02c'"});
       p.lines.push_back({"start", "1:2:3", "start", "points pt 5 ps 1.8 lc rgb '#ff7f0e'"});
@@ -397,7 +411,8 @@ std::vector<std::string> plot_solution(const std::string& path, const std::strin
   std::vector<Problem::Series> series;
   if (problem.series()) series = problem.series()(trajectory);
   const std::string title = title_of(j);
-  const std::vector<Figure> figures = series.empty() ? plain_figures(trajectory, title) : series_figures(series, title);
+  const std::vector<Figure> figures =
+      series.empty() ? plain_figures(trajectory, title) : series_figures(series, title);
   OutputSet set(dir, "plots.files.json", "lobatto plot");
   std::vector<std::string> files;
   for (const auto& f : figures) {

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "driver/arguments.h"
 #include "apps/sweep_local.h"
 #include "apps/sweep_mpi.h"
 #include "apps/sweep_plan.h"
-#include "framework/errors.h"
+#include "driver/arguments.h"
 #include "driver/output_folder.h"
+#include "framework/errors.h"
 #include "framework/problem_file.h"
 
 namespace lobatto {

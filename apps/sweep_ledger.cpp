@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "apps/sweep_record.h"
-#include "framework/errors.h"
 #include "driver/solution_io.h"
+#include "framework/errors.h"
 
 namespace lobatto {
 

@@ -1,7 +1,7 @@
 #include "apps/sweep_plan.h"
 
-#include "framework/errors.h"
 #include "driver/solution_io.h"
+#include "framework/errors.h"
 
 namespace lobatto {
 
@@ -36,7 +36,8 @@ nlohmann::json SweepPlan::identity() const {
   id["solver_options"] = options;
   id["presolve"] = base.presolve;
   id["verify"] = base.verify;
-  if (refine.tolerance > 0) id["refine"] = {{"tolerance", refine.tolerance}, {"max_passes", refine.max_passes}};
+  if (refine.tolerance > 0)
+    id["refine"] = {{"tolerance", refine.tolerance}, {"max_passes", refine.max_passes}};
   return id;
 }
 

@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "framework/interrupt.h"
 #include "driver/solution_io.h"
+#include "framework/interrupt.h"
 
 namespace lobatto {
 

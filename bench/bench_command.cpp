@@ -11,13 +11,13 @@
 
 #include "driver/arguments.h"
 #include "driver/csv_field.h"
-#include "framework/errors.h"
 #include "driver/output_folder.h"
+#include "driver/solution_io.h"
+#include "driver/solve.h"
+#include "framework/errors.h"
 #include "framework/parallel_for.h"
 #include "framework/problem_file.h"
 #include "framework/scaling.h"
-#include "driver/solution_io.h"
-#include "driver/solve.h"
 
 namespace lobatto {
 

@@ -40,7 +40,8 @@ int thread_count(const std::string& flag, const std::string& v) {
   try {
     return positive_integer(flag, v);
   } catch (const InputError&) {
-    throw InputError(flag + " takes a thread count (a positive integer, or 0 for one per hardware thread), got '" +
+    throw InputError(flag +
+                     " takes a thread count (a positive integer, or 0 for one per hardware thread), got '" +
                      v + "'");
   }
 }
@@ -94,22 +95,32 @@ std::string non_empty(const std::string& flag, const std::string& v) {
 
 bool apply_request_flag(const std::string& a, const std::function<std::string()>& value, SolveRequest& req,
                         RefineOptions& refine) {
-  if (a == "--case") req.case_name = value();
-  else if (a == "--set") req.settings.push_back(key_value(a, value()));
+  if (a == "--case")
+    req.case_name = value();
+  else if (a == "--set")
+    req.settings.push_back(key_value(a, value()));
   else if (a == "--transcription")
     req.transcription = non_empty(a, value());
   else if (a == "--solver")
     req.solver = non_empty(a, value());
-  else if (a == "--segments") req.segments = parse_segments(value());
-  else if (a == "--solver-option") req.solver_options.values.push_back(key_value(a, value()));
-  else if (a == "--presolve") req.presolve = value();
-  else if (a == "--no-verify") req.verify = false;
-  else if (a == "--refine") refine.tolerance = positive_number(a, value());
-  else if (a == "--refine-passes") refine.max_passes = positive_integer(a, value());
-  else if (a == "--threads") req.threads = thread_count(a, value());
+  else if (a == "--segments")
+    req.segments = parse_segments(value());
+  else if (a == "--solver-option")
+    req.solver_options.values.push_back(key_value(a, value()));
+  else if (a == "--presolve")
+    req.presolve = value();
+  else if (a == "--no-verify")
+    req.verify = false;
+  else if (a == "--refine")
+    refine.tolerance = positive_number(a, value());
+  else if (a == "--refine-passes")
+    refine.max_passes = positive_integer(a, value());
+  else if (a == "--threads")
+    req.threads = thread_count(a, value());
   else if (a == "--max-memory")
     req.max_memory = byte_count(a, value());
-  else return false;
+  else
+    return false;
   return true;
 }
 

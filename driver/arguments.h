@@ -14,7 +14,7 @@ namespace lobatto {
 std::pair<std::string, std::string> key_value(const std::string& flag, const std::string& s);
 double positive_number(const std::string& flag, const std::string& v);
 int positive_integer(const std::string& flag, const std::string& v);
-int thread_count(const std::string& flag, const std::string& v);  // 0: one per hardware thread
+int thread_count(const std::string& flag, const std::string& v);   // 0: one per hardware thread
 double byte_count(const std::string& flag, const std::string& v);  // N, NK, NM or NG
 // --segments N[,N...]: positive integers separated by commas (solve and sweep).
 std::vector<int> parse_segments(const std::string& s);

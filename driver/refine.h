@@ -17,17 +17,17 @@ struct RefineOptions {
 
 struct RefinePass {
   int pass = 0;
-  std::vector<int> segments;        // per phase
-  std::vector<double> max_error;    // per phase
+  std::vector<int> segments;      // per phase
+  std::vector<double> max_error;  // per phase
   double objective = 0, seconds = 0;
   int iterations = 0;
   SolveStatus status = SolveStatus::failed;
 };
 
 struct RefineResult {
-  SolveOutcome outcome;             // of the last pass
+  SolveOutcome outcome;  // of the last pass
   std::vector<RefinePass> passes;
-  bool met = false;                 // every segment within the tolerance
+  bool met = false;                       // every segment within the tolerance
   std::vector<std::vector<double>> mesh;  // final segment fractions per phase
 };
 

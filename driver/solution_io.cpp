@@ -13,8 +13,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "framework/errors.h"
 #include "driver/output_folder.h"
+#include "framework/errors.h"
 
 namespace lobatto {
 
@@ -176,17 +176,17 @@ Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& orig
     throw InputError(origin + " is not a lobatto-solution/1 file");
   Trajectory t;
   try {
-  for (const auto& ph : j.at("phases")) {
-    PhaseTrajectory p;
-    p.name = ph.at("name");
-    p.time = ph.at("time").get<std::vector<double>>();
-    p.state_names = ph.at("state_names").get<std::vector<std::string>>();
-    p.control_names = ph.at("control_names").get<std::vector<std::string>>();
-    p.states = ph.at("states").get<std::vector<std::vector<double>>>();
-    p.controls = ph.at("controls").get<std::vector<std::vector<double>>>();
-    t.phases.push_back(std::move(p));
-  }
-  if (j.contains("parameters")) t.parameters = j["parameters"].get<std::vector<double>>();
+    for (const auto& ph : j.at("phases")) {
+      PhaseTrajectory p;
+      p.name = ph.at("name");
+      p.time = ph.at("time").get<std::vector<double>>();
+      p.state_names = ph.at("state_names").get<std::vector<std::string>>();
+      p.control_names = ph.at("control_names").get<std::vector<std::string>>();
+      p.states = ph.at("states").get<std::vector<std::vector<double>>>();
+      p.controls = ph.at("controls").get<std::vector<std::vector<double>>>();
+      t.phases.push_back(std::move(p));
+    }
+    if (j.contains("parameters")) t.parameters = j["parameters"].get<std::vector<double>>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(origin + " is not a complete solution: " + e.what());
   }

@@ -41,7 +41,8 @@ Problem build_problem(const SolveRequest& request, std::map<std::string, std::st
           "phase '" + ph.name() + "' cannot have a positive duration: its final time is at most " +
           std::to_string(ph.tf().upper) + " and its initial time at least " + std::to_string(ph.t0().lower));
   }
-  const std::string transcription = request.transcription.empty() ? info.default_transcription : request.transcription;
+  const std::string transcription =
+      request.transcription.empty() ? info.default_transcription : request.transcription;
   std::vector<int> segments = request.segments;
   const bool defaults = segments.empty();
   if (defaults) {
@@ -283,7 +284,8 @@ std::string shift_periodic_times(const Problem& problem, Trajectory& t) {
     const Phase& phase = problem.phase(ip);
     const double shift = direction * phase.time_period();
     const double t0 = pts[ip]->time.front() + shift, tf = pts[ip]->time.back() + shift;
-    if (t0 < phase.t0().lower || t0 > phase.t0().upper || tf < phase.tf().lower || tf > phase.tf().upper) return "";
+    if (t0 < phase.t0().lower || t0 > phase.t0().upper || tf < phase.tf().lower || tf > phase.tf().upper)
+      return "";
   }
   for (int ip = 0; ip < problem.num_phases(); ++ip)
     for (double& v : pts[ip]->time) v += direction * problem.phase(ip).time_period();
@@ -309,7 +311,8 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
     if (what.empty() && moved.empty()) break;
     if (!request.solver_options.quiet) {
       if (!what.empty())
-        std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n", what.c_str());
+        std::fprintf(stderr, "lobatto: a periodic control ended on a bound; widened %s and re-solving\n",
+                     what.c_str());
       if (!moved.empty()) std::fprintf(stderr, "lobatto: periodic time: %s; re-solving\n", moved.c_str());
     }
     req.guess = start;
@@ -318,8 +321,9 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
     if (out.converged() && !again.converged()) {
       // A converged solution (its control on a bound of its window, or its times a period off)
       // is a result; a re-solve that fails from it does not replace it.
-      kept = " (a re-solve with " + (what.empty() ? moved : "widened " + what + (moved.empty() ? "" : "; " + moved)) +
-             " ended " + to_string(again.result.status) + "; kept the converged solution before it)";
+      kept = " (a re-solve with " +
+             (what.empty() ? moved : "widened " + what + (moved.empty() ? "" : "; " + moved)) + " ended " +
+             to_string(again.result.status) + "; kept the converged solution before it)";
       break;
     }
     if (!what.empty()) widened += (widened.empty() ? "" : "; ") + what;
@@ -357,14 +361,14 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
 
   const std::vector<double> x0 = nlp->initial_point();
   require_finite(*nlp, x0, "the initial guess");
-  const Scaling scaling = request.scaling
-                              ? automatic_scaling(*nlp, x0, nlp->variable_scale_hint, nlp->constraint_scale_hint)
-                              : identity_scaling(*nlp);
+  const Scaling scaling =
+      request.scaling ? automatic_scaling(*nlp, x0, nlp->variable_scale_hint, nlp->constraint_scale_hint)
+                      : identity_scaling(*nlp);
   ScaledNlp scaled(*nlp, scaling);
   std::vector<double> y0 = scaled.to_scaled(x0);
   if (!request.presolve.empty())
-    y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet, &out.presolve_violation_before,
-                                         &out.presolve_violation_after);
+    y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet,
+                                         &out.presolve_violation_before, &out.presolve_violation_after);
   out.result = solver->solve(scaled, y0, request.solver_options);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);

@@ -2,14 +2,13 @@
 // -> trajectory -> verification. The CLI, the benchmarks and the tests all go through here.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "framework/propagate.h"
 #include "framework/problem_registry.h"
+#include "framework/propagate.h"
 #include "solvers/solver_registry.h"
 #include "transcriptions/transcription_registry.h"
 
@@ -21,14 +20,14 @@ struct SolveRequest {
   std::vector<std::pair<std::string, std::string>> settings;  // on top of the case
   std::string transcription;                                  // empty: the problem's default
   std::string solver = "ipopt";
-  std::vector<int> segments;  // one value for every phase, or one per phase; empty: the problem's
+  std::vector<int> segments;              // one value for every phase, or one per phase; empty: the problem's
   std::vector<std::vector<double>> mesh;  // segment fractions per phase (overrides segments)
   SolverOptions solver_options;
   bool scaling = true;
   bool verify = true;
   std::optional<Trajectory> guess;
-  std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
-  int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
+  std::string presolve;   // "" (none) or "ceres-feasibility": applied to the scaled starting point
+  int threads = 1;        // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
   double max_memory = 0;  // bytes the NLP may take (estimated from the mesh); 0: the memory available now
 };
 

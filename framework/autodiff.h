@@ -6,9 +6,9 @@
 
 #include <ceres/jet.h>
 
-#include "framework/second_order_jet.h"
-
 #include <type_traits>
+
+#include "framework/second_order_jet.h"
 
 namespace ceres {
 namespace lobatto_detail {
@@ -17,22 +17,22 @@ struct is_jet : std::false_type {};
 template <class T, int N>
 struct is_jet<Jet<T, N>> : std::true_type {};
 template <class T, class S>
-inline constexpr bool nested_and_arithmetic = is_jet<T>::value && std::is_arithmetic_v<S>;
+inline constexpr bool nested_and_arithmetic = is_jet<T>::value&& std::is_arithmetic_v<S>;
 }  // namespace lobatto_detail
 
 // Ceres defines Jet<T, N> (op) T only for the Jet's own scalar T. For a nested Jet that T is
 // itself a Jet, so `2.0 * x` or `1.0 / r` would not compile in a problem's dynamics. These
 // overloads lift the plain number into the inner Jet first; ADL finds them.
-#define LOBATTO_NESTED_JET_BINARY(op)                                                        \
-  template <class T, int N, class S,                                                         \
-            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
-  inline Jet<T, N> operator op(const Jet<T, N>& f, S s) {                                    \
-    return f op T(static_cast<double>(s));                                                   \
-  }                                                                                          \
-  template <class T, int N, class S,                                                         \
-            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
-  inline Jet<T, N> operator op(S s, const Jet<T, N>& f) {                                    \
-    return T(static_cast<double>(s)) op f;                                                   \
+#define LOBATTO_NESTED_JET_BINARY(op)                                                 \
+  template <class T, int N, class S,                                                  \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr> \
+  inline Jet<T, N> operator op(const Jet<T, N>& f, S s) {                             \
+    return f op T(static_cast<double>(s));                                            \
+  }                                                                                   \
+  template <class T, int N, class S,                                                  \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr> \
+  inline Jet<T, N> operator op(S s, const Jet<T, N>& f) {                             \
+    return T(static_cast<double>(s)) op f;                                            \
   }
 LOBATTO_NESTED_JET_BINARY(+)
 LOBATTO_NESTED_JET_BINARY(-)
@@ -40,11 +40,11 @@ LOBATTO_NESTED_JET_BINARY(*)
 LOBATTO_NESTED_JET_BINARY(/)
 #undef LOBATTO_NESTED_JET_BINARY
 
-#define LOBATTO_NESTED_JET_COMPOUND(op)                                                      \
-  template <class T, int N, class S,                                                         \
-            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr>        \
-  inline Jet<T, N>& operator op(Jet<T, N>& f, S s) {                                         \
-    return f op T(static_cast<double>(s));                                                   \
+#define LOBATTO_NESTED_JET_COMPOUND(op)                                               \
+  template <class T, int N, class S,                                                  \
+            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr> \
+  inline Jet<T, N>& operator op(Jet<T, N>& f, S s) {                                  \
+    return f op T(static_cast<double>(s));                                            \
   }
 LOBATTO_NESTED_JET_COMPOUND(+=)
 LOBATTO_NESTED_JET_COMPOUND(-=)

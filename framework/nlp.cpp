@@ -24,7 +24,8 @@ double max_violation(Nlp& nlp, const std::vector<double>& x) {
   std::vector<double> g(nlp.num_constraints());
   nlp.constraints(x.data(), g.data());
   double m = 0;
-  for (int j = 0; j < nlp.num_constraints(); ++j) m = std::max(m, excess(g[j], nlp.g_lower[j], nlp.g_upper[j]));
+  for (int j = 0; j < nlp.num_constraints(); ++j)
+    m = std::max(m, excess(g[j], nlp.g_lower[j], nlp.g_upper[j]));
   for (int i = 0; i < nlp.num_variables(); ++i) m = std::max(m, excess(x[i], nlp.x_lower[i], nlp.x_upper[i]));
   return m;
 }

@@ -20,9 +20,9 @@ class Nlp {
   virtual double objective(const double* x) = 0;
   virtual void objective_gradient(const double* x, double* grad) = 0;
   virtual void constraints(const double* x, double* g) = 0;
-  virtual void jacobian(const double* x, double* values) = 0;           // at jac_rows/cols
+  virtual void jacobian(const double* x, double* values) = 0;  // at jac_rows/cols
   virtual void hessian(const double* x, double sigma, const double* lambda,
-                       double* values) = 0;                               // lower triangle
+                       double* values) = 0;  // lower triangle
   // A back end that asks for the Hessian at every point where it asks for the Jacobian (Ipopt
   // with exact Hessians) says so; the NLP may then evaluate both orders of derivatives in one
   // pass at the Jacobian's point and keep them for the Hessian (the Jacobian then agrees with

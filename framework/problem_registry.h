@@ -40,6 +40,6 @@ ProblemInfo find_problem(const std::string& name);
 
 }  // namespace lobatto
 
-#define LOBATTO_REGISTER_PROBLEM(name, description, info_factory)                       \
-  static const bool LOBATTO_CONCAT(lobatto_problem_, __LINE__) =                        \
+#define LOBATTO_REGISTER_PROBLEM(name, description, info_factory) \
+  static const bool LOBATTO_CONCAT(lobatto_problem_, __LINE__) =  \
       ::lobatto::problem_registry().add(name, description, info_factory)

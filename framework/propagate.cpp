@@ -1,8 +1,7 @@
 #include "framework/propagate.h"
 
-#include <boost/numeric/odeint.hpp>
-
 #include <algorithm>
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 
 #include "framework/errors.h"
@@ -96,8 +95,10 @@ PhaseTrajectory propagate(const Problem& problem, int ip, const std::vector<doub
           const double mid = 0.5 * (lo + hi);
           State xm = x;
           step(rhs, xm, t, mid, options);
-          if ((stop(mid, xm) < 0) == (e_prev < 0)) lo = mid, xl = xm;
-          else hi = mid;
+          if ((stop(mid, xm) < 0) == (e_prev < 0))
+            lo = mid, xl = xm;
+          else
+            hi = mid;
         }
         State xe = x;
         step(rhs, xe, t, hi, options);
@@ -165,7 +166,8 @@ std::vector<double> segment_errors(const Problem& problem, const Trajectory& sol
         e = INFINITY;
         break;
       }
-      for (int r = 0; r < ph.num_states(); ++r) e = std::max(e, std::abs(x[r] - pt.states[k + 1][r]) / scale[r]);
+      for (int r = 0; r < ph.num_states(); ++r)
+        e = std::max(e, std::abs(x[r] - pt.states[k + 1][r]) / scale[r]);
     }
     err.push_back(e);
   }

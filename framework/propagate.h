@@ -15,7 +15,7 @@ namespace lobatto {
 struct PropagateOptions {
   double relative_tolerance = 1e-11;
   double absolute_tolerance = 1e-12;
-  int samples = 200;  // points written into the trajectory
+  int samples = 200;       // points written into the trajectory
   int max_steps = 200000;  // per interval between two points; beyond it the result is NaN
 };
 

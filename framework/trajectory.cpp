@@ -1,10 +1,9 @@
 #include "framework/trajectory.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace lobatto {
 namespace {

@@ -10,15 +10,15 @@ namespace lobatto {
 struct PhaseTrajectory {
   std::string name;
   std::vector<std::string> state_names, control_names;
-  std::vector<double> time;                       // increasing
-  std::vector<std::vector<double>> states;        // [point][state]
-  std::vector<std::vector<double>> controls;      // [point][control]
-  std::vector<std::vector<double>> derivatives;   // [point][state], empty when unknown
+  std::vector<double> time;                      // increasing
+  std::vector<std::vector<double>> states;       // [point][state]
+  std::vector<std::vector<double>> controls;     // [point][control]
+  std::vector<std::vector<double>> derivatives;  // [point][state], empty when unknown
 
   // Interpolation pieces; without them the trajectory interpolates linearly.
   struct Segment {
-    int first = 0, last = 0;      // point range [first, last]
-    std::vector<int> nodes;       // points whose state (and derivative) define the Hermite
+    int first = 0, last = 0;  // point range [first, last]
+    std::vector<int> nodes;   // points whose state (and derivative) define the Hermite
   };
   std::vector<Segment> segments;
 

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "driver/arguments.h"
 #include "apps/cli.h"
-#include "framework/errors.h"
-#include "framework/interrupt.h"
-#include "framework/problem_file.h"
+#include "driver/arguments.h"
 #include "driver/refine.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
+#include "framework/errors.h"
+#include "framework/interrupt.h"
+#include "framework/problem_file.h"
 
 namespace py = pybind11;
 using namespace lobatto;

@@ -61,7 +61,7 @@ class CeresLeastSquares {
   void set_model(Model model);
   double model_cost() const;  // half the sum of squares of the model problem at the current z
   std::vector<double> linearised_residual() const;  // c0 + C (z - center), model mode
-  std::vector<int> slack_index() const;  // per row: its slack's index in z, or -1
+  std::vector<int> slack_index() const;             // per row: its slack's index in z, or -1
 
   struct Inner {
     int iterations = 0;
@@ -73,11 +73,11 @@ class CeresLeastSquares {
   // max_iterations, or Ceres's own function/parameter tolerances.
   Inner solve(int max_iterations, double gradient_tolerance);
 
-  std::vector<double> x() const;  // current variables (the slacks stay inside)
-  std::vector<double> state() const;  // variables and slacks
+  std::vector<double> x() const;                 // current variables (the slacks stay inside)
+  std::vector<double> state() const;             // variables and slacks
   void set_state(const std::vector<double>& z);  // clamped to the bounds
   void bounds(std::vector<double>& lower, std::vector<double>& upper) const;  // of state()
-  double objective();              // f at the current point
+  double objective();                                                         // f at the current point
   std::vector<double> residual();  // c = g - t at the current point
   double penalty();                // lambda^T c + (rho/2) |c|^2 at the current point
   // The gradient of f + mu^T c over variables and slacks at the current point.

@@ -65,8 +65,8 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
-#include "solvers/solver_registry.h"
 #include "solvers/ceres_feasibility.h"
+#include "solvers/solver_registry.h"
 
 namespace lobatto {
 

@@ -50,23 +50,40 @@ using Clock = std::chrono::steady_clock;
 // printed as its neighbour's name.
 const char* status_name(Ipopt::SolverReturn status) {
   switch (status) {
-    case Ipopt::SUCCESS: return "SUCCESS";
-    case Ipopt::MAXITER_EXCEEDED: return "MAXITER_EXCEEDED";
-    case Ipopt::CPUTIME_EXCEEDED: return "CPUTIME_EXCEEDED";
-    case Ipopt::STOP_AT_TINY_STEP: return "STOP_AT_TINY_STEP";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "STOP_AT_ACCEPTABLE_POINT";
-    case Ipopt::LOCAL_INFEASIBILITY: return "LOCAL_INFEASIBILITY";
-    case Ipopt::USER_REQUESTED_STOP: return "USER_REQUESTED_STOP";
-    case Ipopt::FEASIBLE_POINT_FOUND: return "FEASIBLE_POINT_FOUND";
-    case Ipopt::DIVERGING_ITERATES: return "DIVERGING_ITERATES";
-    case Ipopt::RESTORATION_FAILURE: return "RESTORATION_FAILURE";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "ERROR_IN_STEP_COMPUTATION";
-    case Ipopt::INVALID_NUMBER_DETECTED: return "INVALID_NUMBER_DETECTED";
-    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "TOO_FEW_DEGREES_OF_FREEDOM";
-    case Ipopt::INVALID_OPTION: return "INVALID_OPTION";
-    case Ipopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
-    case Ipopt::INTERNAL_ERROR: return "INTERNAL_ERROR";
-    case Ipopt::UNASSIGNED: return "UNASSIGNED";
+    case Ipopt::SUCCESS:
+      return "SUCCESS";
+    case Ipopt::MAXITER_EXCEEDED:
+      return "MAXITER_EXCEEDED";
+    case Ipopt::CPUTIME_EXCEEDED:
+      return "CPUTIME_EXCEEDED";
+    case Ipopt::STOP_AT_TINY_STEP:
+      return "STOP_AT_TINY_STEP";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return "STOP_AT_ACCEPTABLE_POINT";
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return "LOCAL_INFEASIBILITY";
+    case Ipopt::USER_REQUESTED_STOP:
+      return "USER_REQUESTED_STOP";
+    case Ipopt::FEASIBLE_POINT_FOUND:
+      return "FEASIBLE_POINT_FOUND";
+    case Ipopt::DIVERGING_ITERATES:
+      return "DIVERGING_ITERATES";
+    case Ipopt::RESTORATION_FAILURE:
+      return "RESTORATION_FAILURE";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+      return "ERROR_IN_STEP_COMPUTATION";
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return "INVALID_NUMBER_DETECTED";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
+      return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case Ipopt::INVALID_OPTION:
+      return "INVALID_OPTION";
+    case Ipopt::OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case Ipopt::INTERNAL_ERROR:
+      return "INTERNAL_ERROR";
+    case Ipopt::UNASSIGNED:
+      return "UNASSIGNED";
   }
   return "an unknown status";
 }
@@ -85,14 +102,15 @@ class Adapter : public Ipopt::TNLP {
     style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl, double* gu) override {
+  bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl,
+                       double* gu) override {
     auto big = [](double v) { return std::isinf(v) ? (v > 0 ? 2e19 : -2e19) : v; };
     for (int i = 0; i < n; ++i) xl[i] = big(nlp_.x_lower[i]), xu[i] = big(nlp_.x_upper[i]);
     for (int j = 0; j < m; ++j) gl[j] = big(nlp_.g_lower[j]), gu[j] = big(nlp_.g_upper[j]);
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool, double*, double*, Ipopt::Index,
-                          bool, double*) override {
+  bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool, double*, double*, Ipopt::Index, bool,
+                          double*) override {
     if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
     return true;
   }
@@ -141,8 +159,8 @@ class Adapter : public Ipopt::TNLP {
     }
     return timed(true, [&] { nlp_.hessian(x, sigma, lambda, values); }) && all_finite(values, nele);
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, double obj, double inf_pr, double inf_du,
-                             double mu, double, double, double, double alpha_pr, Ipopt::Index,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, double obj, double inf_pr,
+                             double inf_du, double mu, double, double, double, double alpha_pr, Ipopt::Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     r_.iterations = iter;
     if (!quiet_)
@@ -157,13 +175,26 @@ class Adapter : public Ipopt::TNLP {
     r_.lambda.assign(lambda, lambda + m);
     r_.objective = obj;
     switch (status) {
-      case Ipopt::SUCCESS: r_.status = SolveStatus::optimal; break;
-      case Ipopt::STOP_AT_ACCEPTABLE_POINT: r_.status = SolveStatus::acceptable; break;
-      case Ipopt::LOCAL_INFEASIBILITY: r_.status = SolveStatus::infeasible; break;
-      case Ipopt::MAXITER_EXCEEDED: r_.status = SolveStatus::iteration_limit; break;
-      case Ipopt::CPUTIME_EXCEEDED: r_.status = SolveStatus::time_limit; break;
-      case Ipopt::USER_REQUESTED_STOP: r_.status = SolveStatus::interrupted; break;
-      default: r_.status = SolveStatus::failed;
+      case Ipopt::SUCCESS:
+        r_.status = SolveStatus::optimal;
+        break;
+      case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+        r_.status = SolveStatus::acceptable;
+        break;
+      case Ipopt::LOCAL_INFEASIBILITY:
+        r_.status = SolveStatus::infeasible;
+        break;
+      case Ipopt::MAXITER_EXCEEDED:
+        r_.status = SolveStatus::iteration_limit;
+        break;
+      case Ipopt::CPUTIME_EXCEEDED:
+        r_.status = SolveStatus::time_limit;
+        break;
+      case Ipopt::USER_REQUESTED_STOP:
+        r_.status = SolveStatus::interrupted;
+        break;
+      default:
+        r_.status = SolveStatus::failed;
     }
     r_.message = std::string("Ipopt: ") + status_name(status);
   }
@@ -201,7 +232,8 @@ bool apply_option(Ipopt::IpoptApplication& app, const std::string& key, const st
     case Ipopt::OT_Integer: {
       long v;
       if (!(in >> v) || !in.eof() || !reg->IsValidIntegerSetting(static_cast<Ipopt::Index>(v)))
-        throw InputError("Ipopt option '" + key + "' takes an integer in its valid range, got '" + value + "'");
+        throw InputError("Ipopt option '" + key + "' takes an integer in its valid range, got '" + value +
+                         "'");
       return app.Options()->SetIntegerValue(key, static_cast<Ipopt::Index>(v));
     }
     default: {
@@ -272,7 +304,8 @@ NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   if (result.x.empty()) {
     result.x = x0;
     result.lambda.assign(nlp.num_constraints(), 0.0);
-    result.message = "Ipopt stopped before an iterate (status " + std::to_string(static_cast<int>(status)) + ")";
+    result.message =
+        "Ipopt stopped before an iterate (status " + std::to_string(static_cast<int>(status)) + ")";
   }
   return result;
 }

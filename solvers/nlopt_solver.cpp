@@ -27,10 +27,10 @@ constexpr double kFeasible = 1e-6;
 struct Algorithm {
   const char* name;
   nlopt::algorithm id;
-  bool equality;          // takes equality constraints
-  bool auglag;            // takes a local optimizer (option 'local')
-  bool local_needs_ineq;  // *_AUGLAG_EQ: inequalities go to the local optimizer, so it must take them
-  bool finite_bounds;     // global: every variable needs finite bounds
+  bool equality;            // takes equality constraints
+  bool auglag;              // takes a local optimizer (option 'local')
+  bool local_needs_ineq;    // *_AUGLAG_EQ: inequalities go to the local optimizer, so it must take them
+  bool finite_bounds;       // global: every variable needs finite bounds
   bool free_local = false;  // LN_AUGLAG*: a derivative-free local optimizer (COBYLA)
 };
 
@@ -96,14 +96,16 @@ Config parse(const SolverOptions& options) {
         // A real NLopt name that cannot take constraints gets its own reason.
         const bool is_nlopt = nlopt_algorithm_from_string(up.c_str()) >= 0;
         throw InputError("nlopt option 'algorithm': " +
-                         (is_nlopt ? "NLopt's " + up + " cannot take the constraints of an optimal-control NLP"
-                                   : "unknown algorithm '" + v + "'") +
+                         (is_nlopt
+                              ? "NLopt's " + up + " cannot take the constraints of an optimal-control NLP"
+                              : "unknown algorithm '" + v + "'") +
                          "; valid: " + algorithm_list());
       }
       c.algorithm = found;
       c.algorithm_label = found->name;
     } else if (k == "local") {
-      if (v != "lbfgs" && v != "mma") throw InputError("nlopt option 'local' takes lbfgs or mma, got '" + v + "'");
+      if (v != "lbfgs" && v != "mma")
+        throw InputError("nlopt option 'local' takes lbfgs or mma, got '" + v + "'");
       c.local_mma = v == "mma";
       c.local_given = true;
     } else if (k == "constraint_tol") {
@@ -124,8 +126,10 @@ Config parse(const SolverOptions& options) {
     }
   }
   if (c.local_given && !c.algorithm->auglag)
-    throw InputError("nlopt option 'local' applies to the AUGLAG algorithms (auglag, AUGLAG, AUGLAG_EQ, LD_AUGLAG, "
-                     "LD_AUGLAG_EQ), not to " + c.algorithm_label);
+    throw InputError(
+        "nlopt option 'local' applies to the AUGLAG algorithms (auglag, AUGLAG, AUGLAG_EQ, LD_AUGLAG, "
+        "LD_AUGLAG_EQ), not to " +
+        c.algorithm_label);
   if (c.algorithm->local_needs_ineq && !c.local_given) c.local_mma = true;
   return c;
 }
@@ -168,7 +172,8 @@ class Adapter {
     try {
       timed(false, [&] { f = nlp_.objective(x); });
       if (grad) timed(true, [&] { nlp_.objective_gradient(x, grad); });
-      if (!std::isfinite(f) || (grad && !all_finite(grad, n_))) throw std::runtime_error("non-finite objective");
+      if (!std::isfinite(f) || (grad && !all_finite(grad, n_)))
+        throw std::runtime_error("non-finite objective");
       ensure(x, false);
     } catch (const std::exception& e) {
       return stop(e.what());
@@ -329,11 +334,13 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   const int n = nlp.num_variables();
   Adapter adapter(nlp, options.quiet, result);
   if (!c.algorithm->equality && adapter.num_equalities() > 0)
-    throw InputError("nlopt algorithm " + c.algorithm_label + " takes inequality constraints only, and this NLP has " +
-                     std::to_string(adapter.num_equalities()) + " equality rows; use one of: " + algorithm_list(true));
+    throw InputError(
+        "nlopt algorithm " + c.algorithm_label + " takes inequality constraints only, and this NLP has " +
+        std::to_string(adapter.num_equalities()) + " equality rows; use one of: " + algorithm_list(true));
   if (c.algorithm->local_needs_ineq && !c.local_mma && adapter.num_inequalities() > 0)
-    throw InputError("nlopt option 'local': " + c.algorithm_label +
-                     " hands the inequality constraints to the local optimizer, which LBFGS cannot take; use local=mma");
+    throw InputError(
+        "nlopt option 'local': " + c.algorithm_label +
+        " hands the inequality constraints to the local optimizer, which LBFGS cannot take; use local=mma");
   if (c.algorithm->finite_bounds)
     for (int i = 0; i < n; ++i)
       if (!std::isfinite(nlp.x_lower[i]) || !std::isfinite(nlp.x_upper[i]))
@@ -344,8 +351,9 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   // beyond about 800 MB this back end is the wrong tool.
   const double dense = static_cast<double>(adapter.num_equalities() + adapter.num_inequalities()) * n;
   if (dense > 1e8)
-    throw InputError("nlopt needs the constraint gradients dense, " + std::to_string(static_cast<long>(dense * 8e-6)) +
-                     " MB for this NLP (" + std::to_string(n) + " variables); use a coarser mesh or the ipopt back end");
+    throw InputError("nlopt needs the constraint gradients dense, " +
+                     std::to_string(static_cast<long>(dense * 8e-6)) + " MB for this NLP (" +
+                     std::to_string(n) + " variables); use a coarser mesh or the ipopt back end");
   nlopt::opt opt(c.algorithm->id, static_cast<unsigned>(n));
   adapter.set_opt(&opt);
   std::vector<double> lb(nlp.x_lower), ub(nlp.x_upper), x(x0);
@@ -354,7 +362,8 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   opt.set_upper_bounds(ub);
   opt.set_min_objective(objective_cb, &adapter);
   if (adapter.num_equalities() > 0)
-    opt.add_equality_mconstraint(equality_cb, &adapter, std::vector<double>(adapter.num_equalities(), c.constraint_tol));
+    opt.add_equality_mconstraint(equality_cb, &adapter,
+                                 std::vector<double>(adapter.num_equalities(), c.constraint_tol));
   if (adapter.num_inequalities() > 0)
     opt.add_inequality_mconstraint(inequality_cb, &adapter,
                                    std::vector<double>(adapter.num_inequalities(), c.constraint_tol));
@@ -428,8 +437,10 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   char viol[64];
   std::snprintf(viol, sizeof viol, "max violation %.2e", violation);
   result.message = "NLopt " + label + ": " + result_name(status) + " (" + viol + ")";
-  if (adapter.stopped()) result.message += "; evaluation failed: " + adapter.stop_reason();
-  else if (!what.empty()) result.message += ": " + what;
+  if (adapter.stopped())
+    result.message += "; evaluation failed: " + adapter.stop_reason();
+  else if (!what.empty())
+    result.message += ": " + what;
   if (converged && violation <= kFeasible) {
     result.status = SolveStatus::optimal;
   } else if (converged) {
@@ -448,7 +459,8 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   return result;
 }
 
-LOBATTO_REGISTER_SOLVER("nlopt", "NLopt: SLSQP by default (dense, small meshes), or AUGLAG/COBYLA/...; no multipliers",
+LOBATTO_REGISTER_SOLVER("nlopt",
+                        "NLopt: SLSQP by default (dense, small meshes), or AUGLAG/COBYLA/...; no multipliers",
                         [] { return std::make_unique<NloptSolver>(); });
 
 }  // namespace lobatto

@@ -7,6 +7,8 @@ Registry<Presolve>& presolve_registry() {
   return r;
 }
 
-const Presolve& find_presolve(const std::string& name) { return presolve_registry().get("presolve", name).factory; }
+const Presolve& find_presolve(const std::string& name) {
+  return presolve_registry().get("presolve", name).factory;
+}
 
 }  // namespace lobatto

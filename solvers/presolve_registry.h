@@ -19,6 +19,6 @@ const Presolve& find_presolve(const std::string& name);
 
 }  // namespace lobatto
 
-#define LOBATTO_REGISTER_PRESOLVE(name, description, presolve)                          \
-  static const bool LOBATTO_CONCAT(lobatto_presolve_, __LINE__) =                       \
+#define LOBATTO_REGISTER_PRESOLVE(name, description, presolve)    \
+  static const bool LOBATTO_CONCAT(lobatto_presolve_, __LINE__) = \
       ::lobatto::presolve_registry().add(name, description, presolve)

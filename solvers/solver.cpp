@@ -4,13 +4,20 @@ namespace lobatto {
 
 std::string to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::optimal: return "optimal";
-    case SolveStatus::acceptable: return "acceptable";
-    case SolveStatus::infeasible: return "infeasible";
-    case SolveStatus::iteration_limit: return "iteration_limit";
-    case SolveStatus::time_limit: return "time_limit";
-    case SolveStatus::interrupted: return "interrupted";
-    case SolveStatus::failed: return "failed";
+    case SolveStatus::optimal:
+      return "optimal";
+    case SolveStatus::acceptable:
+      return "acceptable";
+    case SolveStatus::infeasible:
+      return "infeasible";
+    case SolveStatus::iteration_limit:
+      return "iteration_limit";
+    case SolveStatus::time_limit:
+      return "time_limit";
+    case SolveStatus::interrupted:
+      return "interrupted";
+    case SolveStatus::failed:
+      return "failed";
   }
   return "failed";
 }

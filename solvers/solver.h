@@ -19,15 +19,15 @@ struct SolverOptions {
 
 struct NlpResult {
   SolveStatus status = SolveStatus::failed;
-  std::string message;               // the back end's own words
-  std::vector<double> x, lambda;     // last iterate and constraint multipliers
+  std::string message;            // the back end's own words
+  std::vector<double> x, lambda;  // last iterate and constraint multipliers
   double objective = 0.0;
   double max_violation = 0.0;
   int iterations = 0;
-  int function_evaluations = 0;      // constraint evaluations
+  int function_evaluations = 0;  // constraint evaluations
   double wall_seconds = 0.0;
-  double eval_seconds = 0.0;         // inside NLP function and derivative evaluations
-  double derivative_seconds = 0.0;   // of which Jacobian and Hessian evaluations
+  double eval_seconds = 0.0;        // inside NLP function and derivative evaluations
+  double derivative_seconds = 0.0;  // of which Jacobian and Hessian evaluations
 };
 
 // The evaluations are compiled for this machine (-march=native), the back ends by Debian for

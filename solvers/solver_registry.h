@@ -18,6 +18,6 @@ std::unique_ptr<Solver> make_solver(const std::string& name);
 
 }  // namespace lobatto
 
-#define LOBATTO_REGISTER_SOLVER(name, description, factory)                             \
-  static const bool LOBATTO_CONCAT(lobatto_solver_, __LINE__) =                         \
+#define LOBATTO_REGISTER_SOLVER(name, description, factory)     \
+  static const bool LOBATTO_CONCAT(lobatto_solver_, __LINE__) = \
       ::lobatto::solver_registry().add(name, description, factory)

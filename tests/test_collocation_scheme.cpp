@@ -18,8 +18,9 @@ TEST(GaussLobatto7, PointsAndWeights) {
   EXPECT_NEAR(s.s[1], 0.084888051860716535, 1e-15);
   EXPECT_NEAR(s.s[2], 0.265575603264642893, 1e-15);
   EXPECT_NEAR(s.s[3], 0.5, 1e-15);
-  const double w[] = {1.0 / 42, 0.138413023680782974, 0.215872690604931312, 128.0 / 525,
-                      0.215872690604931312, 0.138413023680782974, 1.0 / 42};
+  const double w[] = {1.0 / 42,    0.138413023680782974, 0.215872690604931312,
+                      128.0 / 525, 0.215872690604931312, 0.138413023680782974,
+                      1.0 / 42};
   for (int k = 0; k < 7; ++k) EXPECT_NEAR(s.quadrature[k], w[k], 1e-14) << k;
   EXPECT_EQ(s.nodes, (std::vector<int>{0, 2, 4, 6}));
   EXPECT_EQ(s.colloc, (std::vector<int>{1, 3, 5}));
@@ -108,7 +109,8 @@ double max_defect(const std::string& name, const CollocationScheme& scheme, int 
     }
     return v;
   };
-  Phase ph("poly", [p, dp](const auto* x, const auto*, const auto& t, auto* dx) { dx[0] = dp(t) + (x[0] - p(t)); });
+  Phase ph("poly",
+           [p, dp](const auto* x, const auto*, const auto& t, auto* dx) { dx[0] = dp(t) + (x[0] - p(t)); });
   ph.states({{"x"}}).time(0.2, 1.9).segments(3);
   Problem pr;
   pr.add(ph);

@@ -3,19 +3,18 @@
 // sweep result records. Fixed seeds, a few thousand cases,
 // a few seconds. Every input must either be accepted or rejected with lobatto::InputError: no
 // crash, no hang, no other exception. An input that ever failed stays below as a regression case.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "apps/cli.h"
 #include "apps/sweep_grid.h"
@@ -64,7 +63,9 @@ struct Rng {
   size_t below(size_t n) { return n == 0 ? 0 : static_cast<size_t>(g() % n); }
   bool chance(int percent) { return below(100) < static_cast<size_t>(percent); }
   template <class T>
-  const T& pick(const std::vector<T>& v) { return v[below(v.size())]; }
+  const T& pick(const std::vector<T>& v) {
+    return v[below(v.size())];
+  }
 };
 
 std::string random_bytes(Rng& r, size_t max_len) {
@@ -74,20 +75,87 @@ std::string random_bytes(Rng& r, size_t max_len) {
 }
 
 // Text a parser is likely to trip on: numbers at the edges, separators, nothing at all.
-const std::vector<std::string> kNasty = {
-    "", " ", "0", "-0", "1", "-1", "2", "3", "10", "1e308", "-1e308", "1e309", "1e-320", "nan", "NaN", "inf",
-    "-inf", "0x10", "0x1p3", "2147483647", "2147483648", "-2147483649", "4294967297", "9223372036854775807",
-    "9223372036854775808", "99999999999999999999999", "1.5", ".5", "5.", "1e", "e1", "+", "-", "+3", " 3",
-    "3 ", "3\n", "true", "false", "yes", "on", "off", "TRUE", "a=b", "=", "==", "=b", "a=", "a==b", "1,2",
-    "1,,2", ",", ",1", "1,", "3,-1", "3,0", "1,2,3,4,5,6,7,8,9", "0,5", "1e3", "abc", "\t", std::string(1, '\0'),
-    std::string("1\0" "2", 3), std::string(300, '9'), std::string(5000, 'x'), "\xff\xfe", "%s%n", "../..", "/",
-    "."};
+const std::vector<std::string> kNasty = {"",
+                                         " ",
+                                         "0",
+                                         "-0",
+                                         "1",
+                                         "-1",
+                                         "2",
+                                         "3",
+                                         "10",
+                                         "1e308",
+                                         "-1e308",
+                                         "1e309",
+                                         "1e-320",
+                                         "nan",
+                                         "NaN",
+                                         "inf",
+                                         "-inf",
+                                         "0x10",
+                                         "0x1p3",
+                                         "2147483647",
+                                         "2147483648",
+                                         "-2147483649",
+                                         "4294967297",
+                                         "9223372036854775807",
+                                         "9223372036854775808",
+                                         "99999999999999999999999",
+                                         "1.5",
+                                         ".5",
+                                         "5.",
+                                         "1e",
+                                         "e1",
+                                         "+",
+                                         "-",
+                                         "+3",
+                                         " 3",
+                                         "3 ",
+                                         "3\n",
+                                         "true",
+                                         "false",
+                                         "yes",
+                                         "on",
+                                         "off",
+                                         "TRUE",
+                                         "a=b",
+                                         "=",
+                                         "==",
+                                         "=b",
+                                         "a=",
+                                         "a==b",
+                                         "1,2",
+                                         "1,,2",
+                                         ",",
+                                         ",1",
+                                         "1,",
+                                         "3,-1",
+                                         "3,0",
+                                         "1,2,3,4,5,6,7,8,9",
+                                         "0,5",
+                                         "1e3",
+                                         "abc",
+                                         "\t",
+                                         std::string(1, '\0'),
+                                         std::string("1\0"
+                                                     "2",
+                                                     3),
+                                         std::string(300, '9'),
+                                         std::string(5000, 'x'),
+                                         "\xff\xfe",
+                                         "%s%n",
+                                         "../..",
+                                         "/",
+                                         "."};
 
 std::string random_value(Rng& r) {
   switch (r.below(4)) {
-    case 0: return random_bytes(r, 12);
-    case 1: return r.pick(kNasty) + (r.chance(20) ? r.pick(kNasty) : "");
-    default: return r.pick(kNasty);
+    case 0:
+      return random_bytes(r, 12);
+    case 1:
+      return r.pick(kNasty) + (r.chance(20) ? r.pick(kNasty) : "");
+    default:
+      return r.pick(kNasty);
   }
 }
 
@@ -160,15 +228,24 @@ std::string excerpt(const std::string& s) { return s.size() > 400 ? s.substr(0, 
 // A random JSON value of any type, sizes and magnitudes included.
 json random_json(Rng& r, int depth = 0) {
   switch (r.below(depth > 2 ? 9 : 12)) {
-    case 0: return nullptr;
-    case 1: return r.chance(50);
-    case 2: return static_cast<int64_t>(r.g());
-    case 3: return -static_cast<int64_t>(r.below(1000));
-    case 4: return r.pick(std::vector<double>{0.0, -1.0, 1e308, -1e308, 1e-310, 0.5, 3.0, 1e9});
-    case 5: return std::numeric_limits<uint64_t>::max();
-    case 6: return r.pick(kNasty);
-    case 7: return json::array();
-    case 8: return json::object();
+    case 0:
+      return nullptr;
+    case 1:
+      return r.chance(50);
+    case 2:
+      return static_cast<int64_t>(r.g());
+    case 3:
+      return -static_cast<int64_t>(r.below(1000));
+    case 4:
+      return r.pick(std::vector<double>{0.0, -1.0, 1e308, -1e308, 1e-310, 0.5, 3.0, 1e9});
+    case 5:
+      return std::numeric_limits<uint64_t>::max();
+    case 6:
+      return r.pick(kNasty);
+    case 7:
+      return json::array();
+    case 8:
+      return json::object();
     case 9: {
       json a = json::array();
       for (size_t i = r.below(4); i > 0; --i) a.push_back(random_json(r, depth + 1));
@@ -176,12 +253,14 @@ json random_json(Rng& r, int depth = 0) {
     }
     case 10: {
       json a = json::array();
-      for (size_t i = r.below(5); i > 0; --i) a.push_back(r.chance(80) ? json(0.25 * static_cast<double>(i)) : random_json(r, depth + 1));
+      for (size_t i = r.below(5); i > 0; --i)
+        a.push_back(r.chance(80) ? json(0.25 * static_cast<double>(i)) : random_json(r, depth + 1));
       return a;
     }
     default: {
       json o = json::object();
-      for (size_t i = r.below(3); i > 0; --i) o[r.pick(std::vector<std::string>{"mesh", "time", "name", "x"})] = random_json(r, depth + 1);
+      for (size_t i = r.below(3); i > 0; --i)
+        o[r.pick(std::vector<std::string>{"mesh", "time", "name", "x"})] = random_json(r, depth + 1);
       return o;
     }
   }
@@ -210,20 +289,30 @@ void mutate(json& doc, Rng& r) {
   json& parent = doc[p.parent_pointer()];
   switch (r.below(6)) {
     case 0:  // delete
-      if (parent.is_object()) parent.erase(p.back());
-      else if (parent.is_array()) parent.erase(std::stoul(p.back()));
+      if (parent.is_object())
+        parent.erase(p.back());
+      else if (parent.is_array())
+        parent.erase(std::stoul(p.back()));
       break;
-    case 1: node = random_json(r); break;
-    case 2: if (node.is_array()) node = json::array(); break;
+    case 1:
+      node = random_json(r);
+      break;
+    case 2:
+      if (node.is_array()) node = json::array();
+      break;
     case 3:  // one element more or fewer
       if (node.is_array() && !node.empty()) {
-        if (r.chance(50)) node.erase(node.size() - 1);
-        else node.push_back(node.back());
+        if (r.chance(50))
+          node.erase(node.size() - 1);
+        else
+          node.push_back(node.back());
       }
       break;
     case 4:  // numbers to the edges
-      if (node.is_number()) node = r.pick(std::vector<double>{-1e308, 1e308, -1.0, 0.0, 1e-300, -0.0});
-      else if (node.is_array() && !node.empty()) node[r.below(node.size())] = random_json(r);
+      if (node.is_number())
+        node = r.pick(std::vector<double>{-1e308, 1e308, -1.0, 0.0, 1e-300, -0.0});
+      else if (node.is_array() && !node.empty())
+        node[r.below(node.size())] = random_json(r);
       break;
     default:  // a key renamed
       if (node.is_object() && !node.empty()) {
@@ -251,11 +340,21 @@ TEST_F(Fuzz, SolutionFileBytes) {  // truncated, flipped, inserted and deleted b
     std::string s = *valid_;
     const int edits = 1 + static_cast<int>(r.below(4));
     for (int e = 0; e < edits && !s.empty(); ++e) switch (r.below(5)) {
-        case 0: s.resize(r.below(s.size())); break;
-        case 1: s[r.below(s.size())] = static_cast<char>(r.below(256)); break;
-        case 2: s[r.below(s.size())] ^= static_cast<char>(1 << r.below(8)); break;
-        case 3: s.insert(r.below(s.size()), random_value(r)); break;
-        default: s.erase(r.below(s.size()), r.below(40)); break;
+        case 0:
+          s.resize(r.below(s.size()));
+          break;
+        case 1:
+          s[r.below(s.size())] = static_cast<char>(r.below(256));
+          break;
+        case 2:
+          s[r.below(s.size())] ^= static_cast<char>(1 << r.below(8));
+          break;
+        case 3:
+          s.insert(r.below(s.size()), random_value(r));
+          break;
+        default:
+          s.erase(r.below(s.size()), r.below(40));
+          break;
       }
     read_both(s, "byte case " + std::to_string(c) + ": " + excerpt(s));
     if (HasFatalFailure()) return;
@@ -277,12 +376,22 @@ TEST_F(Fuzz, SolutionFileStructure) {  // deleted keys, other types, edge number
 
 TEST_F(Fuzz, SolutionFileRegressions) {
   json doc = json::parse(*valid_);
-  const std::vector<std::string> cases = {
-      "", "{", "[]", "null", "42", "\"lobatto-solution/1\"", "{\"format\":1}", "{\"format\":null}",
-      "{\"format\":\"lobatto-solution/1\"}", "{\"format\":\"lobatto-solution/1\",\"phases\":{}}",
-      "{\"format\":\"lobatto-solution/1\",\"phases\":7}", "{\"format\":\"lobatto-solution/1\",\"phases\":[null]}",
-      "{\"phases\":[{\"mesh\":[]}]}", "{\"phases\":[{\"mesh\":[1e999]}]}", std::string(100000, '['),
-      std::string(100000, '[') + std::string(100000, ']')};
+  const std::vector<std::string> cases = {"",
+                                          "{",
+                                          "[]",
+                                          "null",
+                                          "42",
+                                          "\"lobatto-solution/1\"",
+                                          "{\"format\":1}",
+                                          "{\"format\":null}",
+                                          "{\"format\":\"lobatto-solution/1\"}",
+                                          "{\"format\":\"lobatto-solution/1\",\"phases\":{}}",
+                                          "{\"format\":\"lobatto-solution/1\",\"phases\":7}",
+                                          "{\"format\":\"lobatto-solution/1\",\"phases\":[null]}",
+                                          "{\"phases\":[{\"mesh\":[]}]}",
+                                          "{\"phases\":[{\"mesh\":[1e999]}]}",
+                                          std::string(100000, '['),
+                                          std::string(100000, '[') + std::string(100000, ']')};
   for (const auto& s : cases) read_both(s, excerpt(s));
   // A state row narrower than state_names (read past the row in the warm start).
   json narrow = doc;
@@ -299,7 +408,8 @@ TEST(FuzzSettings, RandomNamesAndValues) {
   for (int c = 0; c < 3000; ++c) {
     Settings s({{"a", "1.5", ""}, {"n", "3", ""}, {"f", "true", ""}, {"x", r.pick(kNasty), ""}});
     try {
-      for (size_t k = r.below(4); k > 0; --k) s.set(r.chance(80) ? r.pick(names) : random_bytes(r, 6), random_value(r));
+      for (size_t k = r.below(4); k > 0; --k)
+        s.set(r.chance(80) ? r.pick(names) : random_bytes(r, 6), random_value(r));
     } catch (const InputError&) {
     }
     const std::string name = r.chance(90) ? r.pick(names) : random_bytes(r, 4);
@@ -310,10 +420,18 @@ TEST(FuzzSettings, RandomNamesAndValues) {
           EXPECT_TRUE(std::isfinite(d)) << name << "=" << s.text(name);
           break;
         }
-        case 1: s.integer(name); break;
-        case 2: s.flag(name); break;
-        case 3: s.text(name); break;
-        default: s.all(); break;
+        case 1:
+          s.integer(name);
+          break;
+        case 2:
+          s.flag(name);
+          break;
+        case 3:
+          s.text(name);
+          break;
+        default:
+          s.all();
+          break;
       }
     } catch (const InputError&) {
     } catch (const std::exception& e) {
@@ -324,7 +442,8 @@ TEST(FuzzSettings, RandomNamesAndValues) {
 
 TEST(FuzzSettings, IntegerOutOfRangeIsRejected) {
   Settings s({{"n", "3", ""}});
-  for (const char* v : {"2147483648", "-2147483649", "4294967297", "9223372036854775807", "99999999999999999999"}) {
+  for (const char* v :
+       {"2147483648", "-2147483649", "4294967297", "9223372036854775807", "99999999999999999999"}) {
     s.set("n", v);
     EXPECT_THROW(s.integer("n"), InputError) << v;
   }
@@ -346,11 +465,30 @@ int cli(std::vector<std::string> args) {
 
 TEST_F(Fuzz, SolveOptions) {
   const std::string valid = write("cli-valid.json", *valid_);
-  const std::string garbage = write("cli-garbage.json", "{\"format\":\"lobatto-solution/1\",\"phases\":[{}]}");
-  const std::vector<std::string> flags = {
-      "--case", "--set", "--transcription", "--solver", "--segments", "--solver-option", "--scaling",
-      "--verify", "--no-verify", "--guess", "--presolve", "--out", "--force", "--quiet", "--plot", "--refine",
-      "--refine-passes", "--mesh", "--bogus", "-", "--", "extra"};
+  const std::string garbage =
+      write("cli-garbage.json", "{\"format\":\"lobatto-solution/1\",\"phases\":[{}]}");
+  const std::vector<std::string> flags = {"--case",
+                                          "--set",
+                                          "--transcription",
+                                          "--solver",
+                                          "--segments",
+                                          "--solver-option",
+                                          "--scaling",
+                                          "--verify",
+                                          "--no-verify",
+                                          "--guess",
+                                          "--presolve",
+                                          "--out",
+                                          "--force",
+                                          "--quiet",
+                                          "--plot",
+                                          "--refine",
+                                          "--refine-passes",
+                                          "--mesh",
+                                          "--bogus",
+                                          "-",
+                                          "--",
+                                          "extra"};
   Rng r(20260104);
   for (int c = 0; c < 2000; ++c) {
     std::vector<std::string> args = {"lobatto", "solve", "nope"};
@@ -358,8 +496,10 @@ TEST_F(Fuzz, SolveOptions) {
       args.push_back(r.chance(95) ? r.pick(flags) : random_value(r));
       if (r.chance(85)) {
         const std::string& f = args.back();
-        if ((f == "--guess" || f == "--mesh") && r.chance(60)) args.push_back(r.chance(50) ? valid : garbage);
-        else args.push_back(random_value(r));
+        if ((f == "--guess" || f == "--mesh") && r.chance(60))
+          args.push_back(r.chance(50) ? valid : garbage);
+        else
+          args.push_back(random_value(r));
       }
     }
     std::string line;
@@ -373,10 +513,19 @@ TEST_F(Fuzz, SolveOptions) {
 }
 
 TEST_F(Fuzz, SolveOptionRegressions) {
-  for (const std::vector<std::string>& extra : std::vector<std::vector<std::string>>{
-           {"--refine-passes", "1e300"}, {"--refine-passes", "-1e300"}, {"--refine-passes", "0.5"},
-           {"--refine-passes", "3000000000"}, {"--refine", "1e999"}, {"--segments", "99999999999"},
-           {"--segments", ""}, {"--set", "=1"}, {"--guess", "/"}, {"--mesh", "/"}, {"--guess"}, {"--mesh", "."}}) {
+  for (const std::vector<std::string>& extra :
+       std::vector<std::vector<std::string>>{{"--refine-passes", "1e300"},
+                                             {"--refine-passes", "-1e300"},
+                                             {"--refine-passes", "0.5"},
+                                             {"--refine-passes", "3000000000"},
+                                             {"--refine", "1e999"},
+                                             {"--segments", "99999999999"},
+                                             {"--segments", ""},
+                                             {"--set", "=1"},
+                                             {"--guess", "/"},
+                                             {"--mesh", "/"},
+                                             {"--guess"},
+                                             {"--mesh", "."}}) {
     std::vector<std::string> args = {"lobatto", "solve", "nope"};
     args.insert(args.end(), extra.begin(), extra.end());
     EXPECT_EQ(cli(args), 2) << extra[0] << " " << (extra.size() > 1 ? extra[1] : "");
@@ -385,8 +534,8 @@ TEST_F(Fuzz, SolveOptionRegressions) {
   // 1e300 was an undefined conversion); now bad input before anything is solved or written.
   const std::string out = (*dir_ / "cli-out").string();
   for (const char* v : {"2.5", "0.5", "1e300"})
-    EXPECT_EQ(cli({"lobatto", "solve", "brachistochrone", "--segments", "3", "--no-verify", "--quiet", "--out", out,
-                   "--refine-passes", v}),
+    EXPECT_EQ(cli({"lobatto", "solve", "brachistochrone", "--segments", "3", "--no-verify", "--quiet",
+                   "--out", out, "--refine-passes", v}),
               2)
         << v;
   EXPECT_FALSE(fs::exists(out));
@@ -447,8 +596,9 @@ TEST(FuzzSweepGrid, RandomSpecs) {
 }
 
 TEST(FuzzSweepGrid, Regressions) {
-  for (const char* spec : {"g=1:2:0", "g=1:2:-1", "g=1:2:10001", "g=1:2:1e3", "g=1:2", "g=1:2:3:4", "g=nan:1:3",
-                           "g=1:inf:3", "g=1:1:2", "g=", "g=,", "g=1,,2", "=1", "g", "k k=1", "g=1,1"})
+  for (const char* spec :
+       {"g=1:2:0", "g=1:2:-1", "g=1:2:10001", "g=1:2:1e3", "g=1:2", "g=1:2:3:4", "g=nan:1:3", "g=1:inf:3",
+        "g=1:1:2", "g=", "g=,", "g=1,,2", "=1", "g", "k k=1", "g=1,1"})
     EXPECT_THROW(parse_grid({spec}), InputError) << spec;
   EXPECT_THROW(parse_grid({}), InputError);
   EXPECT_THROW(parse_grid({"g=1", "g=2"}), InputError);
@@ -488,16 +638,23 @@ TEST(FuzzSweepRecord, TruncatedAndMutated) {
   const auto back = parse_record(text);
   ASSERT_TRUE(back);
   EXPECT_EQ(record_json(*back), record_json(rec));
-  for (size_t n = 0; n < text.size(); ++n) EXPECT_FALSE(parse_record(text.substr(0, n))) << n;  // every truncation
+  for (size_t n = 0; n < text.size(); ++n)
+    EXPECT_FALSE(parse_record(text.substr(0, n))) << n;  // every truncation
   Rng r(20261214);
   for (int c = 0; c < 3000; ++c) {
     std::string t = text;
     for (size_t k = 1 + r.below(4); k > 0; --k) {
       const size_t at = r.below(t.size());
       switch (r.below(3)) {
-        case 0: t[at] = static_cast<char>(r.below(256)); break;
-        case 1: t.erase(at, 1 + r.below(8)); break;
-        default: t.insert(at, r.pick(kNasty)); break;
+        case 0:
+          t[at] = static_cast<char>(r.below(256));
+          break;
+        case 1:
+          t.erase(at, 1 + r.below(8));
+          break;
+        default:
+          t.insert(at, r.pick(kNasty));
+          break;
       }
     }
     try {
@@ -511,15 +668,17 @@ TEST(FuzzSweepRecord, TruncatedAndMutated) {
 // `sweep nope <random options>`: like `solve`, every value is parsed before the problem is
 // looked up, so the answer is always 2 and nothing is solved.
 TEST_F(Fuzz, SweepOptions) {
-  const std::vector<std::string> flags = {"--grid", "--case", "--set", "--transcription", "--solver", "--segments",
-                                          "--solver-option", "--presolve", "--no-verify", "--out", "--jobs",
-                                          "--bogus", "-", "--", "extra"};
+  const std::vector<std::string> flags = {
+      "--grid",     "--case",      "--set", "--transcription", "--solver", "--segments", "--solver-option",
+      "--presolve", "--no-verify", "--out", "--jobs",          "--bogus",  "-",          "--",
+      "extra"};
   Rng r(20261215);
   for (int c = 0; c < 1500; ++c) {
     std::vector<std::string> args = {"lobatto", "sweep", "nope"};
     for (size_t k = 1 + r.below(5); k > 0; --k) {
       args.push_back(r.chance(95) ? r.pick(flags) : random_value(r));
-      if (r.chance(85)) args.push_back(args.back() == "--grid" && r.chance(60) ? random_grid_spec(r) : random_value(r));
+      if (r.chance(85))
+        args.push_back(args.back() == "--grid" && r.chance(60) ? random_grid_spec(r) : random_value(r));
     }
     std::string line;
     for (const auto& a : args) line += " '" + excerpt(a) + "'";

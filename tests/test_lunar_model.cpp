@@ -36,14 +36,14 @@ double norm(const double a[3]) { return std::sqrt(dot(a, a)); }
 void cartesian_from_classical(const Classical& c, double mu, double r[3], double v[3]) {
   const double E = solve_kepler(c.M, c.e);
   const double p = c.a * (1.0 - c.e * c.e);
-  const double f = 2.0 * std::atan2(std::sqrt(1.0 + c.e) * std::sin(0.5 * E),
-                                    std::sqrt(1.0 - c.e) * std::cos(0.5 * E));
+  const double f =
+      2.0 * std::atan2(std::sqrt(1.0 + c.e) * std::sin(0.5 * E), std::sqrt(1.0 - c.e) * std::cos(0.5 * E));
   const double rn = p / (1.0 + c.e * std::cos(f));
   const double xp[2] = {rn * std::cos(f), rn * std::sin(f)};
   const double vs = std::sqrt(mu / p);
   const double vp[2] = {-vs * std::sin(f), vs * (c.e + std::cos(f))};
-  const double cO = std::cos(c.raan), sO = std::sin(c.raan), cw = std::cos(c.argp),
-               sw = std::sin(c.argp), ci = std::cos(c.i), si = std::sin(c.i);
+  const double cO = std::cos(c.raan), sO = std::sin(c.raan), cw = std::cos(c.argp), sw = std::sin(c.argp),
+               ci = std::cos(c.i), si = std::sin(c.i);
   const double P[3] = {cO * cw - sO * sw * ci, sO * cw + cO * sw * ci, sw * si};
   const double Q[3] = {-cO * sw - sO * cw * ci, -sO * sw + cO * cw * ci, cw * si};
   for (int k = 0; k < 3; ++k) {
@@ -186,9 +186,9 @@ TEST(AugmentedKepler, FirstDerivativesMatchFiniteDifferences) {
       double pp[3] = {p[0], p[1], p[2]}, pm[3] = {p[0], p[1], p[2]};
       pp[j] += h;
       pm[j] -= h;
-      const double fd = (solve_eccentric_longitude(pp[0], pp[1], pp[2]) -
-                         solve_eccentric_longitude(pm[0], pm[1], pm[2])) /
-                        (2.0 * h);
+      const double fd =
+          (solve_eccentric_longitude(pp[0], pp[1], pp[2]) - solve_eccentric_longitude(pm[0], pm[1], pm[2])) /
+          (2.0 * h);
       EXPECT_NEAR(K.v[j], fd, 1e-7 * std::max(1.0, std::abs(fd))) << j;
     }
   }
@@ -242,8 +242,8 @@ TEST(AugmentedKepler, NestedJetSecondDerivativesMatchFiniteDifferences) {
     const auto g = grad(p);
     const auto H = fd_hessian<3>(grad, p, 1e-5);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(K.v[i].a, g[i], 1e-14);      // outer first derivatives
-      EXPECT_NEAR(K.a.v[i], g[i], 1e-14);      // inner first derivatives
+      EXPECT_NEAR(K.v[i].a, g[i], 1e-14);  // outer first derivatives
+      EXPECT_NEAR(K.a.v[i], g[i], 1e-14);  // inner first derivatives
       for (int j = 0; j < 3; ++j) {
         EXPECT_NEAR(K.v[i].v[j], H[i][j], 1e-7 * std::max(1.0, std::abs(H[i][j]))) << i << j;
         EXPECT_NEAR(K.v[i].v[j], K.v[j].v[i], 1e-13);
@@ -265,8 +265,8 @@ TEST(Geometry, IdentitiesAndPaperInitialState) {
     EXPECT_NEAR(g.r_over_h, g.r / g.h, 1e-12 * g.r / g.h);  // p/r consistent with r(K)
     // true anomaly from L agrees with the one from Kepler's equation
     const double E = solve_kepler(c.M, c.e);
-    const double f = 2.0 * std::atan2(std::sqrt(1.0 + c.e) * std::sin(0.5 * E),
-                                      std::sqrt(1.0 - c.e) * std::cos(0.5 * E));
+    const double f =
+        2.0 * std::atan2(std::sqrt(1.0 + c.e) * std::sin(0.5 * E), std::sqrt(1.0 - c.e) * std::cos(0.5 * E));
     const double L = std::atan2(g.sinL, g.cosL);
     EXPECT_NEAR(angle_diff(L, c.raan + c.argp + f), 0.0, 1e-12);
   }
@@ -409,8 +409,7 @@ State rk4(F f, State y, double t_end, int steps) {
   return y;
 }
 
-const double kAccels[][3] = {
-    {0.01, 0.0, 0.0}, {0.0, 0.01, 0.0}, {0.0, 0.0, 0.01}, {0.003, -0.007, 0.005}};
+const double kAccels[][3] = {{0.01, 0.0, 0.0}, {0.0, 0.01, 0.0}, {0.0, 0.0, 0.01}, {0.003, -0.007, 0.005}};
 
 TEST(GaussEquations, RatesMatchCentralDifferenceOfCartesianFlow) {
   const double mu = 1.0;
@@ -431,8 +430,7 @@ TEST(GaussEquations, RatesMatchCentralDifferenceOfCartesianFlow) {
         const double diff = (k == 1) ? angle_diff(xp[k], xm[k]) : xp[k] - xm[k];
         const double fd = diff / (2.0 * dt);
         EXPECT_NEAR(rate[k], fd, 1e-6 * std::max(1.0, std::abs(fd)))
-            << "element " << k << " a=" << c.a << " e=" << c.e << " A=" << A[0] << "," << A[1]
-            << "," << A[2];
+            << "element " << k << " a=" << c.a << " e=" << c.e << " A=" << A[0] << "," << A[1] << "," << A[2];
       }
       // the perturbation part of dl/dt, isolated
       const auto g = geometry(x0.data(), mu);
@@ -514,8 +512,7 @@ TEST(Moon, VelocityIsDerivativeOfPositionAndAngularMomentumIsNormal) {
       // MCNR basis = S^T ECI
       double rq[3], vq[3];
       moon_state_mcnr(mo, t, rq, vq);
-      for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(S[k] * r[0] + S[3 + k] * r[1] + S[6 + k] * r[2], rq[k], 1e-12);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(S[k] * r[0] + S[3 + k] * r[1] + S[6 + k] * r[2], rq[k], 1e-12);
     }
   }
 }

@@ -33,7 +33,6 @@ struct TableRow {
 };
 void PrintTo(const TableRow& c, std::ostream* os) { *os << "case " << c.name; }
 
-
 class Table1 : public ::testing::TestWithParam<TableRow> {};
 
 // On the default mesh (gauss-lobatto-7, 40 + 30 graded segments): TOF within 1% of Table 1,
@@ -45,9 +44,11 @@ TEST_P(Table1, DefaultMeshReproducesThePaper) {
   ASSERT_EQ(o.result.status, SolveStatus::optimal) << o.result.message;
   const double t = tof(o), mass = 100 * o.summary.at("mass_ratio").get<double>();
   const double dep = o.summary.at("departure_days_after_perigee").get<double>();
-  std::printf("case %s: TOF %.4f d (paper %.2f, %+.2f%%), mass %.2f%% (paper %.1f), departure %.3f d, %d iterations\n",
-              row.name.c_str(), t, row.tof_days, 100 * (t / row.tof_days - 1), mass, row.mass_percent, dep,
-              o.result.iterations);
+  std::printf(
+      "case %s: TOF %.4f d (paper %.2f, %+.2f%%), mass %.2f%% (paper %.1f), departure %.3f d, %d "
+      "iterations\n",
+      row.name.c_str(), t, row.tof_days, 100 * (t / row.tof_days - 1), mass, row.mass_percent, dep,
+      o.result.iterations);
   EXPECT_NEAR(t, row.tof_days, 0.01 * row.tof_days);
   EXPECT_NEAR(mass, row.mass_percent, 0.2);
   EXPECT_GT(dep, 4.0);  // the best branch, about 5 days after perigee (the paper: 5.286 for A)
@@ -90,8 +91,8 @@ TEST(LunarTransfer, SwitchRadiusIsACoordinateChoice) {
     for (const std::string sr : {"20", "30"}) {
       const double t = tof(lunar("A", {{"ephemeris", eph}, {"switch_radius", sr}}, "", mesh));
       const double rel = std::abs(t / base - 1);
-      std::printf("ephemeris %s, switch %s R_M: TOF %.5f vs %.5f (%.4f%%)\n", eph.c_str(), sr.c_str(), t, base,
-                  100 * rel);
+      std::printf("ephemeris %s, switch %s R_M: TOF %.5f vs %.5f (%.4f%%)\n", eph.c_str(), sr.c_str(), t,
+                  base, 100 * rel);
       EXPECT_LT(rel, eph == "paper" ? 1e-3 : 1e-4);
     }
   }
@@ -116,12 +117,12 @@ TEST(LunarTransfer, UnitVectorControlsGiveTheSameOptimum) {
 
 TEST(LunarTransfer, InvalidSettingsAreRefused) {
   for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{{"isp", "0"},
-                                                                           {"final_radius", "0.5"},
-                                                                           {"initial_radius", "0.9"},
-                                                                           {"final_inclination", "181"},
-                                                                           {"initial_inclination", "-1"},
-                                                                           {"ephemeris", "de430"},
-                                                                           {"control", "quaternion"}}) {
+                                                                             {"final_radius", "0.5"},
+                                                                             {"initial_radius", "0.9"},
+                                                                             {"final_inclination", "181"},
+                                                                             {"initial_inclination", "-1"},
+                                                                             {"ephemeris", "de430"},
+                                                                             {"control", "quaternion"}}) {
     SolveRequest r;
     r.problem = "lunar-transfer";
     r.settings = {{k, v}};

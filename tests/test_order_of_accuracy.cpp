@@ -43,13 +43,16 @@ double error_at_segment_ends(const std::string& transcription, int segments, dou
 }
 
 double observed_order(const std::string& transcription, int n, double tf) {
-  const double e1 = error_at_segment_ends(transcription, n, tf), e2 = error_at_segment_ends(transcription, 2 * n, tf);
+  const double e1 = error_at_segment_ends(transcription, n, tf),
+               e2 = error_at_segment_ends(transcription, 2 * n, tf);
   std::printf("%s: N=%d error %.3e, 2N error %.3e, order %.2f\n", transcription.c_str(), n, e1, e2,
               std::log2(e1 / e2));
   return std::log2(e1 / e2);
 }
 
-TEST(OrderOfAccuracy, TrapezoidIsSecondOrder) { EXPECT_NEAR(observed_order("trapezoid", 100, 20.0), 2.0, 0.5); }
+TEST(OrderOfAccuracy, TrapezoidIsSecondOrder) {
+  EXPECT_NEAR(observed_order("trapezoid", 100, 20.0), 2.0, 0.5);
+}
 
 // The 3-stage Lobatto IIIA collocation: order 4.
 TEST(OrderOfAccuracy, HermiteSimpsonIsFourthOrder) {

@@ -52,7 +52,8 @@ TEST(PeriodicControls, BoundsWidenWhenTheSolutionSitsOnThem) {
   const SolveOutcome o = solve(heading_problem(2 * std::numbers::pi), request());
   ASSERT_TRUE(o.converged()) << o.result.message;
   EXPECT_NEAR(o.objective, 1.0, 1e-6);
-  EXPECT_NE(o.result.message.find("periodic control bounds widened: u of go"), std::string::npos) << o.result.message;
+  EXPECT_NE(o.result.message.find("periodic control bounds widened: u of go"), std::string::npos)
+      << o.result.message;
   for (const auto& u : o.trajectory.phases[0].controls)
     EXPECT_NEAR(std::sin(u[0]), -1.0, 1e-5);  // straight down, whichever window it landed in
 }
@@ -105,7 +106,10 @@ Problem timing_problem(double period, double t0 = 0.2) {
       .initial_time(0.0, 2.5, t0)
       .final_time(0.0, 4.0, t0 + 1.0)
       .initial({0.0})
-      .boundary("unit length", [](const auto*, const auto& t0, const auto*, const auto& tf, const auto*) { return tf - t0; }, 1.0, 1.0)
+      .boundary(
+          "unit length",
+          [](const auto*, const auto& t0, const auto*, const auto& tf, const auto*) { return tf - t0; }, 1.0,
+          1.0)
       .integral_cost([](const auto*, const auto* u, const auto&) { return 1e-3 * u[0] * u[0]; })
       .segments(20);
   PhaseTrajectory guess;  // the exact state for the initial window
@@ -128,7 +132,8 @@ TEST(PeriodicTime, ASolutionOnATimeBoundIsShiftedByAPeriod) {
   ASSERT_TRUE(o.converged()) << o.result.message;
   EXPECT_NEAR(o.trajectory.phases[0].time.front(), 1.9, 1e-5);
   EXPECT_NEAR(o.objective, -2.0 / std::numbers::pi, 1e-6);
-  EXPECT_NE(o.result.message.find("periodic time: the initial time of wait on its lower bound 0"), std::string::npos)
+  EXPECT_NE(o.result.message.find("periodic time: the initial time of wait on its lower bound 0"),
+            std::string::npos)
       << o.result.message;
 }
 
@@ -174,6 +179,7 @@ TEST(PeriodicControls, AFailedReSolveDoesNotReplaceAConvergedSolution) {
   std::printf("%s\n", o.result.message.c_str());
   ASSERT_TRUE(o.converged()) << o.result.message;
   EXPECT_NEAR(o.objective, 0.09, 1e-6);  // u = 0, on the window's lower bound
-  EXPECT_NE(o.result.message.find("kept the converged solution before it"), std::string::npos) << o.result.message;
+  EXPECT_NE(o.result.message.find("kept the converged solution before it"), std::string::npos)
+      << o.result.message;
   for (const auto& u : o.trajectory.phases[0].controls) EXPECT_NEAR(u[0], 0.0, 1e-6);
 }

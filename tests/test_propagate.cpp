@@ -79,7 +79,8 @@ TEST(Guess, ANonFiniteGuessIsRefusedByName) {
     test::solve_with(p, "trapezoid");
     FAIL() << "a NaN guess was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the initial guess is not finite: transfer: vr at point 0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("the initial guess is not finite: transfer: vr at point 0"),
+              std::string::npos)
         << e.what();
   }
 }

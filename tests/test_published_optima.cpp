@@ -13,8 +13,9 @@ struct Target {
   int segments;
   double tolerance;  // relative
 };
-void PrintTo(const Target& c, std::ostream* os) { *os << c.problem << "/" << c.transcription << "/" << c.segments; }
-
+void PrintTo(const Target& c, std::ostream* os) {
+  *os << c.problem << "/" << c.transcription << "/" << c.segments;
+}
 
 class PublishedOptimum : public ::testing::TestWithParam<Target> {};
 
@@ -25,28 +26,30 @@ TEST_P(PublishedOptimum, IsReached) {
   ASSERT_TRUE(o.problem.published_value());
   const double pub = *o.problem.published_value();
   const double rel = std::abs(o.objective - pub) / std::abs(pub);
-  std::printf("%s %s N=%d: %.8f vs %.8f (rel %.2e), iterations %d\n", t.problem.c_str(), t.transcription.c_str(),
-              t.segments, o.objective, pub, rel, o.result.iterations);
+  std::printf("%s %s N=%d: %.8f vs %.8f (rel %.2e), iterations %d\n", t.problem.c_str(),
+              t.transcription.c_str(), t.segments, o.objective, pub, rel, o.result.iterations);
   EXPECT_LT(rel, t.tolerance);
   EXPECT_LT(o.result.max_violation, 1e-7);
 }
 
 // Tolerances are the 1e-3, tighter where the mesh and the published digits allow
 // (r_f = 1.52528 and t_f = 1.80160 carry 6 digits).
-INSTANTIATE_TEST_SUITE_P(
-    FirstProblems, PublishedOptimum,
-    ::testing::Values(Target{"brachistochrone", "trapezoid", 60, 1e-4}, Target{"brachistochrone", "hermite-simpson", 20, 1e-5},
-                      Target{"brachistochrone", "gauss-lobatto-7", 10, 1e-5},
-                      Target{"bryson-denham", "trapezoid", 200, 1e-3}, Target{"bryson-denham", "hermite-simpson", 30, 1e-5},
-                      Target{"bryson-denham", "gauss-lobatto-7", 30, 1e-5},
-                      Target{"orbit-raising", "trapezoid", 100, 2e-4}, Target{"orbit-raising", "hermite-simpson", 40, 1e-5},
-                      Target{"orbit-raising", "gauss-lobatto-7", 20, 1e-5}),
-    [](const auto& info) {
-      std::string s = info.param.problem + "_" + info.param.transcription;
-      for (char& ch : s)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return s;
-    });
+INSTANTIATE_TEST_SUITE_P(FirstProblems, PublishedOptimum,
+                         ::testing::Values(Target{"brachistochrone", "trapezoid", 60, 1e-4},
+                                           Target{"brachistochrone", "hermite-simpson", 20, 1e-5},
+                                           Target{"brachistochrone", "gauss-lobatto-7", 10, 1e-5},
+                                           Target{"bryson-denham", "trapezoid", 200, 1e-3},
+                                           Target{"bryson-denham", "hermite-simpson", 30, 1e-5},
+                                           Target{"bryson-denham", "gauss-lobatto-7", 30, 1e-5},
+                                           Target{"orbit-raising", "trapezoid", 100, 2e-4},
+                                           Target{"orbit-raising", "hermite-simpson", 40, 1e-5},
+                                           Target{"orbit-raising", "gauss-lobatto-7", 20, 1e-5}),
+                         [](const auto& info) {
+                           std::string s = info.param.problem + "_" + info.param.transcription;
+                           for (char& ch : s)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
 
 TEST(Verification, ReintegrationMatchesAConvergedSolution) {
   const auto o = test::solve_named("orbit-raising", "gauss-lobatto-7", {20}, true);

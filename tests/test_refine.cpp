@@ -44,8 +44,8 @@ TEST(Refine, LunarFromThePapersMesh) {
   RefineOptions o;
   o.tolerance = 1e-6;
   const auto res = solve_refined(r, o, [](const RefinePass& p) {
-    std::printf("lunar pass %d: %d + %d segments, errors %.2e %.2e, TOF %.6f, %.2f s\n", p.pass, p.segments[0],
-                p.segments[1], p.max_error[0], p.max_error[1], p.objective, p.seconds);
+    std::printf("lunar pass %d: %d + %d segments, errors %.2e %.2e, TOF %.6f, %.2f s\n", p.pass,
+                p.segments[0], p.segments[1], p.max_error[0], p.max_error[1], p.objective, p.seconds);
   });
   EXPECT_TRUE(res.met);
   EXPECT_NEAR(res.outcome.objective, 33.710373, 5e-4 * 33.710373);

@@ -7,12 +7,11 @@
 // interpolated collocation states, which depend on the node values f(x_i, u_i, t_i).
 #pragma once
 
-#include <memory>
-#include <unordered_map>
-#include <string>
-#include <vector>
-
 #include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "framework/problem.h"
 #include "transcriptions/collocation_scheme.h"
@@ -58,10 +57,10 @@ class CollocationNlp : public TranscribedNlp {
   int hess_index(int a, int b);
 
   // Evaluation core. level 0: values, 1: + Jacobian, 2: + Hessian of the Lagrangian.
-  void eval_phase(int ip, const double* x, int level, double* g, double* jac, double* obj_grad,
-                  double* obj, double sigma, const double* lambda, double* hess);
-  void eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad,
-                      double* obj, double sigma, const double* lambda, double* hess);
+  void eval_phase(int ip, const double* x, int level, double* g, double* jac, double* obj_grad, double* obj,
+                  double sigma, const double* lambda, double* hess);
+  void eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad, double* obj,
+                      double sigma, const double* lambda, double* hess);
 
   Problem problem_;
   CollocationScheme scheme_;

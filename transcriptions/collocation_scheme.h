@@ -8,20 +8,19 @@
 // this form, so one NLP builder serves every scheme.
 #pragma once
 
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace lobatto {
 
 struct CollocationScheme {
   std::string name;
-  std::vector<double> s;          // point locations, s[0] = 0, s[P-1] = 1
-  std::vector<bool> is_node;      // state is an NLP variable at this point
+  std::vector<double> s;           // point locations, s[0] = 0, s[P-1] = 1
+  std::vector<bool> is_node;       // state is an NLP variable at this point
   std::vector<int> nodes, colloc;  // point indices of each kind
-  Eigen::MatrixXd A, B;           // colloc x nodes
-  Eigen::MatrixXd D, E;           // defects x nodes, defects x points
+  Eigen::MatrixXd A, B;            // colloc x nodes
+  Eigen::MatrixXd D, E;            // defects x nodes, defects x points
   std::vector<double> quadrature;  // weights on [0, 1] per point (integral costs)
   int order = 0;                   // order of accuracy at segment ends
 

@@ -1,6 +1,6 @@
 // Registers the three local collocation transcriptions.
-#include "transcriptions/transcription_registry.h"
 #include "transcriptions/collocation_nlp.h"
+#include "transcriptions/transcription_registry.h"
 
 namespace lobatto {
 
@@ -9,8 +9,8 @@ LOBATTO_REGISTER_TRANSCRIPTION("trapezoid", "trapezoidal rule, states and contro
 LOBATTO_REGISTER_TRANSCRIPTION("hermite-simpson",
                                "Hermite-Simpson, compressed; controls at nodes and midpoints (order 4)",
                                [] { return std::make_unique<LocalCollocation>(hermite_simpson_scheme()); });
-LOBATTO_REGISTER_TRANSCRIPTION("gauss-lobatto-7",
-                               "7th-degree Gauss-Lobatto of Herman & Conway, 7 LGL points per segment (order 12)",
-                               [] { return std::make_unique<LocalCollocation>(gauss_lobatto7_scheme()); });
+LOBATTO_REGISTER_TRANSCRIPTION(
+    "gauss-lobatto-7", "7th-degree Gauss-Lobatto of Herman & Conway, 7 LGL points per segment (order 12)",
+    [] { return std::make_unique<LocalCollocation>(gauss_lobatto7_scheme()); });
 
 }  // namespace lobatto

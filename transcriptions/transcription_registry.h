@@ -18,6 +18,6 @@ std::unique_ptr<Transcription> make_transcription(const std::string& name);
 
 }  // namespace lobatto
 
-#define LOBATTO_REGISTER_TRANSCRIPTION(name, description, factory)                      \
-  static const bool LOBATTO_CONCAT(lobatto_transcription_, __LINE__) =                  \
+#define LOBATTO_REGISTER_TRANSCRIPTION(name, description, factory)     \
+  static const bool LOBATTO_CONCAT(lobatto_transcription_, __LINE__) = \
       ::lobatto::transcription_registry().add(name, description, factory)

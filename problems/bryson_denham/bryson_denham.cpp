@@ -17,7 +17,8 @@ Problem make_bryson_denham(const Settings& s) {
       .time(0.0, 1.0)
       .initial({0, 1})
       .final({0, -1})
-      .path("x limit", [](auto x, auto, auto) { return x[0]; }, -kInf, l)
+      .path(
+          "x limit", [](auto x, auto, auto) { return x[0]; }, -kInf, l)
       .integral_cost([](auto, auto u, auto) { return 0.5 * u[0] * u[0]; })
       .segments(30);
   Problem p;

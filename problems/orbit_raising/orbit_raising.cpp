@@ -25,8 +25,10 @@ Problem make_orbit_raising(const Settings& s) {
       .controls({{"u1", -1.1, 1.1}, {"u2", -1.1, 1.1}})
       .time(0.0, s.number("tf"))
       .initial({1, 0, 0, 1})
-      .path("unit thrust", [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1]; }, 1, 1)
-      .final("circular", [](auto x, auto) { return x[3] - 1.0 / sqrt(x[0]); }, 0, 0)
+      .path(
+          "unit thrust", [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1]; }, 1, 1)
+      .final(
+          "circular", [](auto x, auto) { return x[3] - 1.0 / sqrt(x[0]); }, 0, 0)
       .final_state("vr", 0)
       .segments(40);
   PhaseTrajectory guess;  // r grows, thrust along the velocity

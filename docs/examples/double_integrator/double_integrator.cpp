@@ -36,7 +36,8 @@ Problem make_double_integrator(const Settings& s) {
       .final_time(0.1, 100, L / vmax)  // free final time: bounds, then a guess
       .initial({0, 0})
       .final({L, 0})
-      .path("speed limit", [](auto x, auto, auto) { return x[1]; }, -vmax, vmax)
+      .path(
+          "speed limit", [](auto x, auto, auto) { return x[1]; }, -vmax, vmax)
       .integral_cost([](auto, auto u, auto) { return 0.5 * u[0] * u[0]; })
       .segments(40);
 
