@@ -1,5 +1,6 @@
 add_executable(lobatto_tests
   test_collocation_scheme.cpp
+  test_collocation_kernels.cpp
   test_order_of_accuracy.cpp
   test_derivatives.cpp
   test_published_optima.cpp

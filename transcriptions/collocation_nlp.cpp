@@ -1,15 +1,14 @@
 #include "transcriptions/collocation_nlp.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstring>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
 
 #include "framework/errors.h"
 #include "framework/parallel_for.h"
+#include "transcriptions/internal/collocation_kernels.h"
 
 namespace lobatto {
 
@@ -34,61 +33,11 @@ struct PointEval {
   std::vector<double> Hp;  // nq packed lower triangles of m x m (SmoothFunction::hessians_packed)
 };
 
-// g = G^T w for a point's G (nq x m): a few dozen numbers, below what a general product pays off.
-void transposed_times(const Eigen::MatrixXd& G, const Eigen::VectorXd& w, Eigen::VectorXd& g) {
-  const int nq = static_cast<int>(G.rows()), m = static_cast<int>(G.cols());
-  g.resize(m);
-  for (int c = 0; c < m; ++c) {
-    const double* col = G.data() + static_cast<size_t>(c) * nq;
-    double sum = 0;
-    for (int q = 0; q < nq; ++q) sum += col[q] * w[q];
-    g[c] = sum;
-  }
-}
-
-// Kernels whose loops run over a problem's input or output count are compiled for each count up
-// to 16 (the loops then unrolled, their sums in registers) and picked from a table at run time;
-// entry 0 is the instance for any count. In instance_table(make), make.template operator()<D>()
-// returns the instance for D.
-template <class Make, int... D>
-constexpr auto instances_of(Make make, std::integer_sequence<int, D...>) {
-  return std::array{make.template operator()<0>(), make.template operator()<D + 1>()...};
-}
-template <class Make>
-constexpr auto instance_table(Make make) {
-  return instances_of(make, std::make_integer_sequence<int, 16>{});
-}
-
-// H = sum_q w_q H_q (m x m, column-major, both triangles) from the packed Hessians Hp. With m a
-// compile-time constant M the sum stays in registers and the unpacking is unrolled (0.6x the
-// time of the loop over a run-time m on the lunar points' ten inputs): instances for m <= 16.
-template <int M>
-void weighted_hessian_of(const double* __restrict Hp, const double* w, int nq, int m_rt,
-                         double* __restrict H) {
-  const int m = M > 0 ? M : m_rt;
-  const int np = m * (m + 1) / 2;
-  constexpr int kFixed = M * (M + 1) / 2;
-  double fixed[M > 0 ? kFixed : 1];
-  double* __restrict sum = fixed;
-  if constexpr (M == 0) {
-    thread_local std::vector<double> any;  // m > 16: per thread, not an allocation per call
-    any.resize(np);
-    sum = any.data();
-  }
-  std::fill(sum, sum + np, 0.0);
-  for (int q = 0; q < nq; ++q) {
-    const double wq = w[q];
-    if (wq == 0.0) continue;
-    const double* __restrict h = Hp + static_cast<size_t>(q) * np;
-    for (int k = 0; k < np; ++k) sum[k] += wq * h[k];
-  }
-  for (int a = 0, k = 0; a < m; ++a)
-    for (int b = 0; b <= a; ++b, ++k) H[a * m + b] = H[b * m + a] = sum[k];
-}
-constexpr auto kWeightedHessian = instance_table([]<int M>() { return &weighted_hessian_of<M>; });
-void weighted_hessian(const PointEval& e, const double* w, int nq, int m, Eigen::MatrixXd& Hz) {
+// Hz = sum_q w_q H_q (m x m) from a point's packed Hessians; scratch: for m > 16 (the kernel's).
+void weighted_hessian(const PointEval& e, const double* w, int nq, int m, Eigen::MatrixXd& Hz,
+                      std::vector<double>& scratch) {
   Hz.resize(m, m);
-  kWeightedHessian[m < static_cast<int>(kWeightedHessian.size()) ? m : 0](e.Hp.data(), w, nq, m, Hz.data());
+  kernels::weighted_hessian(e.Hp.data(), w, nq, m, Hz.data(), scratch);
 }
 }  // namespace
 
@@ -189,142 +138,6 @@ double magnitude_floor(double m, double lo, double hi) {
   return b > 1e-12 ? b : 1.0;
 }
 
-// Explicit vectors (GCC's and clang's vector extensions) for the chain's short loops below.
-// (Spelled out per width: GCC drops vector_size on a dependent alias template, silently.)
-template <int W>
-struct VecOf;
-template <>
-struct VecOf<8> {
-  typedef double type __attribute__((vector_size(64)));
-};
-template <>
-struct VecOf<4> {
-  typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct VecOf<1> {
-  typedef double type;
-};
-template <int W>
-using Vec = typename VecOf<W>::type;
-static_assert(sizeof(Vec<8>) == 8 * sizeof(double) && sizeof(Vec<4>) == 4 * sizeof(double));
-// Vectors move by reference only: passed or returned by value they change the calling convention
-// with the instruction set (GCC's -Wpsabi, in the build without -march=native).
-template <int W>
-void load(Vec<W>& v, const double* p) {
-  std::memcpy(&v, p, sizeof v);
-}
-template <int W>
-void store(double* p, const Vec<W>& v) {
-  std::memcpy(p, &v, sizeof v);
-}
-// out (rows x nv, row-major) = A Z with A (rows x depth) column-major of leading dimension lda
-// and Z the first depth rows of a row-major matrix with nv columns. The chain's products are
-// small (7 x 7 times 7 x 44 for the lunar problem): written out, each output entry is summed in
-// registers over the short depth (a state count, a compile-time constant: instances for up to 16
-// states, a loop beyond), on explicit vectors along the entries, two rows at a time.
-// Measured on the lunar segments: 2.6x faster than Eigen's product (which packs its operands
-// first), 3x faster than rank-1 updates, before the two rows (which gained a little more).
-constexpr int kMaxDepth = 48;  // depth is a state count: below the 48 inputs AD is compiled for
-// o[r * nv + b + l] = sum_k c[r][k] Z[k nv + b + l] for r < R, l < W.
-template <int R, int W, int D>
-void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv, int b,
-                  double* __restrict o) {
-  Vec<W> s[R]{};
-  for (int k = 0; k < depth; ++k) {
-    Vec<W> z;
-    load<W>(z, Z + static_cast<size_t>(k) * nv + b);
-    for (int r = 0; r < R; ++r) s[r] += c[r][k] * z;
-  }
-  for (int r = 0; r < R; ++r) store<W>(o + static_cast<size_t>(r) * nv + b, s[r]);
-}
-// Two rows at a time, as add_lower_xty below: each Z vector loaded serves two rows.
-template <int R, int D>
-void combine_rows(const double (&c)[2][D], const double* __restrict Z, int depth, int nv,
-                  double* __restrict o) {
-  int b = 0;
-  for (; b + 8 <= nv; b += 8) combine_rows<R, 8>(c, Z, depth, nv, b, o);
-  if (b + 4 <= nv) combine_rows<R, 4>(c, Z, depth, nv, b, o), b += 4;
-  for (; b < nv; ++b) combine_rows<R, 1>(c, Z, depth, nv, b, o);
-}
-template <int D>
-void row_combination(const double* A, int lda, int rows, int depth_rt, const double* __restrict Z, int nv,
-                     double* __restrict out) {
-  constexpr int kDepth = D > 0 ? D : kMaxDepth;
-  const int depth = D > 0 ? D : depth_rt;
-  double c[2][kDepth];  // local: the stores to out cannot alias it
-  int r = 0;
-  for (; r + 2 <= rows; r += 2) {
-    for (int l = 0; l < depth; ++l)
-      c[0][l] = A[r + static_cast<size_t>(l) * lda], c[1][l] = A[r + 1 + static_cast<size_t>(l) * lda];
-    combine_rows<2>(c, Z, depth, nv, out + static_cast<size_t>(r) * nv);
-  }
-  if (r < rows) {
-    for (int l = 0; l < depth; ++l) c[0][l] = A[r + static_cast<size_t>(l) * lda];
-    combine_rows<1>(c, Z, depth, nv, out + static_cast<size_t>(r) * nv);
-  }
-}
-
-// H (n x n, column-major) += X^T Y for X, Y (depth x n, row-major), on the lower triangle (and
-// the few entries above it that keep each column's loop on whole vectors). Two columns at a time
-// on explicit vectors (GCC's and clang's vector extensions), so that each X vector loaded serves
-// two sums: the compiler's own vectorisation of the one-column loop was bound by its loads (this
-// is 2x faster on the lunar Hessian's 44-wide blocks, the pass's largest product).
-// h[c * n + a + l] += sum_k X[k n + a + l] y[c][k] for c < 2, l < W.
-template <int W, int D>
-void add_two_columns(const double* __restrict X, const double (&y)[2][D], int depth, int n, int a,
-                     double* __restrict h) {
-  Vec<W> s0{}, s1{};
-  for (int k = 0; k < depth; ++k) {
-    Vec<W> x;
-    load<W>(x, X + static_cast<size_t>(k) * n + a);
-    s0 += x * y[0][k];
-    s1 += x * y[1][k];
-  }
-  Vec<W> h0, h1;
-  load<W>(h0, h + a);
-  load<W>(h1, h + n + a);
-  h0 += s0;
-  h1 += s1;
-  store<W>(h + a, h0);
-  store<W>(h + n + a, h1);
-}
-template <int D>
-void add_lower_xty(const double* __restrict X, const double* __restrict Y, int depth_rt, int n,
-                   double* __restrict H) {
-  constexpr int kDepth = D > 0 ? D : kMaxDepth;
-  const int depth = D > 0 ? D : depth_rt;
-  double y[2][kDepth];  // local: the stores to H cannot alias it
-  int b = 0;
-  for (; b + 2 <= n; b += 2) {
-    for (int k = 0; k < depth; ++k)
-      y[0][k] = Y[static_cast<size_t>(k) * n + b], y[1][k] = Y[static_cast<size_t>(k) * n + b + 1];
-    double* h = H + static_cast<size_t>(b) * n;
-    int a = b & ~7;
-    for (; a + 8 <= n; a += 8) add_two_columns<8>(X, y, depth, n, a, h);
-    if (a + 4 <= n) add_two_columns<4>(X, y, depth, n, a, h), a += 4;
-    for (; a < n; ++a) add_two_columns<1>(X, y, depth, n, a, h);
-  }
-  if (b < n) {  // the last column of an odd n
-    double* h = H + static_cast<size_t>(b) * n;
-    for (int k = 0; k < depth; ++k) y[0][k] = Y[static_cast<size_t>(k) * n + b];
-    for (int a = b & ~7; a < n; ++a) {
-      double sum = 0;
-      for (int k = 0; k < depth; ++k) sum += X[static_cast<size_t>(k) * n + a] * y[0][k];
-      h[a] += sum;
-    }
-  }
-}
-
-constexpr auto kRowCombination = instance_table([]<int D>() { return &row_combination<D>; });
-constexpr auto kAddLowerXty = instance_table([]<int D>() { return &add_lower_xty<D>; });
-void row_combination(const double* A, int lda, int rows, int depth, const double* Z, int nv, double* out) {
-  kRowCombination[depth < static_cast<int>(kRowCombination.size()) ? depth : 0](A, lda, rows, depth, Z, nv,
-                                                                                out);
-}
-void add_lower_xty(const double* X, const double* Y, int depth, int n, double* H) {
-  kAddLowerXty[depth < static_cast<int>(kAddLowerXty.size()) ? depth : 0](X, Y, depth, n, H);
-}
 }  // namespace
 
 // Evaluates the stacked per-point function q = [f, path..., L] at z.
@@ -945,6 +758,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     thread_local Eigen::VectorXd omega, eta;
     thread_local RowMatrix Jd, W, C;
     thread_local Eigen::MatrixXd Hz;
+    thread_local std::vector<double> hz_scratch;  // weighted_hessian's, for more than 16 inputs
     thread_local Eigen::VectorXd BF, EF;
     thread_local std::vector<Eigen::VectorXd> defect, alpha, wc;
     thread_local std::vector<RowMatrix> GZ;  // G_j Zp_j: the Jacobian pass's, and Zx's inputs
@@ -1087,7 +901,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       if (level == 2) continue;  // the Hessian needs Zx alone
       // GZ = G Zp: Zx is dense, the other rows of Zp select columns.
       GZ[j].resize(pd.nq, nv);
-      row_combination(col[ci].G.data(), pd.nq, pd.nq, nx, Z.data(), nv, GZ[j].data());
+      kernels::row_combination(col[ci].G.data(), pd.nq, pd.nq, nx, Z.data(), nv, GZ[j].data());
       add_rest_columns(GZ[j], col[ci].G, runs, runs_of(j, -1, runs), j);
     }
 
@@ -1169,15 +983,15 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       omega = h * alpha[j];
       for (int i = 0; i < pd.npath; ++i) omega[nx + i] += lambda[pd.path_row0 + (base + j) * pd.npath + i];
       wc[ci].noalias() = col[ci].G.leftCols(nx).transpose() * omega;
-      weighted_hessian(col[ci], omega.data(), pd.nq, m, Hz);
+      weighted_hessian(col[ci], omega.data(), pd.nq, m, Hz, hz_scratch);
       // Hs += Zp^T Hz Zp with Zp = [Zx; Zr]: Zx (the state rows) is dense, Zr selects columns, so
       // Zx^T Hxx Zx is the one matrix product; the Zr terms are block additions.
       const RowMatrix& Zx = Zx_of[ci];
       W.resize(nx, nv);
-      row_combination(Hz.data(), m, nx, nx, Zx.data(), nv, W.data());
-      add_lower_xty(Zx.data(), W.data(), nx, nv, Hs.data());
+      kernels::row_combination(Hz.data(), m, nx, nx, Zx.data(), nv, W.data());
+      kernels::add_lower_xty(Zx.data(), W.data(), nx, nv, Hs.data());
       C.resize(m - nx, nv);  // Hrx Zx
-      row_combination(Hz.data() + nx, m, m - nx, nx, Zx.data(), nv, C.data());
+      kernels::row_combination(Hz.data() + nx, m, m - nx, nx, Zx.data(), nv, C.data());
       const int k = runs_of(j, -1, runs);
       // Zr^T (Hrx Zx) and its transpose
       for (int p = 0; p < k; ++p)
@@ -1188,9 +1002,9 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       Tf += tk * C.row(m - 1 - nx).transpose();
       add_selected(Hs, T0.data(), Tf.data(), Hz, runs, k, j);  // Zr^T Hrr Zr
       // rr = alpha^T G Zp = (G^T alpha)^T [Zx; Zr]
-      transposed_times(col[ci].G, alpha[j], gw);
+      kernels::transposed_times(col[ci].G, alpha[j], gw);
       rr.resize(nv);
-      row_combination(gw.data(), 1, 1, nx, Zx.data(), nv, rr.data());
+      kernels::row_combination(gw.data(), 1, 1, nx, Zx.data(), nv, rr.data());
       add_rest_columns(rr, gw.transpose(), runs, k, j);
       rsum += rr.transpose();
     }
@@ -1199,11 +1013,11 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       eta = alpha[j];
       for (int ci = 0; ci < pd.nc; ++ci) eta.head(nx) += sc.B(ci, i) * wc[ci];
       omega = h * eta;
-      weighted_hessian(*pe[j], omega.data(), pd.nq, m, Hz);
+      weighted_hessian(*pe[j], omega.data(), pd.nq, m, Hz, hz_scratch);
       const int k = runs_of(j, i, runs);
       add_selected(Hs, T0.data(), Tf.data(), Hz, runs, k, j);  // a node's Zp is a selection
       // rr = eta^T G Zp, a scatter of G^T eta
-      transposed_times(pe[j]->G, eta, gw);
+      kernels::transposed_times(pe[j]->G, eta, gw);
       for (int p = 0; p < k; ++p) rsum.segment(runs[p].v, runs[p].n) += gw.segment(runs[p].z, runs[p].n);
       rsum[pd.lt0()] += (1 - pd.tau[base + j]) * gw[m - 1];
       rsum[pd.ltf()] += pd.tau[base + j] * gw[m - 1];
@@ -1224,6 +1038,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
     }
   // Path constraints at the nodes: Pm^T (sum lambda_i H_i) Pm, Pm mapping [X U t0 tf p] -> z.
   // Added after the segments, which assign their own runs of the Hessian.
+  std::vector<double> hz_scratch;  // weighted_hessian's, for more than 16 inputs
   if (level >= 2 && pd.npath > 0)
     for (int k = 0; k < pd.npts; ++k) {
       if (pd.xvar[k] < 0) continue;
@@ -1236,7 +1051,7 @@ void CollocationNlp::eval_phase(int ip, const double* x, int level, double* g, d
       Eigen::VectorXd wq = Eigen::VectorXd::Zero(pd.nq);
       for (int i = 0; i < pd.npath; ++i) wq[nx + i] = lambda[pd.path_row0 + k * pd.npath + i];
       Eigen::MatrixXd Hz;
-      weighted_hessian(node[k], wq.data(), pd.nq, m, Hz);
+      weighted_hessian(node[k], wq.data(), pd.nq, m, Hz, hz_scratch);
       const Eigen::MatrixXd Hl = Pm.transpose() * Hz * Pm;
       const std::vector<int>& pv = pd.point_vars[k];
       for (int a = 0; a < w; ++a)
