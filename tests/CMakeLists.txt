@@ -5,6 +5,7 @@ add_executable(lobatto_tests
   test_published_optima.cpp
   test_propagate.cpp
   test_lunar_model.cpp
+  test_lunar_dynamics.cpp
   test_lunar_transfer.cpp
   test_refine.cpp
   test_solvers.cpp

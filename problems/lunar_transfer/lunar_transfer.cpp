@@ -1,15 +1,20 @@
 // The optimal low-thrust Earth-moon transfer of Herman & Conway (1998): two phases in
 // equinoctial elements, the moon on its eccentric inclined Keplerian orbit, third-body gravity
 // in both phases, minimum total time.
+//
+// The physics is in lunar_model.h; the equations of motion in lunar_dynamics.h (plain, one step
+// per equation of the paper). The phases here use the same equations in their narrowed form
+// (lunar_dynamics_narrowed.h), which is only faster: a problem never needs that narrowing.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 
 #include "framework/errors.h"
-#include "framework/input_subset.h"
 #include "framework/propagate.h"
 #include "framework/registry.h"
+#include "problems/lunar_transfer/lunar_dynamics.h"
+#include "problems/lunar_transfer/lunar_dynamics_narrowed.h"
 #include "problems/lunar_transfer/lunar_model.h"
 
 namespace lobatto {
@@ -17,206 +22,15 @@ namespace {
 
 using std::numbers::pi;
 
-// Canonical units of the paper: mu = 1 in each phase.
-constexpr double kLuEarth = 6378.0, kTuEarth = 806.8;  // km, s
-constexpr double kLuMoon = 1738.0, kTuMoon = 1035.0;
-constexpr double kG0 = 9.81e-3;  // km/s^2
-constexpr double kDay = 86400.0;
-constexpr double kAccEarth = kLuEarth / (kTuEarth * kTuEarth);  // km/s^2 per Earth unit
-constexpr double kAccMoon = kLuMoon / (kTuMoon * kTuMoon);
-constexpr double kVelEarth = kLuEarth / kTuEarth, kVelMoon = kLuMoon / kTuMoon;
-// mu_M / mu_E implied by the two unit systems (each has mu = 1).
-constexpr double kMuMoonInEarthUnits = (kLuMoon * kLuMoon * kLuMoon / (kTuMoon * kTuMoon)) /
-                                       (kLuEarth * kLuEarth * kLuEarth / (kTuEarth * kTuEarth));
-
-enum class ControlKind { angles, unit_vector };
-
-struct Model {
-  lunar::MoonOrbit moon;
-  double S[9];  // moon-plane (MCNR) basis -> ECI
-  bool third_body = true;
-  double exhaust_earth = 0, exhaust_moon = 0;  // c = g0 Isp in each phase's units
-  ControlKind control = ControlKind::angles;
-};
-
-// Thrust acceleration Gamma u in (radial, transverse, normal), from w = (Gamma, alpha, beta) or
-// w = (Gamma, u_R, u_T, u_N).
-template <class S>
-std::array<S, 3> thrust_of_angles(const std::array<S, 3>& w) {
-  const S ca = cos(w[1]);
-  return {w[0] * (ca * sin(w[2])), w[0] * (ca * cos(w[2])), w[0] * sin(w[1])};
-}
-template <class S>
-std::array<S, 3> thrust_of_unit_vector(const std::array<S, 4>& w) {
-  return {w[0] * w[1], w[0] * w[2], w[0] * w[3]};
-}
-
-// dx/dt = n e_l + B (a_third + a_thrust) (Eqs. 12-17) and dGamma/dt = Gamma^2 / c: affine in the
-// thrust acceleration, which depends on Gamma and the controls alone, while everything else (the
-// orbit geometry with its Kepler solve, B, the third body) depends on the orbit and the time
-// alone. Each part is differentiated on its own inputs, 7 and 3 (or 4) of the 10
-// (framework/input_subset.h): a third of the work of the second derivatives in 10-wide
-// arithmetic. `orbit_part` returns the drift n e_l + B a_third, then B (6 x 3, row-major).
-template <class T, class OrbitPart>
-void equations_of_motion(const Model& m, const T* x, const T* u, const T& t, double exhaust,
-                         const OrbitPart& orbit_part, T* dx) {
-  // By address, the rates written in place: no copies of the (for second derivatives 66-number) jets.
-  const auto orbit_and_time = input_refs(x[0], x[1], x[2], x[3], x[4], x[5], t);
-  if (m.control == ControlKind::unit_vector)
-    affine_on_input_subsets(
-        orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1], u[2]),
-        [](const auto& w) { return thrust_of_unit_vector(w); }, dx);
-  else
-    affine_on_input_subsets(
-        orbit_and_time, orbit_part, input_refs(x[6], u[0], u[1]),
-        [](const auto& w) { return thrust_of_angles(w); }, dx);
-  dx[6] = x[6] * x[6] / exhaust;
-}
-
-// The orbit part of the dynamics for either phase: moon(t) is the moon's position at time t (on
-// the phase's basis and in its units) and third_body(r, cosL, sinL, e, |r_EM|^2, k_EM, acc) the
-// third-body acceleration on the local frame (lunar_model.h, third_body_local_*).
-template <class S, class Moon, class ThirdBody>
-std::array<S, 6 + 18> orbit_part(const std::array<S, 7>& w, bool with_third_body, const Moon& moon,
-                                 const ThirdBody& third_body) {
-  // Within it, narrower again: the geometry (with the Kepler solve) and B's in-plane entries
-  // depend on (a, l, P1, P2) alone; B's normal column is their product with functions of the
-  // other elements; the moon seen from the spacecraft's equinoctial frame depends on (Q1, Q2, t).
-  const auto gv = on_input_subset(input_refs(w[0], w[1], w[2], w[3]), [](const auto& v) {
-    const auto g = lunar::geometry(v.data(), 1.0);  // one Kepler solve per evaluation
-    std::decay_t<decltype(v[0])> B[lunar::kGaussEntries];
-    lunar::gauss_matrix_in_plane(g, v.data(), B);
-    return std::array{
-        g.r,  g.cosL, g.sinL, g.n, g.r_over_h * g.cosL, g.r_over_h * g.sinL, B[0], B[1], B[2], B[3],
-        B[5], B[6],   B[8],   B[9]};
-  });
-  const S &r = gv[0], &cosL = gv[1], &sinL = gv[2];
-  S B[lunar::kGaussEntries];
-  constexpr int kInPlane[8] = {0, 1, 2, 3, 5, 6, 8, 9};
-  for (int e = 0; e < 8; ++e) B[kInPlane[e]] = gv[6 + e];
-  lunar::gauss_matrix_normal(gv[4], gv[5], w.data(), B);
-  std::array<S, 6 + 18> o;
-  const S zero = gv[3] * 0.0;
-  for (auto& e : o) e = zero;
-  o[1] = gv[3];  // the mean motion
-  if (with_third_body) {
-    // e = R^T r_EM (Eq. 25), |r_EM|^2 and |r_EM|^-3
-    const auto mv = on_input_subset(input_refs(w[4], w[5], w[6]), [&](const auto& v) {
-      using V = std::decay_t<decltype(v[0])>;
-      V R[9];
-      lunar::rotation_R(v[0], v[1], R);
-      const auto rm = on_input_subset(input_refs(v[2]), [&](const auto& t) {
-        using std::sqrt;
-        const auto p = moon(t[0]);
-        const auto p2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
-        return std::array{p[0], p[1], p[2], p2, 1.0 / (p2 * sqrt(p2))};
-      });
-      std::array<V, 5> out;
-      for (int j = 0; j < 3; ++j) out[j] = R[j] * rm[0] + R[3 + j] * rm[1] + R[6 + j] * rm[2];
-      out[3] = rm[3];
-      out[4] = rm[4];
-      return out;
-    });
-    S acc[3];
-    third_body(r, cosL, sinL, mv.data(), mv[3], mv[4], acc);
-    lunar::add_gauss_matrix_times(B, acc[0], acc[1], acc[2], o.data());
-  }
-  // B's non-zero entries (lunar_model.h) in the dense 6 x 3 matrix.
-  constexpr int kAt[lunar::kGaussEntries] = {0, 1, 3, 4, 5, 6, 7, 8, 9, 10, 11, 14, 17};
-  for (int e = 0; e < lunar::kGaussEntries; ++e) o[6 + kAt[e]] = B[e];
-  return o;
-}
-
-// Earth-centred inertial, Earth canonical units, t in Earth TU since lunar perigee.
-struct EarthDeparture {
-  std::shared_ptr<const Model> m;
-  template <class T>
-  void operator()(const T* x, const T* u, const T& t, T* dx) const {
-    equations_of_motion(
-        *m, x, u, t, m->exhaust_earth,
-        [this](const auto& w) {
-          return orbit_part(
-              w, m->third_body,
-              [this](const auto& t) {
-                std::array<std::decay_t<decltype(t)>, 3> rm;
-                lunar::moon_position(m->moon, m->S, t, rm.data());
-                return rm;
-              },
-              [this](const auto& r, const auto& cL, const auto& sL, const auto* e, const auto& rm2,
-                     const auto& inv_rm3, auto* acc) {
-                const double mu = m->moon.mu_moon;
-                lunar::third_body_local_earth_phase(r, cL, sL, e, rm2, mu * inv_rm3, mu, acc);
-              });
-        },
-        dx);
-  }
-};
-
-// Moon-centred, non-rotating, on the moon's orbital-plane basis; moon units, t in moon TU.
-struct LunarArrival {
-  std::shared_ptr<const Model> m;
-  template <class T>
-  void operator()(const T* x, const T* u, const T& t, T* dx) const {
-    equations_of_motion(
-        *m, x, u, t, m->exhaust_moon,
-        [this](const auto& w) {
-          return orbit_part(
-              w, m->third_body,
-              [this](const auto& t) {
-                std::array<std::decay_t<decltype(t)>, 3> rm;
-                lunar::moon_position_mcnr(m->moon, t * (kTuMoon / kTuEarth), rm.data());  // Eq. (26a)
-                for (auto& c : rm) c = c * (kLuEarth / kLuMoon);
-                return rm;
-              },
-              [this](const auto& r, const auto& cL, const auto& sL, const auto* e, const auto& rm2,
-                     const auto& inv_rm3, auto* acc) {
-                const double mu = 1.0 / m->moon.mu_moon;
-                lunar::third_body_local_moon_phase(r, cL, sL, e, rm2, mu * inv_rm3, mu, acc);
-              });
-        },
-        dx);
-  }
-};
-
-// Continuity of absolute position, velocity, thrust acceleration and time (Eqs. 31-35), in
-// Earth units on the ECI basis.
-struct PhaseLink {
-  std::shared_ptr<const Model> m;
-  // Each term depends on one phase's orbit or on the time alone: differentiated on those 6, 6
-  // and 1 inputs instead of all 16 (framework/input_subset.h).
-  template <class T>
-  void operator()(const T* xe, const T& te, const T* xm, const T& tm, const T*, T* out) const {
-    const auto state = [](const auto& w) {  // position and velocity from (a, l, P1, P2, Q1, Q2)
-      using S = std::decay_t<decltype(w[0])>;
-      std::array<S, 6> rv;
-      lunar::position_velocity(w.data(), 1.0, rv.data(), rv.data() + 3);
-      return rv;
-    };
-    const auto earth = on_input_subset(input_refs(xe[0], xe[1], xe[2], xe[3], xe[4], xe[5]), state);
-    // The moon-centred state on the ECI basis, in Earth units.
-    const auto moon_centred =
-        on_input_subset(input_refs(xm[0], xm[1], xm[2], xm[3], xm[4], xm[5]), [this, &state](const auto& w) {
-          const auto rv = state(w);
-          auto eci = rv;
-          const double* S = m->S;
-          for (int i = 0; i < 3; ++i) {
-            eci[i] = (S[3 * i] * rv[0] + S[3 * i + 1] * rv[1] + S[3 * i + 2] * rv[2]) * (kLuMoon / kLuEarth);
-            eci[3 + i] =
-                (S[3 * i] * rv[3] + S[3 * i + 1] * rv[4] + S[3 * i + 2] * rv[5]) * (kVelMoon / kVelEarth);
-          }
-          return eci;
-        });
-    const auto moon = on_input_subset(input_refs(te), [this](const auto& w) {
-      using S = std::decay_t<decltype(w[0])>;
-      std::array<S, 6> rv;
-      lunar::moon_state(m->moon, w[0], rv.data(), rv.data() + 3);
-      return rv;
-    });
-    for (int i = 0; i < 6; ++i) out[i] = earth[i] - moon[i] - moon_centred[i];
-    out[6] = xe[6] - xm[6] * (kAccMoon / kAccEarth);
-    out[7] = te - tm * (kTuMoon / kTuEarth);
-  }
-};
+using lunar::ControlKind;
+using lunar::Model;
+// Units: each phase in its own canonical units, mu = 1 (lunar_dynamics.h).
+using lunar::kAccEarth, lunar::kAccMoon, lunar::kDay, lunar::kG0, lunar::kTuEarth, lunar::kTuMoon,
+    lunar::kVelEarth, lunar::kVelMoon, lunar::kMuMoonInEarthUnits;
+// The dynamics of the two phases and their link, in the narrowed (fast) form.
+using EarthDeparture = lunar::narrowed::EarthDepartureDynamics;
+using LunarArrival = lunar::narrowed::LunarArrivalDynamics;
+using PhaseLink = lunar::narrowed::PhaseContinuity;
 
 std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
   return {{"a", a_lo, a_hi}, {"l", -2000, 2000}, {"P1", -0.7, 0.7},        {"P2", -0.7, 0.7},
@@ -227,8 +41,7 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
 // beta ~ pi, on arrival) and spans `turns` full turns; beta is periodic, so where the optimal
 // steering sweeps through a bound (the arrival at some Isp / final radius / inclination
 // settings), solve() widens the range and re-solves (framework/solve.h). One turn is what the
-// paper's cases need; starting wider was measured to slow case A (20 -> 32-36 iterations) and to
-// move case D to a worse local optimum.
+// paper's cases need; a wider start slows them and can end in a worse local optimum.
 std::vector<VariableSpec> controls(ControlKind k, double beta_centre, double turns) {
   if (k == ControlKind::angles)
     return {{"alpha", -pi / 2, pi / 2},
@@ -259,6 +72,7 @@ Problem make_lunar_transfer(const Settings& s) {
   const double switch_radius = s.number("switch_radius"), departure_guess = s.number("departure_guess");
   const std::string eph = s.text("ephemeris"), ctl = s.text("control");
 
+  // The model: the moon's orbit, third body on or off, c = g0 Isp in each phase's units.
   auto model = std::make_shared<Model>();
   model->moon.inclination = inc_moon * pi / 180.0;
   // mu_M / mu_E as implied by the paper's two canonical unit systems (each with mu = 1).
@@ -272,9 +86,10 @@ Problem make_lunar_transfer(const Settings& s) {
   model->control = ctl == "angles" ? ControlKind::angles : ControlKind::unit_vector;
   const ControlKind ck = model->control;
 
-  const double q2_0 = std::tan(inc0 * pi / 360.0), q2_f = std::tan(incf * pi / 360.0);
+  const double q2_0 = std::tan(inc0 * pi / 360.0), q2_f = std::tan(incf * pi / 360.0);  // Eq. (4)
   const double days_e = kDay / kTuEarth, days_m = kDay / kTuMoon;
 
+  // Departure: from the initial circular orbit (l free), within 40 days of lunar perigee.
   Phase earth("earth-departure", EarthDeparture{model});
   earth.states(states(1.0, 120.0, 1e-2))
       .controls(controls(ck, 0.0, 1))
@@ -283,6 +98,7 @@ Problem make_lunar_transfer(const Settings& s) {
       .final_time(0.0, 120.0 * days_e)
       .segments(40)
       .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")));
+  // Arrival: from the switch radius about the moon to the final circular orbit (l free).
   Phase moon("lunar-arrival", LunarArrival{model});
   moon.states(states(1.0, 200.0, 1.0))
       .controls(controls(ck, pi, 1))
@@ -339,10 +155,11 @@ Problem make_lunar_transfer(const Settings& s) {
     for (double& t : gm.time) t += shift;
     earth.guess(ge);
     moon.guess(gm);
-    // The default meshes resolve cases A-D, whose guesses make up to 8.8 revolutions about the
-    // Earth and 15.3 about the moon; settings that lengthen the spirals well beyond (lower
-    // thrust, a lower final orbit) get proportionally more segments, so that the resolution per
-    // revolution stays. The references carry a margin of ~8% so that A-D keep their meshes.
+    // The default meshes are for cases A-D (their guesses' revolutions: docs/lunar-transfer.md,
+    // "Mesh"); settings that lengthen the spirals well beyond (lower thrust, a lower final orbit)
+    // get proportionally more segments, so that the resolution per revolution stays. The
+    // reference counts carry a margin so that A-D keep their meshes (tests/test_lunar_transfer.cpp,
+    // DefaultMeshScalesWithTheRevolutions).
     const double revs_earth = (ge.states.back()[1] - ge.states.front()[1]) / (2 * pi);
     const double revs_moon = (gm.states.back()[1] - gm.states.front()[1]) / (2 * pi);
     earth.default_mesh_scale(std::max(1.0, revs_earth / 9.5));
@@ -357,11 +174,14 @@ Problem make_lunar_transfer(const Settings& s) {
 
   Problem p;
   p.add(std::move(earth)).add(std::move(moon));
+  // The phases meet: position, velocity, thrust acceleration and time continuous (Eqs. 31-35).
   p.link("earth-departure", "lunar-arrival", "position, velocity, thrust, time", 8, PhaseLink{model},
          std::vector<double>(8, 0.0), std::vector<double>(8, 0.0));
+  // Minimum total time, departure to arrival.
   p.minimize(endpoint_objective("time of flight, days", [](const auto& e) {
     return (e.final_time(1) * kTuMoon - e.initial_time(0) * kTuEarth) * (1.0 / kDay);
   }));
+  // Table 1's columns.
   p.summary([gamma0](const Trajectory& t) {
     const auto& e = t.phases[0];
     const auto& m = t.phases[1];
