@@ -36,9 +36,6 @@ set(LOBATTO_PUBLIC_HEADERS
   framework/problem_file.h framework/problem_registry.h framework/propagate.h
   framework/second_order_jet.h framework/setting_domain.h framework/settings.h
   framework/smooth_function.h framework/trajectory.h
-  # compatibility: old paths that forward to the new ones
-  framework/registry.h framework/solve.h framework/refine.h framework/solution_io.h
-  framework/output_folder.h
   transcriptions/transcription.h transcriptions/transcription_registry.h
   solvers/solver.h solvers/solver_registry.h solvers/presolve_registry.h
   driver/solve.h driver/refine.h driver/solution_io.h driver/output_folder.h
@@ -49,6 +46,11 @@ foreach(header ${LOBATTO_PUBLIC_HEADERS})
   install(FILES ${PROJECT_SOURCE_DIR}/${header} DESTINATION include/lobatto/${_lobatto_dir})
 endforeach()
 unset(_lobatto_dir)
+# Compatibility: the old paths, which forward to the new ones (docs/architecture.md, "Migration").
+# They live in compat/ so that framework/ itself never includes a layer above it, and install
+# into include/lobatto/framework/ beside the model's headers, where code written against them looks.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/compat/framework/ DESTINATION include/lobatto/framework
+        FILES_MATCHING PATTERN "*.h")
 
 install(EXPORT lobattoTargets NAMESPACE lobatto:: FILE lobattoTargets.cmake
         DESTINATION ${LOBATTO_INSTALL_CMAKEDIR})

@@ -21,7 +21,8 @@ add_executable(lobatto_tests
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
 )
-target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# compat/: the old header paths, which the tests (written against them) keep using.
+target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/compat)
 target_compile_definitions(lobatto_tests PRIVATE LOBATTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lobatto_tests PRIVATE lobatto GTest::gtest_main)
 include(GoogleTest)

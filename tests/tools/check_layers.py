@@ -4,9 +4,9 @@
 Layers, bottom to top: the model (framework/); transcriptions/, solvers/ and problems/, each on
 the model alone (never on each other); the driver (driver/); the commands (apps/, bench/) and the
 Python extension (python/, which may also run the command line of apps/). A file may include
-headers of its own folder and of the layers below. The compatibility headers (old paths that
-forward to a header's new place, kept for code written out of tree) are not to be included by
-the library's own files.
+headers of its own folder and of the layers below. The compatibility headers (compat/: old paths
+that forward to a header's new place, kept for code written out of tree, installed beside the
+model's headers) are not to be included by the library's own files.
 
 Usage: check_layers.py SOURCE_DIR      exit 0 when clean, 1 listing each violation.
 """
@@ -39,8 +39,6 @@ def violations(root):
                     target = header.split("/")[0]
                     if target not in RANK:
                         continue  # a system or third-party header
-                    if rel in COMPATIBILITY:
-                        continue  # forwards to the new path, by design
                     if header in COMPATIBILITY:
                         found.append("%s includes %s, a compatibility header; include its new path" % (rel, header))
                     elif target == folder or target in EXTRA.get(folder, set()):

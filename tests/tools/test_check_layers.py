@@ -31,7 +31,7 @@ def test_upward_sibling_and_compatibility_includes_fail(tmp_path):
         "transcriptions/t.cpp": '#include "solvers/solver.h"\n',
         "bench/b.cpp": '#include "apps/arguments.h"\n',
         "driver/d.cpp": '#include "framework/registry.h"\n',
-        "framework/registry.h": '#include "solvers/solver_registry.h"\n',  # itself exempt
+        "compat/framework/registry.h": '#include "solvers/solver_registry.h"\n',  # not a layer
     })
     found = check_layers.violations(root)
     assert len(found) == 4, found

@@ -1,0 +1,6 @@
+// Compatibility: this header moved to driver/solution_io.h (docs/architecture.md, "Migration"). It lives
+// in compat/ and is installed as framework/solution_io.h, so that code written against the old path keeps
+// compiling while framework/ itself never includes a layer above it.
+#pragma once
+
+#include "driver/solution_io.h"

@@ -1,5 +1,0 @@
-// Compatibility: this header moved to driver/solve.h (docs/architecture.md, "Migration"). Code
-// written against the old path keeps compiling; the library's own files include the new one.
-#pragma once
-
-#include "driver/solve.h"
