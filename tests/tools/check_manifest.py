@@ -28,18 +28,24 @@ def problems(manifest_path, expected):
     files = m.get("files")
     if not isinstance(files, dict) or not isinstance(m.get("written_by"), str):
         return ["%s lacks files or written_by" % manifest_path]
+    out = ["%s%s" % (name, why) for name, why in mismatches(os.path.dirname(manifest_path), files)]
+    out += ["%s is not in the manifest" % n for n in expected if n not in files]
+    return out
+
+
+def mismatches(folder, files):
+    """(name, why) for each file of a manifest's `files` that is missing or differs in size or
+    checksum (also solution.json's own `files`, tests/tools/check_solution.py)."""
     out = []
-    folder = os.path.dirname(manifest_path)
     for name, entry in files.items():
         try:
             with open(os.path.join(folder, name), "rb") as f:
                 data = f.read()
         except OSError as e:
-            out.append("%s: %s" % (name, e))
+            out.append((name, ": %s" % e))
             continue
-        if len(data) != entry.get("bytes") or fnv1a64(data) != entry.get("fnv1a64"):
-            out.append("%s does not match the manifest (another run's file, or cut short)" % name)
-    out += ["%s is not in the manifest" % n for n in expected if n not in files]
+        if not isinstance(entry, dict) or len(data) != entry.get("bytes") or fnv1a64(data) != entry.get("fnv1a64"):
+            out.append((name, " does not match the manifest (another run's file, or cut short)"))
     return out
 
 

@@ -13,7 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_manifest import fnv1a64  # noqa: E402
+from check_manifest import mismatches  # noqa: E402
 
 STATUSES = {"optimal", "acceptable", "infeasible", "iteration_limit", "time_limit", "interrupted", "failed"}
 TOP = {"format": str, "problem": str, "case": str, "settings": dict, "transcription": str, "solver": str,
@@ -113,17 +113,7 @@ def check_files(s, folder):
         return []
     if not isinstance(files, dict):
         return ["files is not an object"]
-    bad = []
-    for name, entry in files.items():
-        try:
-            with open(os.path.join(folder, name), "rb") as f:
-                data = f.read()
-        except OSError as e:
-            bad.append("files.%s: %s" % (name, e))
-            continue
-        if not isinstance(entry, dict) or len(data) != entry.get("bytes") or fnv1a64(data) != entry.get("fnv1a64"):
-            bad.append("files.%s: %s does not match the solution's manifest" % (name, name))
-    return bad
+    return ["files.%s: %s%s" % (name, name, why) for name, why in mismatches(folder, files)]
 
 
 def main(argv):
