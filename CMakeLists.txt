@@ -78,6 +78,12 @@ lobatto_layer(lobatto_model
 lobatto_layer(lobatto_transcriptions
   transcriptions/collocation_nlp.cpp
   transcriptions/collocation_scheme.cpp
+  transcriptions/internal/collocation_assembly.cpp
+  transcriptions/internal/collocation_structure.cpp
+  transcriptions/internal/endpoint_blocks.cpp
+  transcriptions/internal/phase_layout.cpp
+  transcriptions/internal/point_evaluation.cpp
+  transcriptions/internal/segment_maths.cpp
   transcriptions/local_collocation.cpp
   transcriptions/transcription_registry.cpp)
 target_link_libraries(lobatto_transcriptions PUBLIC lobatto_model)

@@ -7,6 +7,8 @@ if(LOBATTO_SANITIZE)
   set(LOBATTO_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
                              -fno-sanitize-recover=undefined)
   add_compile_options(${LOBATTO_SANITIZE_FLAGS})
+  # The collocation NLP's invariant checks (transcriptions/internal/invariants.h), as in Debug.
+  add_compile_definitions(LOBATTO_CHECK_INVARIANTS)
   add_link_options(${LOBATTO_SANITIZE_FLAGS})
   # For ctest (every test) and the test discovery at build time.
   set(LOBATTO_SANITIZE_ENV

@@ -28,20 +28,26 @@ inline int resolve_threads(int threads) {
 // when all have returned. False (nothing run) when the pool is busy or the caller is inside it.
 bool run_on_pool(int workers, const std::function<void()>& task);
 
+// The number of threads parallel_for(n, threads, ...) runs on: workers are numbered below it.
+inline int parallel_workers(int n, int threads) { return std::max(1, std::min(resolve_threads(threads), n)); }
+
+// Runs body(i, worker) for i in [0, n), where worker (below parallel_workers(n, threads)) numbers
+// the thread running it during this call, so that a caller can give each its own workspace.
 template <class Body>
-void parallel_for(int n, int threads, Body&& body) {
+void parallel_for_workers(int n, int threads, Body&& body) {
   const int t = std::min(resolve_threads(threads), n);
   auto serial = [&] {
-    for (int i = 0; i < n; ++i) body(i);
+    for (int i = 0; i < n; ++i) body(i, 0);
   };
   if (t <= 1) return serial();
-  std::atomic<int> next{0};
+  std::atomic<int> next{0}, workers{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   const std::function<void()> work = [&] {
+    const int worker = workers++;
     for (int i = next++; i < n; i = next++) {
       try {
-        body(i);
+        body(i, worker);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -51,6 +57,11 @@ void parallel_for(int n, int threads, Body&& body) {
   };
   if (!run_on_pool(t - 1, work)) return serial();
   if (error) std::rethrow_exception(error);
+}
+
+template <class Body>
+void parallel_for(int n, int threads, Body&& body) {
+  parallel_for_workers(n, threads, [&body](int i, int /*worker*/) { body(i); });
 }
 
 }  // namespace lobatto

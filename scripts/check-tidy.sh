@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The core's function-size limits (.clang-tidy: 150 statements, cognitive complexity 40) on
-# transcriptions/ and solvers/. Fails when a function not in scripts/tidy-exceptions.txt is over a
+# transcriptions/ (with internal/) and solvers/. Fails when a function not in scripts/tidy-exceptions.txt is over a
 # limit, or when one listed there is no longer over it (take it off the list: the list only shrinks).
 # usage: scripts/check-tidy.sh BUILD_DIR   (its compile_commands.json)
 set -euo pipefail
@@ -12,7 +12,7 @@ if ! command -v clang-tidy >/dev/null; then
 fi
 found=$(mktemp)
 trap 'rm -f "$found"' EXIT
-for f in "$root"/transcriptions/*.cpp "$root"/solvers/*.cpp; do
+for f in "$root"/transcriptions/*.cpp "$root"/transcriptions/internal/*.cpp "$root"/solvers/*.cpp; do
   # (the build's GCC-only flags and -Werror are not clang-tidy's business: only its own checks count)
   { clang-tidy -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option --extra-arg=-Wno-error "$f" 2>/dev/null || true; } |
     sed -n "s#^$root/\([^:]*\):[0-9]*:[0-9]*: warning: function '\([^']*\)' \(has cognitive complexity\|exceeds recommended size\).*#\1 \2 \3#p" |

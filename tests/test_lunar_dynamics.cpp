@@ -57,8 +57,10 @@ SmoothFunctionPtr link_function(Link l) {
 }
 
 // The worst disagreement of two functions at z, each as a fraction of its tolerance's scale:
-// values entry by entry (relative, with a floor of 1e-4 of the largest value), each Jacobian row
-// relative to its largest entry, each output's Hessian relative to its largest entry.
+// each value relative to the larger of itself and its sensitivity to its inputs' rounding,
+// max_j |df/dz_j z_j| (a small rate formed from large terms, or a sine of a mean longitude of
+// hundreds of radians, cannot agree more closely than that), each Jacobian row relative to its
+// largest entry, each output's Hessian relative to its largest entry.
 struct Disagreement {
   double value = 0, jacobian = 0, hessian = 0;
 };
@@ -74,10 +76,10 @@ Disagreement compare(const SmoothFunction& plain, const SmoothFunction& narrowed
   plain.value(z.data(), vp.data());
   narrowed.value(z.data(), vn.data());
   Disagreement d;
-  double vmax = 0;
-  for (double v : vp) vmax = std::max(vmax, std::abs(v));
   for (int k = 0; k < m; ++k) {
-    d.value = std::max(d.value, std::abs(vp[k] - vn[k]) / std::max(std::abs(vp[k]), 1e-4 * vmax));
+    double sensitivity = 0;
+    for (int a = 0; a < n; ++a) sensitivity = std::max(sensitivity, std::abs(jp[k * n + a] * z[a]));
+    d.value = std::max(d.value, std::abs(vp[k] - vn[k]) / std::max(std::abs(vp[k]), sensitivity));
     double jmax = 0, jdiff = 0;
     for (int a = 0; a < n; ++a) {
       const int i = k * n + a;

@@ -10,7 +10,7 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "framework/problem.h"
@@ -18,6 +18,13 @@
 #include "transcriptions/transcription.h"
 
 namespace lobatto {
+
+namespace collocation {
+struct EndpointBlock;
+struct EvaluationRequest;
+struct PointEvals;
+struct SegmentWorkspace;
+}  // namespace collocation
 
 class CollocationNlp : public TranscribedNlp {
  public:
@@ -47,46 +54,43 @@ class CollocationNlp : public TranscribedNlp {
   std::vector<int> segments() const override;
 
  private:
-  struct Block;  // one differentiable piece with its variable map and derivative indices
-  struct PhaseData;
+  struct PhaseData;   // a phase's layout, functions, structure and kept evaluations
+  struct Workspaces;  // the buffers of each worker of the parallel sweeps, and of the endpoints
 
-  void build_phase(int ip);
-  void build_endpoint_blocks();
+  // Construction: each phase's variables (with bounds, names, initial point and scales), then
+  // every phase's rows, the endpoint blocks, and the structure of the derivatives.
+  void add_phase(int ip);
+  void set_phase_initial_point(int ip);
+  void set_phase_scale_hints(int ip);
+  void add_phase_rows(int ip);
+  void add_boundary_blocks();
+  void add_link_blocks();
+  void add_objective_block();
   void finish_structure();
-  int jac_index(int row, int col);
-  int hess_index(int a, int b);
 
-  // Evaluation core. level 0: values, 1: + Jacobian, 2: + Hessian of the Lagrangian.
-  void eval_phase(int ip, const double* x, int level, double* g, double* jac, double* obj_grad, double* obj,
-                  double sigma, const double* lambda, double* hess);
-  void eval_endpoints(const double* x, int level, double* g, double* jac, double* obj_grad, double* obj,
-                      double sigma, const double* lambda, double* hess);
+  // Evaluation: one pass over every phase, then the endpoint blocks.
+  void evaluate(const collocation::EvaluationRequest& request);
+  void eval_phase(int ip, const collocation::EvaluationRequest& request);
+  void eval_segments(PhaseData& pd, const collocation::PointEvals& evals,
+                     const collocation::EvaluationRequest& request, bool chain_known);
+  void eval_segment(PhaseData& pd, const collocation::PointEvals& evals,
+                    const collocation::EvaluationRequest& request, int s,
+                    collocation::SegmentWorkspace& workspace, bool direct, bool chain_known);
 
   Problem problem_;
   CollocationScheme scheme_;
   std::vector<PhaseData> phases_;
-  std::vector<Block> endpoint_blocks_;  // boundary constraints, linkages, objective
+  std::vector<collocation::EndpointBlock> endpoint_blocks_;  // boundary constraints, linkages, objective
   int objective_block_ = -1;
   std::vector<int> param_var_;
   std::vector<double> x0_;
   std::vector<std::string> var_names_, con_names_;
   bool hessian_with_jacobian_ = false;
-  // The factors of the evaluation in progress (scaled_jacobian, scaled_hessian), null otherwise:
-  // constraint rows and variables.
-  const double* row_scale_ = nullptr;
-  const double* col_scale_ = nullptr;
   // The entries zeroed before a pass, as ranges [first, end) of the values: the others (the
   // segments' defect blocks in the Jacobian, their own runs in the Hessian) a segment assigns,
   // first in the pass by the order of evaluation (finish_structure).
   std::vector<std::pair<int, int>> jac_added_, hess_added_;
-
-  // structure construction
-  struct PairHash {
-    size_t operator()(const std::pair<int, int>& p) const {
-      return std::hash<long long>()((static_cast<long long>(p.first) << 32) ^ p.second);
-    }
-  };
-  std::unordered_map<std::pair<int, int>, int, PairHash> jac_map_, hess_map_;
+  std::unique_ptr<Workspaces> workspaces_;
 };
 
 }  // namespace lobatto

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "transcriptions/internal/invariants.h"
+
 // Hidden: not exported from liblobatto.so, so calls between the kernels bind directly (no PLT),
 // as when they were file-local to collocation_nlp.cpp.
 #pragma GCC visibility push(hidden)
@@ -208,11 +210,13 @@ inline constexpr auto kAddLowerXty = instance_table([]<int D>() { return &add_lo
 // row_combination<D> for a run-time depth (at most kMaxDepth).
 inline void row_combination(const double* A, int lda, int rows, int depth, const double* Z, int nv,
                             double* out) {
+  LOBATTO_INVARIANT(depth <= kMaxDepth && rows <= lda, "row_combination's depth and leading dimension");
   kRowCombination[depth < static_cast<int>(kRowCombination.size()) ? depth : 0](A, lda, rows, depth, Z, nv,
                                                                                 out);
 }
 // add_lower_xty<D> for a run-time depth (at most kMaxDepth).
 inline void add_lower_xty(const double* X, const double* Y, int depth, int n, double* H) {
+  LOBATTO_INVARIANT(depth <= kMaxDepth, "add_lower_xty's depth");
   kAddLowerXty[depth < static_cast<int>(kAddLowerXty.size()) ? depth : 0](X, Y, depth, n, H);
 }
 
@@ -241,6 +245,7 @@ inline void weighted_hessian(const double* Hp, const double* w, int nq, int m, d
 // out[r][b] = sum_l A[r + l lda] Z[l][b] (out rows x nv and Z depth x nv row-major).
 inline void row_combination(const double* A, int lda, int rows, int depth, const double* Z, int nv,
                             double* out) {
+  LOBATTO_INVARIANT(depth <= kMaxDepth && rows <= lda, "row_combination's depth and leading dimension");
   for (int r = 0; r < rows; ++r)
     for (int b = 0; b < nv; ++b) {
       double sum = 0;
@@ -253,6 +258,7 @@ inline void row_combination(const double* A, int lda, int rows, int depth, const
 // H[c n + a] += sum_k X[k][a] Y[k][c] for a >= c (H n x n column-major, X and Y depth x n
 // row-major): the lower triangle, which is what the kernel promises.
 inline void add_lower_xty(const double* X, const double* Y, int depth, int n, double* H) {
+  LOBATTO_INVARIANT(depth <= kMaxDepth, "add_lower_xty's depth");
   for (int c = 0; c < n; ++c)
     for (int a = c; a < n; ++a) {
       double sum = 0;

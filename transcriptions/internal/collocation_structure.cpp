@@ -1,0 +1,178 @@
+#include "transcriptions/internal/collocation_structure.h"
+
+#include <algorithm>
+
+namespace lobatto::collocation {
+
+int SparsityBuilder::jacobian_entry(int row, int col) {
+  auto [it, inserted] = jac_map_.try_emplace({row, col}, static_cast<int>(jac_rows_.size()));
+  if (inserted) {
+    jac_rows_.push_back(row);
+    jac_cols_.push_back(col);
+  }
+  return it->second;
+}
+
+int SparsityBuilder::hessian_entry(int a, int b) {
+  const int r = std::max(a, b), c = std::min(a, b);
+  auto [it, inserted] = hess_map_.try_emplace({r, c}, static_cast<int>(hess_rows_.size()));
+  if (inserted) {
+    hess_rows_.push_back(r);
+    hess_cols_.push_back(c);
+  }
+  return it->second;
+}
+
+namespace {
+
+using Uses = std::vector<std::vector<bool>>;  // [defect][local variable]
+
+// Defect rows depend on all nodes, the node controls, this defect's collocation controls, the
+// times and the parameters.
+Uses defect_uses(const PhaseLayout& L, const CollocationScheme& sc) {
+  Uses uses(L.ndef, std::vector<bool>(L.nv, true));
+  for (int j = 0; j < L.ndef; ++j)
+    for (int c : sc.colloc)
+      if (sc.E(j, c) == 0.0)
+        for (int r = 0; r < L.nu; ++r) uses[j][L.local_control(c, r)] = false;
+  return uses;
+}
+
+// Segment s's defect entries, then its collocation points' path entries.
+void number_segment_jacobian(const PhaseLayout& L, const CollocationScheme& sc, const Uses& uses, int s,
+                             SparsityBuilder& entries, PhaseStructure& st) {
+  const auto& sv = L.seg_vars[s];
+  for (int j = 0; j < L.ndef; ++j)
+    for (int r = 0; r < L.nx; ++r) {
+      const int row = L.defect_row(s, j, r);
+      for (int a = 0; a < L.nv; ++a)
+        if (uses[j][a]) st.defect_jidx[s][(j * L.nx + r) * L.nv + a] = entries.jacobian_entry(row, sv[a]);
+    }
+  if (s == 0)
+    for (int e = 0; e < L.ndef * L.nx * L.nv; ++e)
+      if (st.defect_jidx[0][e] >= 0) st.defect_pattern.push_back(e);
+  const std::vector<int>& idx = st.defect_jidx[s];
+  const int first = st.defect_pattern.empty() ? -1 : idx[st.defect_pattern[0]];
+  bool consecutive = true;
+  for (size_t k = 0; k < st.defect_pattern.size() && consecutive; ++k)
+    consecutive = idx[st.defect_pattern[k]] == first + static_cast<int>(k);
+  st.defect_first.push_back(consecutive ? first : -1);
+  for (int ci = 0; ci < L.nc; ++ci) {
+    const int c = sc.colloc[ci];
+    const int k = L.point(s, c);
+    for (int i = 0; i < L.npath; ++i) {
+      const int row = L.path_row(k, i);
+      for (int a = 0; a < L.nv; ++a) {
+        // A path constraint at c does not depend on another collocation point's controls.
+        const int control_point = (a - L.local_control(0, 0)) / std::max(L.nu, 1);
+        const bool other_colloc_u = a >= L.local_control(0, 0) && a < L.local_t0() &&
+                                    !sc.is_node[control_point] && control_point != c;
+        if (!other_colloc_u) st.cpath_jidx[s][(ci * L.npath + i) * L.nv + a] = entries.jacobian_entry(row, sv[a]);
+      }
+    }
+  }
+}
+
+using TouchedBy = std::unordered_map<std::pair<int, int>, int, SparsityBuilder::PairHash>;
+
+std::pair<int, int> lower_key(int a, int b) { return {std::max(a, b), std::min(a, b)}; }
+
+// Per lower-triangle entry of the segments' Hessian blocks: the one segment that adds to it, or -1.
+TouchedBy hessian_owners(const PhaseLayout& L) {
+  TouchedBy touched_by;
+  for (int s = 0; s < L.S; ++s)
+    for (int a = 0; a < L.nv; ++a)
+      for (int b = 0; b <= a; ++b) {
+        const auto [it, first] = touched_by.try_emplace(lower_key(L.seg_vars[s][a], L.seg_vars[s][b]), s);
+        if (!first && it->second != s) it->second = -1;
+      }
+  return touched_by;
+}
+
+// Segment s's own Hessian entries first (numbered consecutively when new), then the shared ones,
+// column by column of the lower triangle: the order of the block in memory (column-major), so
+// that the own run's copy reads it in sequence.
+void number_segment_hessian(const PhaseLayout& L, const TouchedBy& touched_by, int s, SparsityBuilder& entries,
+                            PhaseStructure& st) {
+  const auto& sv = L.seg_vars[s];
+  std::vector<int> at;
+  int first = -1;
+  for (int b = 0; b < L.nv; ++b)
+    for (int a = b; a < L.nv; ++a) {
+      if (touched_by.at(lower_key(sv[a], sv[b])) != s) continue;
+      const int next = entries.hessian_entries();
+      const int entry = entries.hessian_entry(sv[a], sv[b]);
+      if (entry == next && (first < 0 || entry == first + static_cast<int>(at.size()))) {
+        if (first < 0) first = entry;
+        at.push_back(a + b * L.nv);
+      } else {
+        st.seg_hown[s].push_back({a + b * L.nv, entry});
+      }
+    }
+  for (int b = 0; b < L.nv; ++b)
+    for (int a = b; a < L.nv; ++a)
+      if (touched_by.at(lower_key(sv[a], sv[b])) != s)
+        st.seg_hshared[s].push_back({a + b * L.nv, entries.hessian_entry(sv[a], sv[b])});
+  if (at.empty()) return;
+  std::vector<PhaseStructure::Span> spans;
+  for (const int a : at)
+    if (!spans.empty() && spans.back().at + spans.back().n == a)
+      ++spans.back().n;
+    else
+      spans.push_back({a, 1});
+  if (st.own_patterns.empty() || st.own_patterns.back() != spans) st.own_patterns.push_back(std::move(spans));
+  st.seg_own_run[s] = {static_cast<int>(st.own_patterns.size()) - 1, first, static_cast<int>(at.size())};
+}
+
+// Node points: path constraints on [X, U, t0, tf, p].
+void number_node_path_entries(const PhaseLayout& L, SparsityBuilder& entries, PhaseStructure& st) {
+  st.npath_jidx.assign(L.npts, {});
+  st.point_hidx.assign(L.npts, {});
+  for (int k = 0; k < L.npts; ++k) {
+    if (!L.has_states(k) || L.npath == 0) continue;
+    const auto& pv = L.point_vars[k];
+    const int w = static_cast<int>(pv.size());
+    st.npath_jidx[k].resize(L.npath * w);
+    for (int i = 0; i < L.npath; ++i)
+      for (int a = 0; a < w; ++a) st.npath_jidx[k][i * w + a] = entries.jacobian_entry(L.path_row(k, i), pv[a]);
+    st.point_hidx[k].assign(w * w, -1);
+    for (int a = 0; a < w; ++a)
+      for (int b = 0; b <= a; ++b) st.point_hidx[k][a * w + b] = entries.hessian_entry(pv[a], pv[b]);
+  }
+}
+
+}  // namespace
+
+PhaseStructure number_phase_entries(const PhaseLayout& L, const CollocationScheme& sc, SparsityBuilder& entries) {
+  PhaseStructure st;
+  const Uses uses = defect_uses(L, sc);
+  st.defect_jidx.assign(L.S, std::vector<int>(L.ndef * L.nx * L.nv, -1));
+  st.cpath_jidx.assign(L.S, std::vector<int>(L.nc * L.npath * L.nv, -1));
+  for (int s = 0; s < L.S; ++s) number_segment_jacobian(L, sc, uses, s, entries, st);
+  const TouchedBy touched_by = hessian_owners(L);
+  st.seg_hown.assign(L.S, {});
+  st.seg_hshared.assign(L.S, {});
+  st.seg_own_run.assign(L.S, {});
+  for (int s = 0; s < L.S; ++s) number_segment_hessian(L, touched_by, s, entries, st);
+  number_node_path_entries(L, entries, st);
+  return st;
+}
+
+std::vector<std::pair<int, int>> complement_ranges(int size, const std::vector<std::pair<int, int>>& ranges) {
+  std::vector<char> mark(size, 0);
+  for (const auto& [first, end] : ranges) std::fill(mark.begin() + first, mark.begin() + end, 1);
+  std::vector<std::pair<int, int>> r;
+  for (int k = 0; k < size;) {
+    if (mark[k]) {
+      ++k;
+      continue;
+    }
+    int e = k;
+    while (e < size && !mark[e]) ++e;
+    r.push_back({k, e});
+    k = e;
+  }
+  return r;
+}
+
+}  // namespace lobatto::collocation
