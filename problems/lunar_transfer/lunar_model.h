@@ -39,11 +39,10 @@ namespace lobatto::lunar {
 // lies in [lr - e, lr + e]. Safeguarded Halley iteration inside that bracket, from K = lr
 // (bisection whenever a step leaves it). Requires e = sqrt(P1^2 + P2^2) < 1; for e >= 1 the
 // result is still finite but may not be the (then non-unique) root. NaN in, NaN out.
-// The root K with sin K and cos K. Each iteration takes the sine and cosine of its iterate, most
-// of the cost: with Halley's step (F'' = P2 sin K - P1 cos K) a solve takes two, where Newton from a
-// fixed-point starter took 3.4 at the moon's eccentricity. The root's sine and cosine are formed
-// from the last ones over the final step d (below 1e-4: the angle-sum formula
-// with sin d, cos d to O(d^5), exact in double) instead of being taken anew.
+// The root K with sin K and cos K. Halley's step (F'' = P2 sin K - P1 cos K), since each iteration's
+// sine and cosine are most of the cost and it needs fewer iterations than Newton's.
+// The root's sine and cosine are formed from the last ones over the final step d (below 1e-4: the
+// angle-sum formula with sin d, cos d to O(d^5), exact in double) instead of being taken anew.
 struct KeplerRoot {
   double K, s, c;
 };
