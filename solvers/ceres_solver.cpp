@@ -323,6 +323,14 @@ class ModelBuilder {
   bool evaluation_failed_ = false;
 };
 
+// How a run ended, for the messages of both methods.
+const char* outcome(SolveStatus status) {
+  return status == SolveStatus::optimal           ? "converged"
+         : status == SolveStatus::iteration_limit ? "max_outer reached"
+         : status == SolveStatus::interrupted     ? "interrupted"
+                                                  : "failed";
+}
+
 // method=sqp. Each iteration solves the stabilised QP  min g^T d + 1/2 d^T (H + delta I) d  subject
 // to C d + c = (lambda+ - lambda) / rho_qp and the bounds, H the Hessian of the Lagrangian at the
 // current multiplier estimate lambda, as one Ceres bound-constrained linear least-squares solve
@@ -337,258 +345,562 @@ class ModelBuilder {
 // bounds with Ceres's Levenberg-Marquardt from the current point (the feasibility presolve's
 // problem), which is what Ceres does best. The multipliers move with the step,
 // lambda + alpha (lambda+ - lambda).
-NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
-                    const Config& cfg) {
-  NlpResult result;
-  const auto start = Clock::now();
-  InterruptScope interrupt;
-  const int m = nlp.num_constraints();
-  CeresLeastSquares ls(nlp, x0, LsObjective::model);
-  ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
-  const int nz = static_cast<int>(ls.state().size());
-  std::vector<double> lo(nz), hi(nz);  // the bounds of z, fixed for the solve
-  ls.bounds(lo, hi);
-  // The least-squares multipliers at zz (min |grad f + C^T lambda| over the free variables),
-  // safeguarded; empty if they cannot be computed.
-  auto estimate_multipliers = [&](const std::vector<double>& zz) {
-    std::vector<double> e = builder.least_squares_multipliers(zz, lo, hi, result);
-    for (double& v : e) v = std::clamp(v, -1e12, 1e12);
-    return e;
-  };
-  std::vector<double> lambda = estimate_multipliers(ls.state());
-  if (lambda.empty()) lambda.assign(m, 0.0);
-  auto theta_of = [](const std::vector<double>& c) {
-    double t = 0;
-    for (double cj : c) t += std::abs(cj);
-    return t;
-  };
-  // (theta, f) at zz; theta infinite where the NLP cannot be evaluated.
-  auto measure = [&](const std::vector<double>& zz, double& th, double& f) {
-    ls.set_state(zz);
-    f = ls.objective();
-    th = std::isfinite(f) ? theta_of(ls.residual()) : INFINITY;
-    if (!std::isfinite(th)) f = INFINITY;
-  };
-  constexpr double kGammaTheta = 1e-5, kGammaF = 1e-5, kEta = 1e-4;
-  std::vector<std::pair<double, double>> filter;  // (theta, f) corners
-  auto in_filter = [&](double th, double f) {
-    for (const auto& [ft, ff] : filter)
-      if (th >= ft && f >= ff) return true;
-    return false;
-  };
-  int inner = 0, restoration_evaluations = 0;  // Ceres iterations of the QPs and restorations
-  double restoration_seconds = 0;
-  // Least-squares feasibility within the bounds from the current point, into zr (variables and
-  // slacks where Ceres leaves them); false if Ceres returned nothing usable.
-  auto restore = [&](std::vector<double>& zr) {
-    CeresLeastSquares feas(nlp, ls.x(), LsObjective::none);
-    feas.rho = 1.0;
-    const auto r = feas.solve(cfg.max_inner, 1e-14);
-    inner += r.iterations;
-    restoration_evaluations += feas.evaluations();
-    restoration_seconds += feas.eval_seconds();
-    result.derivative_seconds += feas.derivative_seconds();
-    zr = feas.state();
-    return r.usable;
-  };
-  double theta_max = INFINITY, theta_min = 0, delta = 0;
-  result.status = SolveStatus::iteration_limit;
-  std::string last = "no iteration";
-  double v = INFINITY, dual = INFINITY, alpha = 0;
-  int it = 0, restorations = 0;
-  for (; it < cfg.max_outer; ++it) {
+class Sqp {
+ public:
+  Sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg,
+      NlpResult& result)
+      : nlp_(nlp),
+        options_(options),
+        cfg_(cfg),
+        result_(result),
+        m_(nlp.num_constraints()),
+        ls_(nlp, x0, LsObjective::model),
+        builder_(nlp, ls_.slack_index(), static_cast<int>(ls_.state().size())),
+        nz_(static_cast<int>(ls_.state().size())),
+        lo_(nz_),
+        hi_(nz_) {
+    ls_.bounds(lo_, hi_);
+    lambda_ = estimate_multipliers(ls_.state());
+    if (lambda_.empty()) lambda_.assign(m_, 0.0);
+  }
+
+  // Iterates until converged, stopped or max_outer; result.status says which.
+  void run() {
+    result_.status = SolveStatus::iteration_limit;
+    for (; it_ < cfg_.max_outer; ++it_)
+      if (!iterate()) break;
+  }
+
+  // The returned point, its numbers and the message into result (start: when the solve began).
+  void finish(Clock::time_point start) {
+    // The numbers reported are those of the returned point (after the last accepted step).
+    report_largest_dual();
+    result_.iterations = it_;
+    result_.x = ls_.x();
+    result_.lambda = lambda_;
+    result_.objective = nlp_.objective(result_.x.data());
+    result_.max_violation = max_violation(nlp_, result_.x);
+    result_.function_evaluations = ls_.evaluations() + restoration_evaluations_;
+    result_.eval_seconds += ls_.eval_seconds() + restoration_seconds_;
+    result_.derivative_seconds += ls_.derivative_seconds();
+    result_.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    char buf[240];
+    std::snprintf(
+        buf, sizeof buf,
+        "%d iterations (%d Ceres iterations, %d restorations), max |c| %.2e, dual %.2e, last shift %.1e (%s)",
+        it_, inner_, restorations_, v_, dual_, delta_, ls_.linear_solver().c_str());
+    result_.message = std::string("Ceres SQP (filter line search) ") + outcome(result_.status) + ", " + buf +
+                      "; last: " + last_;
+  }
+
+ private:
+  static constexpr double kGammaTheta = 1e-5, kGammaF = 1e-5, kEta = 1e-4;
+
+  // One iteration from the current point; false when the solve stops there (result.status and
+  // last_ say why).
+  bool iterate() {
     if (interrupt_requested()) {
-      result.status = SolveStatus::interrupted;
-      last = "interrupted";
-      break;
+      result_.status = SolveStatus::interrupted;
+      last_ = "interrupted";
+      return false;
     }
-    const std::vector<double> z = ls.state(), c = ls.residual();
-    const double f0 = ls.objective();
+    const std::vector<double> z = ls_.state(), c = ls_.residual();
+    const double f0 = ls_.objective();
     if (!std::isfinite(f0)) {
-      result.status = SolveStatus::failed;
-      last = "the NLP cannot be evaluated at the current point";
-      break;
+      result_.status = SolveStatus::failed;
+      last_ = "the NLP cannot be evaluated at the current point";
+      return false;
     }
     const double theta0 = theta_of(c);
-    if (!std::isfinite(theta_max))
-      theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
-    v = inf_norm(c);
-    dual = ls.projected_gradient(lambda);
+    if (!std::isfinite(theta_max_))
+      theta_max_ = 1e4 * std::max(1.0, theta0), theta_min_ = 1e-4 * std::max(1.0, theta0);
+    if (converged(z, c, f0)) return false;
+    CeresLeastSquares::Inner qp;
+    if (!solve_qp(z, c, qp)) return false;
+    const std::vector<double> zq = ls_.state(), lin = ls_.linearised_residual();
+    Eigen::VectorXd d(nz_);
+    for (int k = 0; k < nz_; ++k) d[k] = zq[k] - z[k];
+    std::vector<double> dlambda(m_);
+    for (int j = 0; j < m_; ++j) dlambda[j] = cfg_.qp_penalty * lin[j];  // lambda+ - lambda
+    const double gd = builder_.gradient_dot(d);
+    std::vector<double> zt(nz_);
+    bool f_step = false;
+    if (!line_search(z, d, gd, theta0, f0, zt, f_step)) return restoration(z, theta0, f0);
+    if (!f_step) filter_.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
+    ls_.set_state(zt);
+    for (int j = 0; j < m_; ++j) lambda_[j] = std::clamp(lambda_[j] + alpha_ * dlambda[j], -1e12, 1e12);
+    last_ = qp.message;
+    return true;
+  }
+
+  // v_ and dual_ at z (c its residual) and the iteration's line; true, and status optimal, when
+  // both are within the tolerances.
+  bool converged(const std::vector<double>& z, const std::vector<double>& c, double f0) {
+    v_ = inf_norm(c);
+    dual_ = ls_.projected_gradient(lambda_);
     // The QP's multipliers carry its solution's error times rho_qp; the least-squares estimate at
     // z (min |grad f + C^T lambda| over the free variables) does not. Whichever certifies
     // stationarity better is kept, for the test below and the next Hessian.
-    if (dual > cfg.dual_tol) {
+    if (dual_ > cfg_.dual_tol) {
       std::vector<double> estimate = estimate_multipliers(z);
       if (!estimate.empty()) {
-        const double dual_ls = ls.projected_gradient(estimate);
-        if (dual_ls < dual) lambda = std::move(estimate), dual = dual_ls;
+        const double dual_ls = ls_.projected_gradient(estimate);
+        if (dual_ls < dual_) lambda_ = std::move(estimate), dual_ = dual_ls;
       }
     }
-    if (!options.quiet)
+    if (!options_.quiet)
       std::fprintf(stderr, "  sqp %4d  objective % .8e  violation %.2e  dual %.2e  step %.1e  delta %.1e\n",
-                   it, f0, v, dual, alpha, delta);
-    if (v <= cfg.constraint_tol && dual <= cfg.dual_tol) {
-      result.status = SolveStatus::optimal;
-      last = "converged";
-      break;
+                   it_, f0, v_, dual_, alpha_, delta_);
+    if (v_ <= cfg_.constraint_tol && dual_ <= cfg_.dual_tol) {
+      result_.status = SolveStatus::optimal;
+      last_ = "converged";
+      return true;
     }
-    // The QP, convexified by the smallest shift found from a third of the last one. Where Ceres
-    // cannot solve it (its normal equations fail to factor: the QP's penalty squares the
-    // conditioning of the rows), a larger shift regularises it.
-    std::vector<char> pinned(nz, 0);
-    {
-      const std::vector<double> gl = ls.lagrangian_gradient(lambda);
-      for (int k = 0; k < nz; ++k)
-        pinned[k] = lo[k] < hi[k] && ((z[k] <= lo[k] && gl[k] > 0) || (z[k] >= hi[k] && gl[k] < 0));
-    }
-    CeresLeastSquares::Inner qp;
-    double shift = delta > 0 ? std::max(1e-20, delta / 3) : 0;
+    return false;
+  }
+
+  // The QP at z, convexified by the smallest shift found from a third of the last one. Where Ceres
+  // cannot solve it (its normal equations fail to factor: the QP's penalty squares the
+  // conditioning of the rows), a larger shift regularises it. On success ls_ is at the QP's
+  // solution and delta_ the shift; false (status failed, ls_ back at z) when none is solved.
+  bool solve_qp(const std::vector<double>& z, const std::vector<double>& c, CeresLeastSquares::Inner& qp) {
+    const std::vector<char> pinned = pinned_entries(z);
+    double shift = delta_ > 0 ? std::max(1e-20, delta_ / 3) : 0;
     bool built = false;
     for (int attempt = 0; attempt < 12; ++attempt) {
       CeresLeastSquares::Model model;
-      while (!(built = builder.build(z, c, lambda, cfg.qp_penalty, shift, model, result, &lambda, &pinned)) &&
-             !builder.evaluation_failed() && shift < 1e10)
+      while (!(built = builder_.build(z, c, lambda_, cfg_.qp_penalty, shift, model, result_, &lambda_,
+                                      &pinned)) &&
+             !builder_.evaluation_failed() && shift < 1e10)
         shift = shift == 0 ? 1e-4 : 8 * shift;
       if (!built) break;
-      ls.set_model(std::move(model));
-      qp = ls.solve(cfg.max_inner, 1e-12);
-      inner += std::max(1, qp.iterations);
+      ls_.set_model(std::move(model));
+      qp = ls_.solve(cfg_.max_inner, 1e-12);
+      inner_ += std::max(1, qp.iterations);
       if (qp.usable) break;
-      ls.set_state(z);
+      ls_.set_state(z);
       shift = shift == 0 ? 1e-4 : 8 * shift;
     }
     if (!built || !qp.usable) {
-      ls.set_state(z);
-      result.status = SolveStatus::failed;
-      last = built ? "QP not solved: " + qp.message
-             : builder.evaluation_failed()
-                 ? "the Hessian or Jacobian cannot be evaluated at the current point"
-                 : "no positive definite model of the Lagrangian's Hessian";
-      break;
+      ls_.set_state(z);
+      result_.status = SolveStatus::failed;
+      last_ = built ? "QP not solved: " + qp.message
+              : builder_.evaluation_failed()
+                  ? "the Hessian or Jacobian cannot be evaluated at the current point"
+                  : "no positive definite model of the Lagrangian's Hessian";
+      return false;
     }
-    delta = shift;
-    const std::vector<double> zq = ls.state(), lin = ls.linearised_residual();
-    Eigen::VectorXd d(nz);
-    for (int k = 0; k < nz; ++k) d[k] = zq[k] - z[k];
-    std::vector<double> dlambda(m);
-    for (int j = 0; j < m; ++j) dlambda[j] = cfg.qp_penalty * lin[j];  // lambda+ - lambda
-    const double gd = builder.gradient_dot(d);
-    // Filter line search.
-    std::vector<double> zt(nz);
-    bool accepted = false, f_step = false;
+    delta_ = shift;
+    return true;
+  }
+
+  // The entries of z on a bound that the Lagrangian's gradient pushes against (ModelBuilder::build
+  // gives them a unit diagonal).
+  std::vector<char> pinned_entries(const std::vector<double>& z) {
+    std::vector<char> pinned(nz_, 0);
+    const std::vector<double> gl = ls_.lagrangian_gradient(lambda_);
+    for (int k = 0; k < nz_; ++k)
+      pinned[k] = lo_[k] < hi_[k] && ((z[k] <= lo_[k] && gl[k] > 0) || (z[k] >= hi_[k] && gl[k] < 0));
+    return pinned;
+  }
+
+  // The filter line search along d from z (gd = grad f^T d): into zt the first acceptable trial
+  // point, with alpha_ its step and f_step whether it was accepted as an objective step; false
+  // when none is found (the step has become negligible or 40 halvings failed).
+  bool line_search(const std::vector<double>& z, const Eigen::VectorXd& d, double gd, double theta0,
+                   double f0, std::vector<double>& zt, bool& f_step) {
     double th_t = INFINITY, f_t = INFINITY;
-    alpha = 1;
-    for (int tries = 0; tries < 40 && !accepted; ++tries, alpha *= 0.5) {
-      for (int k = 0; k < nz; ++k) zt[k] = z[k] + alpha * d[k];
+    alpha_ = 1;
+    for (int tries = 0; tries < 40; ++tries, alpha_ *= 0.5) {
+      for (int k = 0; k < nz_; ++k) zt[k] = z[k] + alpha_ * d[k];
       measure(zt, th_t, f_t);
       // Comparisons allow for rounding, 10 machine epsilons of f (Waechter & Biegler, 3.9):
       // otherwise, at a nearly optimal point, f's last bits refuse the steps that reduce the
       // dual residual.
       const double noise = 10 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(f0));
       auto acceptable = [&](double th, double f, double a) {
-        if (!(th <= theta_max) || in_filter(th, f)) return false;
+        if (!(th <= theta_max_) || in_filter(th, f)) return false;
         // Switching condition: a descent step for f on a nearly feasible point (theta0 <=
         // theta_min) is an f-step.
-        f_step = theta0 <= theta_min && gd < 0 && a * std::pow(-gd, 2.3) > std::pow(theta0, 1.1);
+        f_step = theta0 <= theta_min_ && gd < 0 && a * std::pow(-gd, 2.3) > std::pow(theta0, 1.1);
         if (f_step) return f <= f0 + kEta * a * gd + noise;
         return th <= (1 - kGammaTheta) * theta0 || f <= f0 - kGammaF * theta0 + noise;
       };
-      if (acceptable(th_t, f_t, alpha)) {
-        accepted = true;
-        break;
-      }
+      if (acceptable(th_t, f_t, alpha_)) return true;
       if (tries == 0 && std::isfinite(th_t) && th_t >= theta0) {
-        const std::vector<double> dz = builder.correction(ls.residual());
+        const std::vector<double> dz = builder_.correction(ls_.residual());
         if (!dz.empty()) {
           std::vector<double> zs = zt;
-          for (int k = 0; k < nz; ++k) zs[k] += dz[k];
+          for (int k = 0; k < nz_; ++k) zs[k] += dz[k];
           double th_s, f_s;
           measure(zs, th_s, f_s);
           if (acceptable(th_s, f_s, 1.0)) {
-            zt = ls.state(), th_t = th_s, f_t = f_s, accepted = true;
-            break;
+            zt = ls_.state();
+            return true;
           }
         }
       }
-      if (alpha * d.lpNorm<Eigen::Infinity>() <
-          1e-14 * (1 + Eigen::Map<const Eigen::VectorXd>(z.data(), nz).lpNorm<Eigen::Infinity>()))
-        break;
+      if (alpha_ * d.lpNorm<Eigen::Infinity>() <
+          1e-14 * (1 + Eigen::Map<const Eigen::VectorXd>(z.data(), nz_).lpNorm<Eigen::Infinity>()))
+        return false;
     }
-    if (!accepted) {
-      // Restoration: least-squares feasibility within the bounds from the current point.
-      ls.set_state(z);
-      std::vector<double> zr;
-      const bool restored = restore(zr);
-      ++restorations;
-      double th_r, f_r;
-      measure(zr, th_r, f_r);
-      if (!restored || !(th_r < theta0)) {
-        ls.set_state(z);
-        result.status = SolveStatus::failed;
-        last = "the line search failed and the restoration phase did not reduce the violation";
-        break;
-      }
-      filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
-      alpha = 0;
-      last = "restoration";
-      if (!options.quiet)
-        std::fprintf(stderr, "  sqp %4d  restoration: violation %.2e -> %.2e\n", it, theta0, th_r);
-      if (std::vector<double> estimate = estimate_multipliers(ls.state()); !estimate.empty())
-        lambda = std::move(estimate);
-      // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
-      // are a cycle, not progress: stop at the restored point (with its multipliers) and say so.
-      if (restorations > 20) {
-        v = inf_norm(ls.residual());
-        dual = ls.projected_gradient(lambda);
-        result.status = SolveStatus::failed;
-        char why[200];
-        std::snprintf(
-            why, sizeof why,
-            "stopped after %d restorations (the line search kept failing; the last restored point is "
-            "feasible to %.1e, dual residual %.2e)",
-            restorations, v, dual);
-        last = why;
-        break;
-      }
-      continue;
-    }
-    if (!f_step) filter.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
-    ls.set_state(zt);
-    for (int j = 0; j < m; ++j) lambda[j] = std::clamp(lambda[j] + alpha * dlambda[j], -1e12, 1e12);
-    last = qp.message;
+    return false;
   }
-  {
-    // The numbers reported are those of the returned point (after the last accepted step).
+
+  // Restoration, when the line search failed at z: least-squares feasibility within the bounds
+  // from z. true to go on from the restored point (with fresh multipliers); false (status failed)
+  // when it did not reduce the violation, or after too many restorations.
+  bool restoration(const std::vector<double>& z, double theta0, double f0) {
+    ls_.set_state(z);
+    std::vector<double> zr;
+    const bool restored = restore(zr);
+    ++restorations_;
+    double th_r, f_r;
+    measure(zr, th_r, f_r);
+    if (!restored || !(th_r < theta0)) {
+      ls_.set_state(z);
+      result_.status = SolveStatus::failed;
+      last_ = "the line search failed and the restoration phase did not reduce the violation";
+      return false;
+    }
+    filter_.emplace_back((1 - kGammaTheta) * theta0, f0 - kGammaF * theta0);
+    alpha_ = 0;
+    last_ = "restoration";
+    if (!options_.quiet)
+      std::fprintf(stderr, "  sqp %4d  restoration: violation %.2e -> %.2e\n", it_, theta0, th_r);
+    if (std::vector<double> estimate = estimate_multipliers(ls_.state()); !estimate.empty())
+      lambda_ = std::move(estimate);
+    // Restorations that keep returning to the same (nearly optimal, nearly feasible) point
+    // are a cycle, not progress: stop at the restored point (with its multipliers) and say so.
+    if (restorations_ > 20) {
+      stop_cycling();
+      return false;
+    }
+    return true;
+  }
+
+  void stop_cycling() {
+    v_ = inf_norm(ls_.residual());
+    dual_ = ls_.projected_gradient(lambda_);
+    result_.status = SolveStatus::failed;
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "stopped after %d restorations (the line search kept failing; the last restored point is "
+                  "feasible to %.1e, dual residual %.2e)",
+                  restorations_, v_, dual_);
+    last_ = why;
+  }
+
+  // Least-squares feasibility within the bounds from the current point, into zr (variables and
+  // slacks where Ceres leaves them); false if Ceres returned nothing usable.
+  bool restore(std::vector<double>& zr) {
+    CeresLeastSquares feas(nlp_, ls_.x(), LsObjective::none);
+    feas.rho = 1.0;
+    const auto r = feas.solve(cfg_.max_inner, 1e-14);
+    inner_ += r.iterations;
+    restoration_evaluations_ += feas.evaluations();
+    restoration_seconds_ += feas.eval_seconds();
+    result_.derivative_seconds += feas.derivative_seconds();
+    zr = feas.state();
+    return r.usable;
+  }
+
+  // v_ and dual_ of the returned point, and on stderr the entry where the dual residual is largest.
+  void report_largest_dual() {
     int worst = -1;
-    dual = ls.projected_gradient(lambda, &worst);
-    v = inf_norm(ls.residual());
-    const int nvar = nlp.num_variables();
-    const std::vector<double> zz = ls.state();
-    if (worst >= 0 && !options.quiet)
+    dual_ = ls_.projected_gradient(lambda_, &worst);
+    v_ = inf_norm(ls_.residual());
+    const int nvar = nlp_.num_variables();
+    const std::vector<double> zz = ls_.state();
+    if (worst >= 0 && !options_.quiet)
       std::fprintf(stderr, "  sqp: dual residual largest at %s (%g in [%g, %g])\n",
-                   worst < nvar ? nlp.variable_name(worst).c_str()
+                   worst < nvar ? nlp_.variable_name(worst).c_str()
                                 : ("slack of row " + std::to_string(worst - nvar)).c_str(),
-                   zz[worst], lo[worst], hi[worst]);
+                   zz[worst], lo_[worst], hi_[worst]);
   }
-  result.iterations = it;
-  result.x = ls.x();
-  result.lambda = lambda;
-  result.objective = nlp.objective(result.x.data());
-  result.max_violation = max_violation(nlp, result.x);
-  result.function_evaluations = ls.evaluations() + restoration_evaluations;
-  result.eval_seconds += ls.eval_seconds() + restoration_seconds;
-  result.derivative_seconds += ls.derivative_seconds();
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  char buf[240];
-  std::snprintf(
-      buf, sizeof buf,
-      "%d iterations (%d Ceres iterations, %d restorations), max |c| %.2e, dual %.2e, last shift %.1e (%s)",
-      it, inner, restorations, v, dual, delta, ls.linear_solver().c_str());
-  const char* what = result.status == SolveStatus::optimal           ? "converged"
-                     : result.status == SolveStatus::iteration_limit ? "max_outer reached"
-                     : result.status == SolveStatus::interrupted     ? "interrupted"
-                                                                     : "failed";
-  result.message = std::string("Ceres SQP (filter line search) ") + what + ", " + buf + "; last: " + last;
+
+  // The least-squares multipliers at zz (min |grad f + C^T lambda| over the free variables),
+  // safeguarded; empty if they cannot be computed.
+  std::vector<double> estimate_multipliers(const std::vector<double>& zz) {
+    std::vector<double> e = builder_.least_squares_multipliers(zz, lo_, hi_, result_);
+    for (double& v : e) v = std::clamp(v, -1e12, 1e12);
+    return e;
+  }
+
+  static double theta_of(const std::vector<double>& c) {
+    double t = 0;
+    for (double cj : c) t += std::abs(cj);
+    return t;
+  }
+
+  // (theta, f) at zz; theta infinite where the NLP cannot be evaluated.
+  void measure(const std::vector<double>& zz, double& th, double& f) {
+    ls_.set_state(zz);
+    f = ls_.objective();
+    th = std::isfinite(f) ? theta_of(ls_.residual()) : INFINITY;
+    if (!std::isfinite(th)) f = INFINITY;
+  }
+
+  bool in_filter(double th, double f) const {
+    for (const auto& [ft, ff] : filter_)
+      if (th >= ft && f >= ff) return true;
+    return false;
+  }
+
+  Nlp& nlp_;
+  const SolverOptions& options_;
+  const Config& cfg_;
+  NlpResult& result_;
+  const int m_;
+  CeresLeastSquares ls_;
+  ModelBuilder builder_;
+  const int nz_;
+  std::vector<double> lo_, hi_;  // the bounds of z, fixed for the solve
+  std::vector<double> lambda_;
+  std::vector<std::pair<double, double>> filter_;  // (theta, f) corners
+  int inner_ = 0, restoration_evaluations_ = 0;    // Ceres iterations of the QPs and restorations
+  double restoration_seconds_ = 0;
+  double theta_max_ = INFINITY, theta_min_ = 0, delta_ = 0;
+  std::string last_ = "no iteration";
+  double v_ = INFINITY, dual_ = INFINITY, alpha_ = 0;
+  int it_ = 0, restorations_ = 0;
+};
+
+NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
+                    const Config& cfg) {
+  NlpResult result;
+  const auto start = Clock::now();
+  InterruptScope interrupt;
+  Sqp sqp(nlp, x0, options, cfg, result);
+  sqp.run();
+  sqp.finish(start);
+  return result;
+}
+
+// method=al, the outer loop of the comment at the top: subproblems to a tolerance omega, then the
+// multiplier and penalty updates.
+class AugmentedLagrangian {
+ public:
+  AugmentedLagrangian(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
+                      const Config& cfg, NlpResult& result)
+      : nlp_(nlp),
+        options_(options),
+        cfg_(cfg),
+        result_(result),
+        m_(nlp.num_constraints()),
+        ls_(nlp, x0, cfg.model ? LsObjective::model : LsObjective::shifted_sqrt),
+        builder_(nlp, ls_.slack_index(), static_cast<int>(ls_.state().size())) {
+    ls_.rho = cfg.penalty0;
+    ls_.lambda.assign(m_, 0.0);
+    {
+      std::vector<double> lo(ls_.state().size()), hi(lo.size());
+      ls_.bounds(lo, hi);
+      const std::vector<double> estimate = builder_.least_squares_multipliers(ls_.state(), lo, hi, result_);
+      for (size_t j = 0; j < estimate.size(); ++j) ls_.lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
+    }
+    v_prev_ = inf_norm(ls_.residual());
+    v_ = v_prev_;
+  }
+
+  // Outer iterations until optimal, stopped or max_outer; result.status says which.
+  void run() {
+    result_.status = SolveStatus::iteration_limit;
+    for (; outer_ < cfg_.max_outer; ++outer_)
+      if (!outer_iteration()) break;
+  }
+
+  // The returned point, its numbers and the message into result (start: when the solve began).
+  void finish(Clock::time_point start) {
+    result_.x = ls_.x();
+    result_.lambda = ls_.lambda;
+    result_.objective = nlp_.objective(result_.x.data());
+    result_.max_violation = max_violation(nlp_, result_.x);
+    result_.function_evaluations = ls_.evaluations();
+    result_.eval_seconds += ls_.eval_seconds();
+    result_.derivative_seconds += ls_.derivative_seconds();
+    result_.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%d outer iterations, max |c| %.2e, dual %.2e, rho %.0e (%s)", outer_, v_,
+                  dual_, ls_.rho, ls_.linear_solver().c_str());
+    result_.message = std::string("Ceres augmented Lagrangian (") + (cfg_.model ? "model" : "sqrt") +
+                      " objective) " + outcome(result_.status) + ", " + buf + "; last subproblem: " + last_;
+  }
+
+ private:
+  // One subproblem and the updates after it; false when the solve stops (result.status says why).
+  bool outer_iteration() {
+    const double f = ls_.objective();
+    if (!std::isfinite(f)) {
+      result_.status = SolveStatus::failed;
+      last_ = "the NLP cannot be evaluated at the current point";
+      return false;
+    }
+    // Inexact early subproblems, tighter as the multipliers settle.
+    const double omega = std::max(0.1 * cfg_.dual_tol, std::pow(0.1, solved_ + 1));
+    int used = 0;
+    bool failed = false;
+    if (!cfg_.model) {
+      ls_.f_low = f - std::max(1.0, std::abs(f));
+      const auto inner = ls_.solve(cfg_.max_inner, omega);
+      used = inner.iterations;
+      last_ = inner.message;
+      failed = !inner.usable;
+    } else {
+      failed = !newton_subproblem(omega, used);
+    }
+    result_.iterations += used;
+    if (failed) {
+      result_.status = SolveStatus::failed;
+      return false;
+    }
+    if (interrupt_requested()) {
+      result_.status = SolveStatus::interrupted;
+      last_ = "interrupted";
+      return false;
+    }
+    return !update(omega, used);
+  }
+
+  // After a subproblem (omega its tolerance, used its Ceres iterations): the violation, the dual
+  // residual, the multiplier and penalty updates; true, and status optimal, when converged.
+  bool update(double omega, int used) {
+    const std::vector<double> c = ls_.residual();
+    v_ = inf_norm(c);
+    std::vector<double> mu(m_);
+    for (int j = 0; j < m_; ++j) mu[j] = ls_.lambda[j] + ls_.rho * c[j];
+    dual_ = ls_.projected_gradient(mu);
+    if (!options_.quiet)
+      std::fprintf(stderr, "  outer %2d  inner %4d  objective % .8e  violation %.2e  dual %.2e  rho %.1e\n",
+                   outer_, used, ls_.objective(), v_, dual_, ls_.rho);
+    const bool optimal = v_ <= cfg_.constraint_tol && dual_ <= cfg_.dual_tol;
+    // Model mode: a subproblem left unfinished (inner budget spent) is continued by the next
+    // outer iteration with the same lambda and rho; judging the penalty by an unfinished
+    // subproblem's violation only inflates rho and the conditioning. The sqrt mode rarely
+    // finishes a subproblem and updates every time.
+    if (optimal || !cfg_.model || dual_ <= 10 * omega) {
+      for (int j = 0; j < m_; ++j) ls_.lambda[j] = std::clamp(mu[j], -1e12, 1e12);
+      if (v_ > 0.25 * v_prev_ && v_ > cfg_.constraint_tol) ls_.rho = std::min(10 * ls_.rho, 1e12);
+      v_prev_ = v_;
+      ++solved_;
+    }
+    if (optimal) {
+      result_.status = SolveStatus::optimal;
+      ++outer_;
+    }
+    return optimal;
+  }
+
+  // Minimise the augmented Lagrangian by trust-region Newton steps: each step is one Ceres
+  // solve of its quadratic model (objective model with the Lagrangian's curvature, rows
+  // linearised), accepted when the true augmented Lagrangian falls by a fair share of the
+  // model's prediction; delta (a Levenberg-Marquardt weight on |d|^2) adapts to that ratio.
+  // used: the Ceres iterations spent; false when no model could be built (last_ says why).
+  bool newton_subproblem(double omega, int& used) {
+    int steps = 0;
+    while (used < cfg_.max_inner && steps < cfg_.max_inner && !interrupt_requested()) {
+      const std::vector<double> c = ls_.residual(), mu = multipliers();
+      if (ls_.projected_gradient(mu) <= omega) break;
+      CeresLeastSquares::Model model;
+      double shift = delta_;
+      if (!build_model(c, shift, model)) return false;
+      ++steps;
+      if (!newton_step(std::move(model), shift, omega, used)) break;
+    }
+    return true;
+  }
+
+  // The model at the current point (c its residual) with the smallest weight shift, from delta_ up
+  // by factors of 10, that makes it positive definite; false (last_ says why) if none does.
+  bool build_model(const std::vector<double>& c, double& shift, CeresLeastSquares::Model& model) {
+    bool built = false;
+    while (!(built = builder_.build(ls_.state(), c, ls_.lambda, ls_.rho, shift, model, result_)) &&
+           !builder_.evaluation_failed() && shift < 1e8)
+      shift *= 10;
+    if (!built)
+      last_ = builder_.evaluation_failed()
+                  ? "the Hessian or Jacobian cannot be evaluated at the current point"
+                  : "no positive definite model of the augmented Lagrangian's Hessian";
+    return built;
+  }
+
+  // One step on model (built with weight shift): kept or rejected by the ratio of actual to
+  // predicted decrease, which sets the next delta_. false when the model sees no further decrease
+  // (the subproblem is done).
+  bool newton_step(CeresLeastSquares::Model&& model, double shift, double omega, int& used) {
+    const std::vector<double> z0 = ls_.state();
+    const double phi0 = ls_.objective() + ls_.penalty();
+    ls_.set_model(std::move(model));
+    const double m0 = ls_.model_cost();
+    const auto inner = ls_.solve(std::max(1, cfg_.max_inner - used), 1e-3 * omega);
+    used += std::max(1, inner.iterations);
+    last_ = inner.message;
+    const double pred = m0 - ls_.model_cost();
+    const double phi1 = ls_.objective() + ls_.penalty();
+    if (!inner.usable || !(pred > 1e-16 * (1 + std::abs(phi0)))) {
+      ls_.set_state(z0);
+      if (inner.usable) return false;  // the model sees no further decrease
+      delta_ = 4 * shift;
+      return true;
+    }
+    double ratio = std::isfinite(phi1) ? (phi0 - phi1) / pred : -1;
+    if (ratio < 0.75) ratio = corrected_ratio(ratio, phi0, pred);
+    // The weight actually used is shift (>= delta when positive definiteness needed more).
+    if (ratio < 0.01) ls_.set_state(z0);  // rejected
+    if (ratio > 0.75)
+      delta_ = std::max(1e-10, shift / 3);
+    else if (ratio < 0.25)
+      delta_ = std::min(1e20, shift * 4);
+    else
+      delta_ = shift;
+    return true;
+  }
+
+  // Tries the second-order correction of the trial point and keeps it if it does better: the
+  // ratio of the point ls_ is left at (ratio: the trial point's; phi0, pred: of the step).
+  double corrected_ratio(double ratio, double phi0, double pred) {
+    const std::vector<double> z1 = ls_.state(), lin = ls_.linearised_residual();
+    std::vector<double> second = ls_.residual();  // c(z1) minus its linearisation
+    for (int j = 0; j < m_; ++j) second[j] -= lin[j];
+    const std::vector<double> dz = builder_.correction(second);
+    if (dz.empty()) return ratio;
+    std::vector<double> z2 = z1;
+    for (size_t k = 0; k < z2.size(); ++k) z2[k] += dz[k];
+    ls_.set_state(z2);
+    const double phi2 = ls_.objective() + ls_.penalty();
+    const double ratio2 = std::isfinite(phi2) ? (phi0 - phi2) / pred : -1;
+    if (ratio2 > ratio) return ratio2;
+    ls_.set_state(z1);
+    return ratio;
+  }
+
+  // The first-order multiplier estimate lambda + rho c at the current point.
+  std::vector<double> multipliers() {
+    const std::vector<double> c = ls_.residual();
+    std::vector<double> mu(m_);
+    for (int j = 0; j < m_; ++j) mu[j] = ls_.lambda[j] + ls_.rho * c[j];
+    return mu;
+  }
+
+  Nlp& nlp_;
+  const SolverOptions& options_;
+  const Config& cfg_;
+  NlpResult& result_;
+  const int m_;
+  CeresLeastSquares ls_;
+  ModelBuilder builder_;
+  double v_prev_ = 0, v_ = 0, dual_ = INFINITY;
+  double delta_ = 1e-4;  // model mode: the Levenberg-Marquardt weight on |d|^2, adapted by the step ratio
+  std::string last_;
+  int outer_ = 0, solved_ = 0;  // solved: subproblems finished (to omega)
+};
+
+NlpResult solve_al(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg) {
+  NlpResult result;
+  const auto start = Clock::now();
+  InterruptScope interrupt;
+  AugmentedLagrangian al(nlp, x0, options, cfg, result);
+  al.run();
+  al.finish(start);
   return result;
 }
 
@@ -599,169 +911,7 @@ void CeresSolver::check_options(const SolverOptions& options) const { parse(opti
 NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
   const Config cfg = parse(options);
   if (cfg.sqp) return solve_sqp(nlp, x0, options, cfg);
-  NlpResult result;
-  const auto start = Clock::now();
-  InterruptScope interrupt;
-  const int m = nlp.num_constraints();
-  CeresLeastSquares ls(nlp, x0, cfg.model ? LsObjective::model : LsObjective::shifted_sqrt);
-  ModelBuilder builder(nlp, ls.slack_index(), static_cast<int>(ls.state().size()));
-  ls.rho = cfg.penalty0;
-  ls.lambda.assign(m, 0.0);
-  {
-    std::vector<double> lo(ls.state().size()), hi(lo.size());
-    ls.bounds(lo, hi);
-    const std::vector<double> estimate = builder.least_squares_multipliers(ls.state(), lo, hi, result);
-    for (size_t j = 0; j < estimate.size(); ++j) ls.lambda[j] = std::clamp(estimate[j], -1e12, 1e12);
-  }
-  double v_prev = inf_norm(ls.residual());
-  double v = v_prev, dual = INFINITY;
-  double delta = 1e-4;  // model mode: the Levenberg-Marquardt weight on |d|^2, adapted by the step ratio
-  result.status = SolveStatus::iteration_limit;
-  std::string last;
-  int outer = 0, solved = 0;  // solved: subproblems finished (to omega)
-  auto multipliers = [&] {
-    const std::vector<double> c = ls.residual();
-    std::vector<double> mu(m);
-    for (int j = 0; j < m; ++j) mu[j] = ls.lambda[j] + ls.rho * c[j];
-    return mu;
-  };
-  for (; outer < cfg.max_outer; ++outer) {
-    const double f = ls.objective();
-    if (!std::isfinite(f)) {
-      result.status = SolveStatus::failed;
-      last = "the NLP cannot be evaluated at the current point";
-      break;
-    }
-    // Inexact early subproblems, tighter as the multipliers settle.
-    const double omega = std::max(0.1 * cfg.dual_tol, std::pow(0.1, solved + 1));
-    int used = 0;
-    bool failed = false;
-    if (!cfg.model) {
-      ls.f_low = f - std::max(1.0, std::abs(f));
-      const auto inner = ls.solve(cfg.max_inner, omega);
-      used = inner.iterations;
-      last = inner.message;
-      failed = !inner.usable;
-    } else {
-      // Minimise the augmented Lagrangian by trust-region Newton steps: each step is one Ceres
-      // solve of its quadratic model (objective model with the Lagrangian's curvature, rows
-      // linearised), accepted when the true augmented Lagrangian falls by a fair share of the
-      // model's prediction; delta (a Levenberg-Marquardt weight on |d|^2) adapts to that ratio.
-      int steps = 0;
-      while (used < cfg.max_inner && steps < cfg.max_inner && !interrupt_requested()) {
-        const std::vector<double> c = ls.residual(), mu = multipliers();
-        if (ls.projected_gradient(mu) <= omega) break;
-        CeresLeastSquares::Model model;
-        double shift = delta;
-        bool built = false;
-        while (!(built = builder.build(ls.state(), c, ls.lambda, ls.rho, shift, model, result)) &&
-               !builder.evaluation_failed() && shift < 1e8)
-          shift *= 10;
-        if (!built) {
-          failed = true;
-          last = builder.evaluation_failed()
-                     ? "the Hessian or Jacobian cannot be evaluated at the current point"
-                     : "no positive definite model of the augmented Lagrangian's Hessian";
-          break;
-        }
-        ++steps;
-        const std::vector<double> z0 = ls.state();
-        const double phi0 = ls.objective() + ls.penalty();
-        ls.set_model(std::move(model));
-        const double m0 = ls.model_cost();
-        const auto inner = ls.solve(std::max(1, cfg.max_inner - used), 1e-3 * omega);
-        used += std::max(1, inner.iterations);
-        last = inner.message;
-        const double pred = m0 - ls.model_cost();
-        const double phi1 = ls.objective() + ls.penalty();
-        if (!inner.usable || !(pred > 1e-16 * (1 + std::abs(phi0)))) {
-          ls.set_state(z0);
-          if (inner.usable) break;  // the model sees no further decrease
-          delta = 4 * shift;
-          continue;
-        }
-        double ratio = std::isfinite(phi1) ? (phi0 - phi1) / pred : -1;
-        if (ratio < 0.75) {
-          // Try the second-order correction of the trial point; keep it if it does better.
-          const std::vector<double> z1 = ls.state(), lin = ls.linearised_residual();
-          std::vector<double> second = ls.residual();  // c(z1) minus its linearisation
-          for (int j = 0; j < m; ++j) second[j] -= lin[j];
-          const std::vector<double> dz = builder.correction(second);
-          if (!dz.empty()) {
-            std::vector<double> z2 = z1;
-            for (size_t k = 0; k < z2.size(); ++k) z2[k] += dz[k];
-            ls.set_state(z2);
-            const double phi2 = ls.objective() + ls.penalty();
-            const double ratio2 = std::isfinite(phi2) ? (phi0 - phi2) / pred : -1;
-            if (ratio2 > ratio)
-              ratio = ratio2;
-            else
-              ls.set_state(z1);
-          }
-        }
-        // The weight actually used is shift (>= delta when positive definiteness needed more).
-        if (ratio < 0.01) ls.set_state(z0);  // rejected
-        if (ratio > 0.75)
-          delta = std::max(1e-10, shift / 3);
-        else if (ratio < 0.25)
-          delta = std::min(1e20, shift * 4);
-        else
-          delta = shift;
-      }
-    }
-    result.iterations += used;
-    if (failed) {
-      result.status = SolveStatus::failed;
-      break;
-    }
-    if (interrupt_requested()) {
-      result.status = SolveStatus::interrupted;
-      last = "interrupted";
-      break;
-    }
-    const std::vector<double> c = ls.residual();
-    v = inf_norm(c);
-    std::vector<double> mu(m);
-    for (int j = 0; j < m; ++j) mu[j] = ls.lambda[j] + ls.rho * c[j];
-    dual = ls.projected_gradient(mu);
-    if (!options.quiet)
-      std::fprintf(stderr, "  outer %2d  inner %4d  objective % .8e  violation %.2e  dual %.2e  rho %.1e\n",
-                   outer, used, ls.objective(), v, dual, ls.rho);
-    const bool optimal = v <= cfg.constraint_tol && dual <= cfg.dual_tol;
-    // Model mode: a subproblem left unfinished (inner budget spent) is continued by the next
-    // outer iteration with the same lambda and rho; judging the penalty by an unfinished
-    // subproblem's violation only inflates rho and the conditioning. The sqrt mode rarely
-    // finishes a subproblem and updates every time.
-    if (optimal || !cfg.model || dual <= 10 * omega) {
-      for (int j = 0; j < m; ++j) ls.lambda[j] = std::clamp(mu[j], -1e12, 1e12);
-      if (v > 0.25 * v_prev && v > cfg.constraint_tol) ls.rho = std::min(10 * ls.rho, 1e12);
-      v_prev = v;
-      ++solved;
-    }
-    if (optimal) {
-      result.status = SolveStatus::optimal;
-      ++outer;
-      break;
-    }
-  }
-  result.x = ls.x();
-  result.lambda = ls.lambda;
-  result.objective = nlp.objective(result.x.data());
-  result.max_violation = max_violation(nlp, result.x);
-  result.function_evaluations = ls.evaluations();
-  result.eval_seconds += ls.eval_seconds();
-  result.derivative_seconds += ls.derivative_seconds();
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "%d outer iterations, max |c| %.2e, dual %.2e, rho %.0e (%s)", outer, v,
-                dual, ls.rho, ls.linear_solver().c_str());
-  const char* what = result.status == SolveStatus::optimal           ? "converged"
-                     : result.status == SolveStatus::iteration_limit ? "max_outer reached"
-                     : result.status == SolveStatus::interrupted     ? "interrupted"
-                                                                     : "failed";
-  result.message = std::string("Ceres augmented Lagrangian (") + (cfg.model ? "model" : "sqrt") +
-                   " objective) " + what + ", " + buf + "; last subproblem: " + last;
-  return result;
+  return solve_al(nlp, x0, options, cfg);
 }
 
 LOBATTO_REGISTER_SOLVER(

@@ -82,49 +82,61 @@ double number(const std::string& key, const std::string& v, double lo, bool lo_o
   return d;
 }
 
+// The entry of algorithms() named v (any case; slsqp for LD_SLSQP), or an InputError.
+const Algorithm& find_algorithm(const std::string& v) {
+  std::string up = v;
+  for (char& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  if (up == "SLSQP") up = "LD_SLSQP";
+  const Algorithm* found = nullptr;
+  for (const auto& a : algorithms())
+    if (up == a.name) found = &a;
+  if (!found) {
+    // A real NLopt name that cannot take constraints gets its own reason.
+    const bool is_nlopt = nlopt_algorithm_from_string(up.c_str()) >= 0;
+    throw InputError("nlopt option 'algorithm': " +
+                     (is_nlopt ? "NLopt's " + up + " cannot take the constraints of an optimal-control NLP"
+                               : "unknown algorithm '" + v + "'") +
+                     "; valid: " + algorithm_list());
+  }
+  return *found;
+}
+
+int parse_maxeval(const std::string& v) {
+  const double d = number("maxeval", v, 1, false);
+  if (d != std::floor(d) || d > std::numeric_limits<int>::max())
+    throw InputError("nlopt option 'maxeval' takes a positive integer, got '" + v + "'");
+  return static_cast<int>(d);
+}
+
+// One KEY=VALUE into c, checked on its own (parse checks the combinations).
+void set_option(Config& c, const std::string& k, const std::string& v) {
+  if (k == "algorithm") {
+    const Algorithm& found = find_algorithm(v);
+    c.algorithm = &found;
+    c.algorithm_label = found.name;
+  } else if (k == "local") {
+    if (v != "lbfgs" && v != "mma")
+      throw InputError("nlopt option 'local' takes lbfgs or mma, got '" + v + "'");
+    c.local_mma = v == "mma";
+    c.local_given = true;
+  } else if (k == "constraint_tol") {
+    c.constraint_tol = number(k, v, 0, true);
+  } else if (k == "xtol_rel") {
+    c.xtol_rel = number(k, v, 0, false);
+  } else if (k == "ftol_rel") {
+    c.ftol_rel = number(k, v, 0, false);
+  } else if (k == "maxtime") {
+    c.maxtime = number(k, v, 0, false);
+  } else if (k == "maxeval") {
+    c.maxeval = parse_maxeval(v);
+  } else {
+    throw InputError("unknown nlopt option '" + k + "'; valid: " + join_names(option_keys()));
+  }
+}
+
 Config parse(const SolverOptions& options) {
   Config c;
-  for (const auto& [k, v] : options.values) {
-    if (k == "algorithm") {
-      std::string up = v;
-      for (char& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      if (up == "SLSQP") up = "LD_SLSQP";
-      const Algorithm* found = nullptr;
-      for (const auto& a : algorithms())
-        if (up == a.name) found = &a;
-      if (!found) {
-        // A real NLopt name that cannot take constraints gets its own reason.
-        const bool is_nlopt = nlopt_algorithm_from_string(up.c_str()) >= 0;
-        throw InputError("nlopt option 'algorithm': " +
-                         (is_nlopt
-                              ? "NLopt's " + up + " cannot take the constraints of an optimal-control NLP"
-                              : "unknown algorithm '" + v + "'") +
-                         "; valid: " + algorithm_list());
-      }
-      c.algorithm = found;
-      c.algorithm_label = found->name;
-    } else if (k == "local") {
-      if (v != "lbfgs" && v != "mma")
-        throw InputError("nlopt option 'local' takes lbfgs or mma, got '" + v + "'");
-      c.local_mma = v == "mma";
-      c.local_given = true;
-    } else if (k == "constraint_tol") {
-      c.constraint_tol = number(k, v, 0, true);
-    } else if (k == "xtol_rel") {
-      c.xtol_rel = number(k, v, 0, false);
-    } else if (k == "ftol_rel") {
-      c.ftol_rel = number(k, v, 0, false);
-    } else if (k == "maxtime") {
-      c.maxtime = number(k, v, 0, false);
-    } else if (k == "maxeval") {
-      const double d = number(k, v, 1, false);
-      if (d != std::floor(d) || d > std::numeric_limits<int>::max())
-        throw InputError("nlopt option 'maxeval' takes a positive integer, got '" + v + "'");
-      c.maxeval = static_cast<int>(d);
-    } else {
-      throw InputError("unknown nlopt option '" + k + "'; valid: " + join_names(option_keys()));
-    }
-  }
+  for (const auto& [k, v] : options.values) set_option(c, k, v);
   if (c.local_given && !c.algorithm->auglag)
     throw InputError(
         "nlopt option 'local' applies to the AUGLAG algorithms (auglag, AUGLAG, AUGLAG_EQ, LD_AUGLAG, "
@@ -324,15 +336,9 @@ void inequality_cb(unsigned m, double* c, unsigned, const double* x, double* gra
   static_cast<Adapter*>(data)->inequalities(m, c, x, grad);
 }
 
-}  // namespace
-
-void NloptSolver::check_options(const SolverOptions& options) const { parse(options); }
-
-NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
-  const Config c = parse(options);
-  NlpResult result;
+// What the algorithm cannot take, refused before NLopt is set up (an InputError naming it).
+void check_applicable(const Nlp& nlp, const Config& c, const Adapter& adapter) {
   const int n = nlp.num_variables();
-  Adapter adapter(nlp, options.quiet, result);
   if (!c.algorithm->equality && adapter.num_equalities() > 0)
     throw InputError(
         "nlopt algorithm " + c.algorithm_label + " takes inequality constraints only, and this NLP has " +
@@ -354,9 +360,12 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     throw InputError("nlopt needs the constraint gradients dense, " +
                      std::to_string(static_cast<long>(dense * 8e-6)) + " MB for this NLP (" +
                      std::to_string(n) + " variables); use a coarser mesh or the ipopt back end");
-  nlopt::opt opt(c.algorithm->id, static_cast<unsigned>(n));
-  adapter.set_opt(&opt);
-  std::vector<double> lb(nlp.x_lower), ub(nlp.x_upper), x(x0);
+}
+
+// Bounds, callbacks and stopping rules of opt; the start x is clamped into the bounds.
+void set_up(nlopt::opt& opt, const Nlp& nlp, const Config& c, Adapter& adapter, std::vector<double>& x) {
+  const int n = nlp.num_variables();
+  std::vector<double> lb(nlp.x_lower), ub(nlp.x_upper);
   for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], lb[i], ub[i]);  // NLopt refuses a start outside
   opt.set_lower_bounds(lb);
   opt.set_upper_bounds(ub);
@@ -371,9 +380,13 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   opt.set_ftol_rel(c.ftol_rel);
   opt.set_maxeval(c.maxeval);
   if (c.maxtime > 0) opt.set_maxtime(c.maxtime);
+}
+
+// The local optimizer of an AUGLAG variant; returns the label of the whole ("AUGLAG+LD_LBFGS").
+// Every AUGLAG variant gets its local optimizer explicitly: NLopt 2.7.1 crashes (a null
+// xtol_abs copied in nlopt_set_xtol_abs) when it creates the default one itself.
+std::string set_local_optimizer(nlopt::opt& opt, const Config& c, int n) {
   std::string label = c.algorithm_label;
-  // Every AUGLAG variant gets its local optimizer explicitly: NLopt 2.7.1 crashes (a null
-  // xtol_abs copied in nlopt_set_xtol_abs) when it creates the default one itself.
   if (c.algorithm->free_local) {
     nlopt::opt local(nlopt::LN_COBYLA, static_cast<unsigned>(n));
     local.set_xtol_rel(c.xtol_rel);
@@ -387,12 +400,13 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     opt.set_local_optimizer(local);
     label += c.local_mma ? "+LD_MMA" : "+LD_LBFGS";
   }
+  return label;
+}
 
-  const auto start = Clock::now();
-  InterruptScope interrupt;
-  double f = HUGE_VAL;
+// opt.optimize, with NLopt's exceptions turned back into its result codes (what: the message of
+// an exception that carries one), so that a failed run still returns its point.
+nlopt::result optimize(nlopt::opt& opt, std::vector<double>& x, double& f, std::string& what) {
   nlopt::result status = nlopt::FAILURE;
-  std::string what;
   try {
     status = opt.optimize(x, f);
   } catch (const nlopt::roundoff_limited&) {
@@ -408,14 +422,18 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     status = nlopt::FAILURE;
     what = e.what();
   }
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  result.iterations = adapter.evaluations();  // NLopt counts no iterations: objective evaluations
+  return status;
+}
 
-  auto finite = [&](const std::vector<double>& v) {
-    return std::all_of(v.begin(), v.end(), [](double a) { return std::isfinite(a); });
-  };
-  // After a normal stop NLopt's x is its answer; after an exception it may be anything, so the
-  // better of it and the best point seen is kept.
+bool finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double a) { return std::isfinite(a); });
+}
+
+// The point returned, into result.x, and its violation. After a normal stop NLopt's x is its
+// answer; after an exception it may be anything, so the better of it and the best point seen is
+// kept (feasible before infeasible, then the lower objective or the lower violation).
+double choose_point(Nlp& nlp, const std::vector<double>& x, const std::vector<double>& x0,
+                    nlopt::result status, const Adapter& adapter, NlpResult& result) {
   result.x = x;
   double violation = finite(x) ? max_violation(nlp, x) : INFINITY;
   if (status < 0 && adapter.has_best()) {
@@ -427,11 +445,13 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     if (take) result.x = adapter.best_x(), violation = vb;
   }
   if (!finite(result.x)) result.x = x0, violation = max_violation(nlp, x0);
-  result.objective = nlp.objective(result.x.data());
-  result.max_violation = violation;
-  // NLopt gives no Lagrange multipliers: zeros, so that the driver's conversion still works.
-  result.lambda.assign(nlp.num_constraints(), 0.0);
+  return violation;
+}
 
+// result.message and result.status from NLopt's result code: "optimal" needs NLopt's success
+// and a feasible point.
+void report(nlopt::result status, const std::string& label, const std::string& what, double violation,
+            const Adapter& adapter, NlpResult& result) {
   const bool converged = status == nlopt::SUCCESS || status == nlopt::STOPVAL_REACHED ||
                          status == nlopt::FTOL_REACHED || status == nlopt::XTOL_REACHED;
   char viol[64];
@@ -456,6 +476,38 @@ NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
   } else {
     result.status = SolveStatus::failed;
   }
+}
+
+}  // namespace
+
+void NloptSolver::check_options(const SolverOptions& options) const { parse(options); }
+
+NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
+  const Config c = parse(options);
+  NlpResult result;
+  const int n = nlp.num_variables();
+  Adapter adapter(nlp, options.quiet, result);
+  check_applicable(nlp, c, adapter);
+  nlopt::opt opt(c.algorithm->id, static_cast<unsigned>(n));
+  adapter.set_opt(&opt);
+  std::vector<double> x(x0);
+  set_up(opt, nlp, c, adapter, x);
+  const std::string label = set_local_optimizer(opt, c, n);
+
+  const auto start = Clock::now();
+  InterruptScope interrupt;
+  double f = HUGE_VAL;
+  std::string what;
+  const nlopt::result status = optimize(opt, x, f, what);
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.iterations = adapter.evaluations();  // NLopt counts no iterations: objective evaluations
+
+  const double violation = choose_point(nlp, x, x0, status, adapter, result);
+  result.objective = nlp.objective(result.x.data());
+  result.max_violation = violation;
+  // NLopt gives no Lagrange multipliers: zeros, so that the driver's conversion still works.
+  result.lambda.assign(nlp.num_constraints(), 0.0);
+  report(status, label, what, violation, adapter, result);
   return result;
 }
 
