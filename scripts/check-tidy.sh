@@ -19,9 +19,9 @@ for f in "$root"/transcriptions/*.cpp "$root"/transcriptions/internal/*.cpp "$ro
     sed 's/has cognitive complexity/complexity/; s/exceeds recommended size/size/' >>"$found"
 done
 sort -u -o "$found" "$found"
-expected=$(grep -v '^#' "$root/scripts/tidy-exceptions.txt" | sed '/^$/d' | sort -u)
-new=$(comm -23 "$found" <(echo "$expected"))
-gone=$(comm -13 "$found" <(echo "$expected"))
+expected=$({ grep -v '^#' "$root/scripts/tidy-exceptions.txt" || true; } | sed '/^$/d' | sort -u)
+new=$(comm -23 "$found" <(printf '%s' "$expected" | sed '/^$/d'))
+gone=$(comm -13 "$found" <(printf '%s' "$expected" | sed '/^$/d'))
 status=0
 if [ -n "$new" ]; then
   echo "check-tidy: over the limits of .clang-tidy (split the function):"; echo "$new" | sed 's/^/  /'; status=1
