@@ -25,8 +25,9 @@ double max_violation(Nlp& nlp, const std::vector<double>& x) {
   nlp.constraints(x.data(), g.data());
   double m = 0;
   for (int j = 0; j < nlp.num_constraints(); ++j)
-    m = std::max(m, excess(g[j], nlp.g_lower[j], nlp.g_upper[j]));
-  for (int i = 0; i < nlp.num_variables(); ++i) m = std::max(m, excess(x[i], nlp.x_lower[i], nlp.x_upper[i]));
+    m = std::max(m, excess(g[j], nlp.constraint_lower()[j], nlp.constraint_upper()[j]));
+  for (int i = 0; i < nlp.num_variables(); ++i)
+    m = std::max(m, excess(x[i], nlp.variable_lower()[i], nlp.variable_upper()[i]));
   return m;
 }
 
@@ -35,7 +36,7 @@ std::vector<Violation> largest_violations(Nlp& nlp, const std::vector<double>& x
   nlp.constraints(x.data(), g.data());
   std::vector<std::pair<double, int>> v;
   for (int j = 0; j < nlp.num_constraints(); ++j) {
-    const double e = excess(g[j], nlp.g_lower[j], nlp.g_upper[j]);
+    const double e = excess(g[j], nlp.constraint_lower()[j], nlp.constraint_upper()[j]);
     if (e > 0) v.push_back({e, j});
   }
   const int n = std::min<int>(k, static_cast<int>(v.size()));

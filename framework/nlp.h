@@ -20,7 +20,7 @@ class Nlp {
   virtual double objective(const double* x) = 0;
   virtual void objective_gradient(const double* x, double* grad) = 0;
   virtual void constraints(const double* x, double* g) = 0;
-  virtual void jacobian(const double* x, double* values) = 0;  // at jac_rows/cols
+  virtual void jacobian(const double* x, double* values) = 0;  // at jacobian_rows()/cols()
   virtual void hessian(const double* x, double sigma, const double* lambda,
                        double* values) = 0;  // lower triangle
   // A back end that asks for the Hessian at every point where it asks for the Jacobian (Ipopt
@@ -45,9 +45,23 @@ class Nlp {
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
 
+  // The bounds of the variables and the constraints, and the structure of the derivatives, as
+  // the NLP set them when it was built: row j, column i of each Jacobian entry, row >= column of
+  // each Hessian entry (the lower triangle).
+  const std::vector<double>& variable_lower() const { return x_lower; }
+  const std::vector<double>& variable_upper() const { return x_upper; }
+  const std::vector<double>& constraint_lower() const { return g_lower; }
+  const std::vector<double>& constraint_upper() const { return g_upper; }
+  const std::vector<int>& jacobian_rows() const { return jac_rows; }
+  const std::vector<int>& jacobian_cols() const { return jac_cols; }
+  const std::vector<int>& hessian_rows() const { return hess_rows; }
+  const std::vector<int>& hessian_cols() const { return hess_cols; }
+
+ protected:
+  // Filled by the implementation while it is built; fixed before the first evaluation.
   std::vector<double> x_lower, x_upper, g_lower, g_upper;
-  std::vector<int> jac_rows, jac_cols;    // row j, column i
-  std::vector<int> hess_rows, hess_cols;  // row >= column
+  std::vector<int> jac_rows, jac_cols;
+  std::vector<int> hess_rows, hess_cols;
 };
 
 // Throws InputError naming the first variable (phase, state or control, point) whose value in

@@ -1,7 +1,6 @@
 // Runs body(i) for i in [0, n) on up to `threads` threads (the caller's included), on a pool of
-// worker threads that lives for the process: starting threads per call cost tens of
-// microseconds each time and, worse, threw away their thread_local buffers (the per-point
-// derivative workspaces), which were then allocated and faulted in again on every NLP call.
+// worker threads that lives for the process, because an NLP evaluation makes several short calls
+// in a row and starting threads for each would cost more than the work.
 // An idle worker spins for 200 µs, then blocks on a condition variable; a call does not wait for
 // workers that have not woken by the time its items are all taken. A fork()ed child starts a pool
 // of its own. A call made from inside a body, or while another thread is using the pool, runs

@@ -19,7 +19,8 @@ Scaling automatic_scaling(Nlp& nlp, const std::vector<double>& x0, const std::ve
   nlp.jacobian(x0.data(), jv.data());
   std::vector<double> norm(nlp.num_constraints(), 0.0);
   for (int k = 0; k < nlp.jacobian_nonzeros(); ++k)
-    norm[nlp.jac_rows[k]] = std::max(norm[nlp.jac_rows[k]], std::abs(jv[k] * s.x[nlp.jac_cols[k]]));
+    norm[nlp.jacobian_rows()[k]] =
+        std::max(norm[nlp.jacobian_rows()[k]], std::abs(jv[k] * s.x[nlp.jacobian_cols()[k]]));
   for (int j = 0; j < nlp.num_constraints(); ++j) {
     const double hint = j < static_cast<int>(constraint_hint.size()) ? constraint_hint[j] : 0.0;
     if (hint > 0) {
@@ -41,19 +42,19 @@ ScaledNlp::ScaledNlp(Nlp& inner, Scaling s) : inner_(inner), s_(std::move(s)) {
   x_lower.resize(n);
   x_upper.resize(n);
   for (int i = 0; i < n; ++i) {
-    x_lower[i] = inner.x_lower[i] / s_.x[i];
-    x_upper[i] = inner.x_upper[i] / s_.x[i];
+    x_lower[i] = inner.variable_lower()[i] / s_.x[i];
+    x_upper[i] = inner.variable_upper()[i] / s_.x[i];
   }
   g_lower.resize(m);
   g_upper.resize(m);
   for (int j = 0; j < m; ++j) {
-    g_lower[j] = inner.g_lower[j] * s_.g[j];
-    g_upper[j] = inner.g_upper[j] * s_.g[j];
+    g_lower[j] = inner.constraint_lower()[j] * s_.g[j];
+    g_upper[j] = inner.constraint_upper()[j] * s_.g[j];
   }
-  jac_rows = inner.jac_rows;
-  jac_cols = inner.jac_cols;
-  hess_rows = inner.hess_rows;
-  hess_cols = inner.hess_cols;
+  jac_rows = inner.jacobian_rows();
+  jac_cols = inner.jacobian_cols();
+  hess_rows = inner.hessian_rows();
+  hess_cols = inner.hessian_cols();
   x_.resize(n);
   lam_.resize(m);
   // Each non-zero's factor once, so that scaling a Jacobian or Hessian is one contiguous multiply

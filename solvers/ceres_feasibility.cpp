@@ -40,16 +40,16 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     row_cols.resize(m);
     entry_pos.resize(nlp.jacobian_nonzeros());
     for (int k = 0; k < nlp.jacobian_nonzeros(); ++k) {
-      auto& cols = row_cols[nlp.jac_rows[k]];
-      auto it = std::find(cols.begin(), cols.end(), nlp.jac_cols[k]);
-      if (it == cols.end()) it = cols.insert(cols.end(), nlp.jac_cols[k]);
-      entry_pos[k] = {nlp.jac_rows[k], static_cast<int>(it - cols.begin())};
+      auto& cols = row_cols[nlp.jacobian_rows()[k]];
+      auto it = std::find(cols.begin(), cols.end(), nlp.jacobian_cols()[k]);
+      if (it == cols.end()) it = cols.insert(cols.end(), nlp.jacobian_cols()[k]);
+      entry_pos[k] = {nlp.jacobian_rows()[k], static_cast<int>(it - cols.begin())};
     }
     row_vals.resize(m);
     for (int j = 0; j < m; ++j) row_vals[j].assign(row_cols[j].size(), 0.0);
 
     z.resize(n);
-    for (int i = 0; i < n; ++i) z[i] = std::clamp(x0[i], nlp.x_lower[i], nlp.x_upper[i]);
+    for (int i = 0; i < n; ++i) z[i] = std::clamp(x0[i], nlp.variable_lower()[i], nlp.variable_upper()[i]);
     std::vector<double> g0(m, 0.0);
     try {
       nlp.constraints(z.data(), g0.data());
@@ -57,11 +57,11 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     }
     slack_of.assign(m, -1);
     for (int j = 0; j < m; ++j) {
-      if (nlp.g_lower[j] == nlp.g_upper[j]) continue;
+      if (nlp.constraint_lower()[j] == nlp.constraint_upper()[j]) continue;
       slack_of[j] = static_cast<int>(z.size());
       slack_row.push_back(j);
       const double v = std::isfinite(g0[j]) ? g0[j] : 0.0;
-      z.push_back(std::clamp(v, nlp.g_lower[j], nlp.g_upper[j]));
+      z.push_back(std::clamp(v, nlp.constraint_lower()[j], nlp.constraint_upper()[j]));
     }
     lambda_size_check();
     if (kind == Objective::shifted_sqrt) detect_objective_pattern();
@@ -84,7 +84,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     std::vector<double> x1(z.begin(), z.begin() + n);
     for (int i = 0; i < n; ++i) {
       const double step = 1e-3 * std::max(1.0, std::abs(x1[i])) * ((i % 2) ? 1 : -1);
-      x1[i] = std::clamp(x1[i] + step, nlp.x_lower[i], nlp.x_upper[i]);
+      x1[i] = std::clamp(x1[i] + step, nlp.variable_lower()[i], nlp.variable_upper()[i]);
     }
     for (const double* x : {z.data(), x1.data()}) {
       try {
@@ -93,7 +93,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
           if (gf[i] != 0) in_obj[i] = 1;
         nlp.hessian(x, 1.0, lam.data(), h.data());
         for (int k = 0; k < nlp.hessian_nonzeros(); ++k)
-          if (h[k] != 0) in_obj[nlp.hess_rows[k]] = in_obj[nlp.hess_cols[k]] = 1;
+          if (h[k] != 0) in_obj[nlp.hessian_rows()[k]] = in_obj[nlp.hessian_cols()[k]] = 1;
       } catch (const std::exception&) {
       }
     }
@@ -131,7 +131,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     const double lam = linear ? model.lambda[j] : owner.lambda[j];
     const double sq = std::sqrt(rho);
     const int nc = static_cast<int>(row_cols[j].size());
-    const double t = slack_of[j] >= 0 ? p[nc][0] : nlp.g_lower[j];
+    const double t = slack_of[j] >= 0 ? p[nc][0] : nlp.constraint_lower()[j];
     const auto& vals = linear ? row_vals0[j] : row_vals[j];
     double gj = g[j];
     if (linear) {
@@ -153,7 +153,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
       double gj = g0[j];
       for (size_t b = 0; b < row_cols[j].size(); ++b)
         gj += row_vals0[j][b] * (z[row_cols[j][b]] - model.center[row_cols[j][b]]);
-      c[j] = gj - (slack_of[j] >= 0 ? z[slack_of[j]] : nlp.g_lower[j]);
+      c[j] = gj - (slack_of[j] >= 0 ? z[slack_of[j]] : nlp.constraint_lower()[j]);
     }
     return c;
   }
@@ -306,7 +306,8 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     refresh(true);
     if (bad) return gz;
     if (kind != Objective::none) std::copy(grad.begin(), grad.end(), gz.begin());
-    for (size_t k = 0; k < jac.size(); ++k) gz[nlp.jac_cols[k]] += jac[k] * mu_in[nlp.jac_rows[k]];
+    for (size_t k = 0; k < jac.size(); ++k)
+      gz[nlp.jacobian_cols()[k]] += jac[k] * mu_in[nlp.jacobian_rows()[k]];
     for (int j = 0; j < m; ++j)
       if (slack_of[j] >= 0) gz[slack_of[j]] -= mu_in[j];
     return gz;
@@ -314,7 +315,7 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
   std::vector<double> constraint_residual() {
     refresh(false);
     std::vector<double> c(m);
-    for (int j = 0; j < m; ++j) c[j] = g[j] - (slack_of[j] >= 0 ? z[slack_of[j]] : nlp.g_lower[j]);
+    for (int j = 0; j < m; ++j) c[j] = g[j] - (slack_of[j] >= 0 ? z[slack_of[j]] : nlp.constraint_lower()[j]);
     return c;
   }
   std::vector<double> multiplier_estimate() {
@@ -323,8 +324,12 @@ struct CeresLeastSquares::Impl : public ceres::EvaluationCallback {
     for (int j = 0; j < m; ++j) mu[j] = owner.lambda[j] + owner.rho * c[j];
     return mu;
   }
-  double lower(int idx) const { return idx < n ? nlp.x_lower[idx] : nlp.g_lower[slack_row[idx - n]]; }
-  double upper(int idx) const { return idx < n ? nlp.x_upper[idx] : nlp.g_upper[slack_row[idx - n]]; }
+  double lower(int idx) const {
+    return idx < n ? nlp.variable_lower()[idx] : nlp.constraint_lower()[slack_row[idx - n]];
+  }
+  double upper(int idx) const {
+    return idx < n ? nlp.variable_upper()[idx] : nlp.constraint_upper()[slack_row[idx - n]];
+  }
 
   // Ceres handles bounds by clamping its Levenberg-Marquardt step to the box. When the step
   // pushes a variable that sits on a bound outwards, the clamped step is poor, the trust region

@@ -197,12 +197,12 @@ class ModelBuilder {
     timing.eval_seconds += dt;
     timing.derivative_seconds += dt;
     using Sparse = Eigen::SparseMatrix<double>;
-    auto fixed = [&](int i) { return i < n_ && nlp_.x_lower[i] == nlp_.x_upper[i]; };
+    auto fixed = [&](int i) { return i < n_ && nlp_.variable_lower()[i] == nlp_.variable_upper()[i]; };
     auto flat = [&](int i) { return fixed(i) || (pinned && (*pinned)[i]); };
     std::vector<Eigen::Triplet<double>> tr;
     for (size_t k = 0; k < h.size(); ++k) {
-      if (!flat(nlp_.hess_rows[k]) && !flat(nlp_.hess_cols[k]))
-        tr.emplace_back(nlp_.hess_rows[k], nlp_.hess_cols[k], h[k]);
+      if (!flat(nlp_.hessian_rows()[k]) && !flat(nlp_.hessian_cols()[k]))
+        tr.emplace_back(nlp_.hessian_rows()[k], nlp_.hessian_cols()[k], h[k]);
     }
     for (int i = 0; i < nz_; ++i)
       if (flat(i)) tr.emplace_back(i, i, 1.0);
@@ -307,7 +307,8 @@ class ModelBuilder {
   Eigen::SparseMatrix<double> constraint_jacobian(const std::vector<double>& jv, Keep keep) const {
     std::vector<Eigen::Triplet<double>> tr;
     for (size_t k = 0; k < jv.size(); ++k)
-      if (keep(nlp_.jac_cols[k])) tr.emplace_back(nlp_.jac_rows[k], nlp_.jac_cols[k], jv[k]);
+      if (keep(nlp_.jacobian_cols()[k]))
+        tr.emplace_back(nlp_.jacobian_rows()[k], nlp_.jacobian_cols()[k], jv[k]);
     for (int j = 0; j < m_; ++j)
       if (slack_of_[j] >= 0 && keep(slack_of_[j])) tr.emplace_back(j, slack_of_[j], -1.0);
     Eigen::SparseMatrix<double> C(m_, nz_);

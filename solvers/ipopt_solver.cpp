@@ -105,8 +105,9 @@ class Adapter : public Ipopt::TNLP {
   bool get_bounds_info(Ipopt::Index n, double* xl, double* xu, Ipopt::Index m, double* gl,
                        double* gu) override {
     auto big = [](double v) { return std::isinf(v) ? (v > 0 ? 2e19 : -2e19) : v; };
-    for (int i = 0; i < n; ++i) xl[i] = big(nlp_.x_lower[i]), xu[i] = big(nlp_.x_upper[i]);
-    for (int j = 0; j < m; ++j) gl[j] = big(nlp_.g_lower[j]), gu[j] = big(nlp_.g_upper[j]);
+    for (int i = 0; i < n; ++i) xl[i] = big(nlp_.variable_lower()[i]), xu[i] = big(nlp_.variable_upper()[i]);
+    for (int j = 0; j < m; ++j)
+      gl[j] = big(nlp_.constraint_lower()[j]), gu[j] = big(nlp_.constraint_upper()[j]);
     return true;
   }
   bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool, double*, double*, Ipopt::Index, bool,
@@ -145,7 +146,7 @@ class Adapter : public Ipopt::TNLP {
                   Ipopt::Index* cols, double* values) override {
     const UpperVectorStateGuard guard;
     if (!values) {
-      for (int k = 0; k < nele; ++k) rows[k] = nlp_.jac_rows[k], cols[k] = nlp_.jac_cols[k];
+      for (int k = 0; k < nele; ++k) rows[k] = nlp_.jacobian_rows()[k], cols[k] = nlp_.jacobian_cols()[k];
       return true;
     }
     return timed(true, [&] { nlp_.jacobian(x, values); }) && all_finite(values, nele);
@@ -154,7 +155,7 @@ class Adapter : public Ipopt::TNLP {
               Ipopt::Index nele, Ipopt::Index* rows, Ipopt::Index* cols, double* values) override {
     const UpperVectorStateGuard guard;
     if (!values) {
-      for (int k = 0; k < nele; ++k) rows[k] = nlp_.hess_rows[k], cols[k] = nlp_.hess_cols[k];
+      for (int k = 0; k < nele; ++k) rows[k] = nlp_.hessian_rows()[k], cols[k] = nlp_.hessian_cols()[k];
       return true;
     }
     return timed(true, [&] { nlp_.hessian(x, sigma, lambda, values); }) && all_finite(values, nele);

@@ -157,9 +157,9 @@ class Adapter {
     n_ = nlp.num_variables();
     const int m = nlp.num_constraints();
     rows_.resize(m);
-    for (int k = 0; k < nlp.jacobian_nonzeros(); ++k) rows_[nlp.jac_rows[k]].push_back(k);
+    for (int k = 0; k < nlp.jacobian_nonzeros(); ++k) rows_[nlp.jacobian_rows()[k]].push_back(k);
     for (int j = 0; j < m; ++j) {
-      const double lo = nlp.g_lower[j], hi = nlp.g_upper[j];
+      const double lo = nlp.constraint_lower()[j], hi = nlp.constraint_upper()[j];
       if (lo == hi) {
         eq_.push_back(j);
         continue;
@@ -203,7 +203,7 @@ class Adapter {
     if (!prepare(x, grad != nullptr, c, mc)) return;
     for (unsigned i = 0; i < mc; ++i) {
       const int j = eq_[i];
-      c[i] = g_[j] - nlp_.g_lower[j];
+      c[i] = g_[j] - nlp_.constraint_lower()[j];
       if (grad) fill_row(grad + static_cast<size_t>(i) * n_, j, 1.0);
     }
   }
@@ -284,13 +284,14 @@ class Adapter {
   // the problem size of this back end.
   void fill_row(double* row, int j, double sign) {
     std::fill(row, row + n_, 0.0);
-    for (int k : rows_[j]) row[nlp_.jac_cols[k]] += sign * jac_[k];
+    for (int k : rows_[j]) row[nlp_.jacobian_cols()[k]] += sign * jac_[k];
   }
   double violation(const double* x) const {
     double v = 0;
     for (size_t j = 0; j < g_.size(); ++j)
-      v = std::max({v, nlp_.g_lower[j] - g_[j], g_[j] - nlp_.g_upper[j]});
-    for (int i = 0; i < n_; ++i) v = std::max({v, nlp_.x_lower[i] - x[i], x[i] - nlp_.x_upper[i]});
+      v = std::max({v, nlp_.constraint_lower()[j] - g_[j], g_[j] - nlp_.constraint_upper()[j]});
+    for (int i = 0; i < n_; ++i)
+      v = std::max({v, nlp_.variable_lower()[i] - x[i], x[i] - nlp_.variable_upper()[i]});
     return v;
   }
   // The best point seen: the feasible one with the lowest objective, else the least infeasible.
@@ -349,7 +350,7 @@ void check_applicable(const Nlp& nlp, const Config& c, const Adapter& adapter) {
         " hands the inequality constraints to the local optimizer, which LBFGS cannot take; use local=mma");
   if (c.algorithm->finite_bounds)
     for (int i = 0; i < n; ++i)
-      if (!std::isfinite(nlp.x_lower[i]) || !std::isfinite(nlp.x_upper[i]))
+      if (!std::isfinite(nlp.variable_lower()[i]) || !std::isfinite(nlp.variable_upper()[i]))
         throw InputError("nlopt algorithm " + c.algorithm_label + " needs finite bounds on every variable; " +
                          nlp.variable_name(i) + " has none");
 
@@ -365,7 +366,7 @@ void check_applicable(const Nlp& nlp, const Config& c, const Adapter& adapter) {
 // Bounds, callbacks and stopping rules of opt; the start x is clamped into the bounds.
 void set_up(nlopt::opt& opt, const Nlp& nlp, const Config& c, Adapter& adapter, std::vector<double>& x) {
   const int n = nlp.num_variables();
-  std::vector<double> lb(nlp.x_lower), ub(nlp.x_upper);
+  std::vector<double> lb(nlp.variable_lower()), ub(nlp.variable_upper());
   for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], lb[i], ub[i]);  // NLopt refuses a start outside
   opt.set_lower_bounds(lb);
   opt.set_upper_bounds(ub);

@@ -1,4 +1,5 @@
 add_executable(lobatto_tests
+  test_collocation_layout.cpp
   test_collocation_scheme.cpp
   test_collocation_kernels.cpp
   test_order_of_accuracy.cpp

@@ -51,7 +51,7 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
   for (int i = 0; i < n; ++i) {
     const double s = nlp->variable_scale_hint[i];
     double v = x[i] + 0.01 * s * u(rng);
-    if (nlp->x_lower[i] == nlp->x_upper[i]) v = x[i];
+    if (nlp->variable_lower()[i] == nlp->variable_upper()[i]) v = x[i];
     x[i] = v;
   }
   std::vector<double> lambda(m);
@@ -63,7 +63,8 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
   nlp->jacobian(x.data(), jv.data());
   nlp->objective_gradient(x.data(), grad.data());
   std::vector<double> J(static_cast<size_t>(m) * n, 0.0);
-  for (int k = 0; k < nlp->jacobian_nonzeros(); ++k) J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
+  for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
+    J[nlp->jacobian_rows()[k] * n + nlp->jacobian_cols()[k]] += jv[k];
 
   auto lagrangian_gradient = [&](const std::vector<double>& xx) {
     std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
@@ -71,15 +72,16 @@ TEST_P(Derivatives, MatchFiniteDifferences) {
     nlp->objective_gradient(xx.data(), gg.data());
     for (int i = 0; i < n; ++i) gg[i] *= sigma;
     for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-      gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+      gg[nlp->jacobian_cols()[k]] += lambda[nlp->jacobian_rows()[k]] * jj[k];
     return gg;
   };
   std::vector<double> hv(nlp->hessian_nonzeros());
   nlp->hessian(x.data(), sigma, lambda.data(), hv.data());
   std::vector<double> H(static_cast<size_t>(n) * n, 0.0);
   for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
-    H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
-    if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+    H[nlp->hessian_rows()[k] * n + nlp->hessian_cols()[k]] += hv[k];
+    if (nlp->hessian_rows()[k] != nlp->hessian_cols()[k])
+      H[nlp->hessian_cols()[k] * n + nlp->hessian_rows()[k]] += hv[k];
   }
 
   double jerr = 0, jscale = 0, gerr = 0, gscale = 0, herr = 0, hscale = 0;
@@ -217,7 +219,7 @@ void expect_scaled_as_formed(TranscribedNlp& nlp) {
     std::vector<double> h_plain(nlp.hessian_nonzeros()), h_formed(h_plain.size());
     nlp.jacobian(x.data(), j_plain.data());
     for (size_t k = 0; k < j_plain.size(); ++k)
-      j_after[k] = j_plain[k] * (row[nlp.jac_rows[k]] * col[nlp.jac_cols[k]]);
+      j_after[k] = j_plain[k] * (row[nlp.jacobian_rows()[k]] * col[nlp.jacobian_cols()[k]]);
     nlp.hessian(x.data(), 0.7, lambda.data(), h_plain.data());
     ASSERT_TRUE(nlp.scaled_jacobian(x.data(), row.data(), col.data(), j_formed.data()));
     ASSERT_TRUE(nlp.scaled_hessian(x.data(), 0.7, lambda.data(), col.data(), h_formed.data()));
@@ -225,7 +227,7 @@ void expect_scaled_as_formed(TranscribedNlp& nlp) {
     double hmax = 0;
     for (double v : h_plain) hmax = std::max(hmax, std::abs(v));
     for (size_t k = 0; k < h_plain.size(); ++k) {
-      const double f = col[nlp.hess_rows[k]] * col[nlp.hess_cols[k]];
+      const double f = col[nlp.hessian_rows()[k]] * col[nlp.hessian_cols()[k]];
       EXPECT_NEAR(h_formed[k], h_plain[k] * f, 1e-12 * f * hmax) << "Hessian entry " << k;
     }
     // And the unscaled evaluations after them are unscaled again.
@@ -371,7 +373,7 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
         const int n = nlp->num_variables(), m = nlp->num_constraints();
         std::vector<double> x = nlp->initial_point();
         for (int i = 0; i < n; ++i)
-          if (nlp->x_lower[i] != nlp->x_upper[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
+          if (nlp->variable_lower()[i] != nlp->variable_upper()[i]) x[i] += 0.05 * std::sin(3.0 * i + 1);
         std::vector<double> lambda(m);
         for (int j = 0; j < m; ++j) lambda[j] = std::cos(1.0 + j);
         std::vector<double> jv(nlp->jacobian_nonzeros()), hv(nlp->hessian_nonzeros()), grad(n), gp(m), gm(m);
@@ -380,10 +382,11 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
         nlp->objective_gradient(x.data(), grad.data());
         std::vector<double> J(m * n, 0.0), H(n * n, 0.0);
         for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-          J[nlp->jac_rows[k] * n + nlp->jac_cols[k]] += jv[k];
+          J[nlp->jacobian_rows()[k] * n + nlp->jacobian_cols()[k]] += jv[k];
         for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
-          H[nlp->hess_rows[k] * n + nlp->hess_cols[k]] += hv[k];
-          if (nlp->hess_rows[k] != nlp->hess_cols[k]) H[nlp->hess_cols[k] * n + nlp->hess_rows[k]] += hv[k];
+          H[nlp->hessian_rows()[k] * n + nlp->hessian_cols()[k]] += hv[k];
+          if (nlp->hessian_rows()[k] != nlp->hessian_cols()[k])
+            H[nlp->hessian_cols()[k] * n + nlp->hessian_rows()[k]] += hv[k];
         }
         auto lgrad = [&](std::vector<double> xx) {
           std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
@@ -391,7 +394,7 @@ TEST(DerivativesWithParameters, MatchFiniteDifferences) {
           nlp->objective_gradient(xx.data(), gg.data());
           for (double& v : gg) v *= 0.9;
           for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-            gg[nlp->jac_cols[k]] += lambda[nlp->jac_rows[k]] * jj[k];
+            gg[nlp->jacobian_cols()[k]] += lambda[nlp->jacobian_rows()[k]] * jj[k];
           return gg;
         };
         double worst = 0;

@@ -36,9 +36,9 @@ void DefectJacobianWriter::write(const PhaseLayout& L, int jd, RowMatrix& Jd, co
     if (idx[e] >= 0) jac_[idx[e]] += d[e];
 }
 
-void add_collocation_path_jacobian(const PhaseLayout& L, const CollocationScheme& sc, const PhaseStructure& st, int s,
-                                   const std::vector<RowMatrix>& GZ, const double* row_scale,
-                                   const Eigen::VectorXd& vscale, double* jac) {
+void add_collocation_path_jacobian(const PhaseLayout& L, const CollocationScheme& sc,
+                                   const PhaseStructure& st, int s, const std::vector<RowMatrix>& GZ,
+                                   const double* row_scale, const Eigen::VectorXd& vscale, double* jac) {
   const int nx = L.nx, nv = L.nv;
   for (int ci = 0; ci < L.nc; ++ci) {
     if (L.npath == 0) break;
@@ -94,13 +94,14 @@ void write_node_path_rows(const PhaseLayout& L, const PhaseStructure& st, const 
       for (int a = 0; a < nx + nu; ++a) jac[idx[a]] += node[k].G(nx + i, a) * factor(a);
       jac[idx[nx + nu]] += node[k].G(nx + i, m - 1) * (1 - L.tau[k]) * factor(nx + nu);
       jac[idx[nx + nu + 1]] += node[k].G(nx + i, m - 1) * L.tau[k] * factor(nx + nu + 1);
-      for (int q = 0; q < np; ++q) jac[idx[nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q) * factor(nx + nu + 2 + q);
+      for (int q = 0; q < np; ++q)
+        jac[idx[nx + nu + 2 + q]] += node[k].G(nx + i, nx + nu + q) * factor(nx + nu + 2 + q);
     }
   }
 }
 
-void add_node_path_hessian(const PhaseLayout& L, const PhaseStructure& st, int nq, const std::vector<PointEval>& node,
-                           const EvaluationRequest& rq) {
+void add_node_path_hessian(const PhaseLayout& L, const PhaseStructure& st, int nq,
+                           const std::vector<PointEval>& node, const EvaluationRequest& rq) {
   const int nx = L.nx, nu = L.nu, np = L.np, m = L.m;
   const double* col_scale = rq.col_scale;
   std::vector<double> hz_scratch;  // weighted_hessian's, for more than 16 inputs
@@ -120,7 +121,8 @@ void add_node_path_hessian(const PhaseLayout& L, const PhaseStructure& st, int n
     const std::vector<int>& pv = L.point_vars[k];
     for (int a = 0; a < w; ++a)
       for (int b = 0; b <= a; ++b)
-        rq.hessian[st.point_hidx[k][a * w + b]] += col_scale ? Hl(a, b) * (col_scale[pv[a]] * col_scale[pv[b]]) : Hl(a, b);
+        rq.hessian[st.point_hidx[k][a * w + b]] +=
+            col_scale ? Hl(a, b) * (col_scale[pv[a]] * col_scale[pv[b]]) : Hl(a, b);
   }
 }
 

@@ -24,7 +24,8 @@ class DefectJacobianWriter {
  public:
   DefectJacobianWriter(const PhaseStructure& structure, int s, double* jac);
   // Jd is scaled in place in a scaled pass (row_scale not null).
-  void write(const PhaseLayout& layout, int jd, RowMatrix& Jd, const double* row_scale, const Eigen::VectorXd& vscale);
+  void write(const PhaseLayout& layout, int jd, RowMatrix& Jd, const double* row_scale,
+             const Eigen::VectorXd& vscale);
   // Every assigned entry written (after the last defect).
   bool complete() const { return !out_ || pattern_ == pattern_end_; }
 
@@ -45,13 +46,13 @@ void add_collocation_path_jacobian(const PhaseLayout& layout, const CollocationS
 // Segment s's Hessian block Hs (lower triangle, scaled in place when col_scale is given): its own
 // run assigned, its other own terms added; the shared terms added too when `direct`, otherwise
 // kept in `shared` (in seg_hshared's order) for the caller's sum in segment order.
-void add_segment_hessian(const PhaseLayout& layout, const PhaseStructure& structure, int s, Eigen::MatrixXd& Hs,
-                         const double* col_scale, const Eigen::VectorXd& vscale, bool direct, double* hess,
-                         std::vector<double>& shared);
+void add_segment_hessian(const PhaseLayout& layout, const PhaseStructure& structure, int s,
+                         Eigen::MatrixXd& Hs, const double* col_scale, const Eigen::VectorXd& vscale,
+                         bool direct, double* hess, std::vector<double>& shared);
 
 // The path constraints at the node points: values and (first order) Jacobian entries.
-void write_node_path_rows(const PhaseLayout& layout, const PhaseStructure& structure, const std::vector<PointEval>& nodes,
-                          const EvaluationRequest& request);
+void write_node_path_rows(const PhaseLayout& layout, const PhaseStructure& structure,
+                          const std::vector<PointEval>& nodes, const EvaluationRequest& request);
 
 // The path constraints' Hessian terms at the node points: Pm^T (sum lambda_i H_i) Pm, Pm mapping
 // [X U t0 tf p] -> z.

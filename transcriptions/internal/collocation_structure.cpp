@@ -67,7 +67,8 @@ void number_segment_jacobian(const PhaseLayout& L, const CollocationScheme& sc, 
         const int control_point = (a - L.local_control(0, 0)) / std::max(L.nu, 1);
         const bool other_colloc_u = a >= L.local_control(0, 0) && a < L.local_t0() &&
                                     !sc.is_node[control_point] && control_point != c;
-        if (!other_colloc_u) st.cpath_jidx[s][(ci * L.npath + i) * L.nv + a] = entries.jacobian_entry(row, sv[a]);
+        if (!other_colloc_u)
+          st.cpath_jidx[s][(ci * L.npath + i) * L.nv + a] = entries.jacobian_entry(row, sv[a]);
       }
     }
   }
@@ -92,8 +93,8 @@ TouchedBy hessian_owners(const PhaseLayout& L) {
 // Segment s's own Hessian entries first (numbered consecutively when new), then the shared ones,
 // column by column of the lower triangle: the order of the block in memory (column-major), so
 // that the own run's copy reads it in sequence.
-void number_segment_hessian(const PhaseLayout& L, const TouchedBy& touched_by, int s, SparsityBuilder& entries,
-                            PhaseStructure& st) {
+void number_segment_hessian(const PhaseLayout& L, const TouchedBy& touched_by, int s,
+                            SparsityBuilder& entries, PhaseStructure& st) {
   const auto& sv = L.seg_vars[s];
   std::vector<int> at;
   int first = -1;
@@ -134,7 +135,8 @@ void number_node_path_entries(const PhaseLayout& L, SparsityBuilder& entries, Ph
     const int w = static_cast<int>(pv.size());
     st.npath_jidx[k].resize(L.npath * w);
     for (int i = 0; i < L.npath; ++i)
-      for (int a = 0; a < w; ++a) st.npath_jidx[k][i * w + a] = entries.jacobian_entry(L.path_row(k, i), pv[a]);
+      for (int a = 0; a < w; ++a)
+        st.npath_jidx[k][i * w + a] = entries.jacobian_entry(L.path_row(k, i), pv[a]);
     st.point_hidx[k].assign(w * w, -1);
     for (int a = 0; a < w; ++a)
       for (int b = 0; b <= a; ++b) st.point_hidx[k][a * w + b] = entries.hessian_entry(pv[a], pv[b]);
@@ -143,7 +145,8 @@ void number_node_path_entries(const PhaseLayout& L, SparsityBuilder& entries, Ph
 
 }  // namespace
 
-PhaseStructure number_phase_entries(const PhaseLayout& L, const CollocationScheme& sc, SparsityBuilder& entries) {
+PhaseStructure number_phase_entries(const PhaseLayout& L, const CollocationScheme& sc,
+                                    SparsityBuilder& entries) {
   PhaseStructure st;
   const Uses uses = defect_uses(L, sc);
   st.defect_jidx.assign(L.S, std::vector<int>(L.ndef * L.nx * L.nv, -1));

@@ -52,7 +52,8 @@ double hessian_factor(const EndpointBlock& b, const double* col_scale, int a, in
   return col_scale ? col_scale[b.zmap[a]] * col_scale[b.zmap[c]] : 1.0;
 }
 
-void add_objective(const EndpointBlock& b, double sign, const EndpointWorkspace& v, const EvaluationRequest& rq) {
+void add_objective(const EndpointBlock& b, double sign, const EndpointWorkspace& v,
+                   const EvaluationRequest& rq) {
   const int n = b.fn->inputs();
   const int level = rq.level();
   if (rq.objective) *rq.objective += sign * v.o[0];
@@ -73,21 +74,24 @@ void add_constraints(const EndpointBlock& b, const EndpointWorkspace& v, const E
     for (int k = 0; k < m; ++k)
       for (int a = 0; a < n; ++a)
         rq.jacobian[b.jidx[k * n + a]] +=
-            rq.row_scale ? v.Jb[k * n + a] * (rq.row_scale[b.row0 + k] * rq.col_scale[b.zmap[a]]) : v.Jb[k * n + a];
+            rq.row_scale ? v.Jb[k * n + a] * (rq.row_scale[b.row0 + k] * rq.col_scale[b.zmap[a]])
+                         : v.Jb[k * n + a];
   if (level == 2)
     for (int k = 0; k < m; ++k) {
       const double lk = rq.lambda[b.row0 + k];
       if (lk == 0.0) continue;
       const double* Hk = b.Hp.data() + static_cast<size_t>(k) * np;
       for (int a = 0, e = 0; a < n; ++a)
-        for (int c = 0; c <= a; ++c, ++e) rq.hessian[b.hidx[a * n + c]] += lk * Hk[e] * hessian_factor(b, rq.col_scale, a, c);
+        for (int c = 0; c <= a; ++c, ++e)
+          rq.hessian[b.hidx[a * n + c]] += lk * Hk[e] * hessian_factor(b, rq.col_scale, a, c);
     }
 }
 
 }  // namespace
 
-void evaluate_endpoint_blocks(std::vector<EndpointBlock>& blocks, int objective_block, double sign, const double* x,
-                              const EvaluationRequest& rq, bool second_order, EndpointWorkspace& v) {
+void evaluate_endpoint_blocks(std::vector<EndpointBlock>& blocks, int objective_block, double sign,
+                              const double* x, const EvaluationRequest& rq, bool second_order,
+                              EndpointWorkspace& v) {
   const int level = rq.level();
   for (int bi = 0; bi < static_cast<int>(blocks.size()); ++bi) {
     EndpointBlock& b = blocks[bi];

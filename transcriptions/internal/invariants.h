@@ -8,10 +8,11 @@
 #include <string>
 
 #if !defined(NDEBUG) || defined(LOBATTO_CHECK_INVARIANTS)
-#define LOBATTO_INVARIANT(condition, what)                                                              \
-  do {                                                                                                \
-    if (!(condition))                                                                                 \
-      throw std::logic_error(std::string("collocation NLP invariant broken: ") + (what) + " (" + #condition + ")"); \
+#define LOBATTO_INVARIANT(condition, what)                                                       \
+  do {                                                                                           \
+    if (!(condition))                                                                            \
+      throw std::logic_error(std::string("collocation NLP invariant broken: ") + (what) + " (" + \
+                             #condition + ")");                                                  \
   } while (false)
 #else
 // (Unevaluated, so that what the check alone uses still counts as used.)

@@ -117,7 +117,8 @@ double tau_of(const Segment& seg, int j) { return seg.layout.tau[seg.layout.poin
 
 // A node's Zp is a selection, so its GZ is a scatter of G's columns; only the collocation points
 // (interpolated states) need matrix products.
-void segment_chain(const Segment& seg, bool first_order, std::vector<RowMatrix>& Zx_of, SegmentWorkspace& ws) {
+void segment_chain(const Segment& seg, bool first_order, std::vector<RowMatrix>& Zx_of,
+                   SegmentWorkspace& ws) {
   const PhaseLayout& L = seg.layout;
   const CollocationScheme& sc = seg.scheme;
   const int nx = L.nx, nv = L.nv, m = L.m, nq = seg.functions.nq;
@@ -130,7 +131,8 @@ void segment_chain(const Segment& seg, bool first_order, std::vector<RowMatrix>&
     RowMatrix& Gj = ws.GZ[j];
     Gj.setZero(nq, nv);
     const int k = runs_of(L, j, i, runs);
-    for (int p = 0; p < k; ++p) Gj.middleCols(runs[p].v, runs[p].n) = pe[j]->G.middleCols(runs[p].z, runs[p].n);
+    for (int p = 0; p < k; ++p)
+      Gj.middleCols(runs[p].v, runs[p].n) = pe[j]->G.middleCols(runs[p].z, runs[p].n);
     const double tk = tau_of(seg, j);
     Gj.col(L.local_t0()) += (1 - tk) * pe[j]->G.col(m - 1);
     Gj.col(L.local_tf()) += tk * pe[j]->G.col(m - 1);
@@ -174,9 +176,11 @@ RowMatrix& defect_jacobian(const Segment& seg, int jd, SegmentWorkspace& ws) {
   return Jd;
 }
 
-void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws, Eigen::RowVectorXd& gL) {
+void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws,
+                        Eigen::RowVectorXd& gL) {
   gL = quadrature * ws.dh;
-  for (int j = 0; j < seg.layout.P; ++j) gL += (seg.h * seg.scheme.quadrature[j]) * ws.GZ[j].row(seg.functions.lrow);
+  for (int j = 0; j < seg.layout.P; ++j)
+    gL += (seg.h * seg.scheme.quadrature[j]) * ws.GZ[j].row(seg.functions.lrow);
 }
 
 namespace {
@@ -203,7 +207,8 @@ void add_collocation_point_hessian(const Segment& seg, int ci, const double* lam
   const int k = runs_of(L, j, -1, runs);
   // Zr^T (Hrx Zx) and its transpose
   for (int p = 0; p < k; ++p)
-    for (int i = 0; i < runs[p].n; ++i) add_row_and_column(ws.Hs, nv, runs[p].v + i, ws.C.row(runs[p].z - nx + i).data());
+    for (int i = 0; i < runs[p].n; ++i)
+      add_row_and_column(ws.Hs, nv, runs[p].v + i, ws.C.row(runs[p].z - nx + i).data());
   const double tk = tau_of(seg, j);
   ws.T0 += (1 - tk) * ws.C.row(m - 1 - nx).transpose();
   ws.Tf += tk * ws.C.row(m - 1 - nx).transpose();
@@ -240,8 +245,8 @@ void add_node_hessian(const Segment& seg, int i, SegmentWorkspace& ws) {
 
 }  // namespace
 
-void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda, const std::vector<RowMatrix>& Zx,
-                     SegmentWorkspace& ws) {
+void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda,
+                     const std::vector<RowMatrix>& Zx, SegmentWorkspace& ws) {
   const PhaseLayout& L = seg.layout;
   const CollocationScheme& sc = seg.scheme;
   const int nx = L.nx, nv = L.nv;
@@ -250,7 +255,8 @@ void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda
     ws.alpha[j].setZero(seg.functions.nq);
     for (int jd = 0; jd < L.ndef; ++jd)
       if (sc.E(jd, j) != 0.0)
-        ws.alpha[j].head(nx) += sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(lambda + L.defect_row(seg.s, jd, 0), nx);
+        ws.alpha[j].head(nx) +=
+            sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(lambda + L.defect_row(seg.s, jd, 0), nx);
     if (seg.functions.lrow >= 0) ws.alpha[j][seg.functions.lrow] = sigma_sign * sc.quadrature[j];
   }
   ws.Hs.setZero(nv, nv);

@@ -35,8 +35,8 @@ struct Segment {
   const CollocationScheme& scheme;
   const PointFunctions& functions;
   int s;
-  double sigma_s;  // its fraction of the phase
-  double h;        // its length in time
+  double sigma_s;        // its fraction of the phase
+  double h;              // its length in time
   const PointEval* col;  // its collocation points' evaluations
 
   // Points the workspace's pe at the segment's point evaluations (nodes from `nodes`, by point of
@@ -56,11 +56,12 @@ void segment_chain(const Segment& seg, bool first_order, std::vector<RowMatrix>&
 RowMatrix& defect_jacobian(const Segment& seg, int jd, SegmentWorkspace& ws);
 
 // The gradient of the quadrature h * sum_j w_j L_j by v, given the quadrature (segment_values).
-void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws, Eigen::RowVectorXd& out);
+void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws,
+                        Eigen::RowVectorXd& out);
 
 // The segment's block of the Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) +
 // sigma sign integral, by v, lower triangle only, in ws.Hs; Zx from segment_chain.
-void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda, const std::vector<RowMatrix>& Zx,
-                     SegmentWorkspace& ws);
+void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda,
+                     const std::vector<RowMatrix>& Zx, SegmentWorkspace& ws);
 
 }  // namespace lobatto::collocation
