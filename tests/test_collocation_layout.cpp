@@ -26,7 +26,8 @@ Problem two_state_problem(int segments) {
     dx[1] = u[0];
   });
   ph.states({{"position"}, {"velocity"}}).controls({{"force", -2.0, 2.0}}).time(0.0, 1.5).segments(segments);
-  ph.path("speed", [](const auto* x, const auto*, const auto&) { return x[1] * x[1]; }, 0.0, 4.0);
+  ph.path(
+      "speed", [](const auto* x, const auto*, const auto&) { return x[1] * x[1]; }, 0.0, 4.0);
   Problem pr;
   pr.add(ph);
   return pr;
@@ -66,7 +67,9 @@ TEST(CollocationLayout, NamedAccessorsAgreeWithTheVariableAndRowNames) {
         EXPECT_EQ(nlp.constraint_name(L.defect_row(s, j, 1)),
                   "arc: defect of velocity in segment " + std::to_string(s) + suffix);
       }
-    EXPECT_EQ(nlp.constraint_name(L.path_row(L.npts - 1, 0)).rfind("arc: path 'speed'" + at_point(L.npts - 1), 0), 0u);
+    EXPECT_EQ(
+        nlp.constraint_name(L.path_row(L.npts - 1, 0)).rfind("arc: path 'speed'" + at_point(L.npts - 1), 0),
+        0u);
     // A segment's local variables are its nodes' states and its points' controls.
     for (int s = 0; s < L.S; ++s) {
       for (int i = 0; i < L.nn; ++i)
