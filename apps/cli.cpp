@@ -118,6 +118,7 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
   std::fprintf(f, "NLP            %d variables, %d constraints, %d Jacobian and %d Hessian non-zeros\n",
                o.variables, o.constraints, o.jacobian_nonzeros, o.hessian_nonzeros);
   std::fprintf(f, "max violation  %.2e\n", o.result.max_violation);
+  for (const auto& w : o.problem.warnings()) std::fprintf(f, "warning        %s\n", w.c_str());
   if (o.presolve_violation_before >= 0)
     std::fprintf(f, "presolve       %s: scaled max violation %.2e -> %.2e\n", o.request.presolve.c_str(),
                  o.presolve_violation_before, o.presolve_violation_after);
@@ -144,6 +145,10 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
       if (c && c->reference.count(k)) std::fprintf(f, "   %.6g", c->reference.at(k));
       std::fprintf(f, "\n");
     }
+  }
+  if (!o.non_finite.empty()) {
+    std::fprintf(f, "not finite:\n");
+    for (const auto& v : o.non_finite) std::fprintf(f, "  %s = %g\n", v.name.c_str(), v.value);
   }
   if (!o.converged() && !o.worst.empty()) {
     std::fprintf(f, "largest violations:\n");

@@ -376,6 +376,10 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   out.objective = out.problem.objective_sign() * nlp->objective(out.result.x.data());
   out.result.objective = out.objective;
   out.worst = largest_violations(*nlp, out.result.x, 5);
+  if (out.result.status != SolveStatus::optimal) {
+    out.non_finite = non_finite_values(*nlp, out.result.x, 5);
+    if (out.non_finite.empty()) out.non_finite = non_finite_values(*nlp, x0, 5);
+  }
   out.trajectory = nlp->trajectory(out.result.x.data());
   unwrap_periodic_controls(out.problem, out.trajectory);
   if (request.verify) out.verification = verify(out.problem, out.trajectory);

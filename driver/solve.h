@@ -42,6 +42,9 @@ struct SolveOutcome {
   int variables = 0, constraints = 0, jacobian_nonzeros = 0, hessian_nonzeros = 0;
   std::vector<int> segments;
   std::vector<Violation> worst;  // the five largest violations, by name
+  // Not converged: the first five values or derivatives that are not finite, at the last iterate
+  // (or, with none there, at the starting point), by name.
+  std::vector<NonFinite> non_finite;
   std::vector<PhaseVerification> verification;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
   nlohmann::json summary = nlohmann::json::object();

@@ -78,4 +78,15 @@ struct Violation {
 };
 std::vector<Violation> largest_violations(Nlp& nlp, const std::vector<double>& x, int k);
 
+// Up to k values at x that are not finite (NaN or infinite), each named by its row and variable:
+// the constraints, their Jacobian, the objective, its gradient and the Hessian of the Lagrangian
+// with every multiplier 1 (so a non-finite second derivative of any row shows); the first of
+// each of these kinds, then the others in that order.
+// This is what "invalid number" from a back end was about.
+struct NonFinite {
+  std::string name;  // e.g. "Jacobian of 'phase: defect of v in segment 0' by 'phase: r at point 0'"
+  double value;
+};
+std::vector<NonFinite> non_finite_values(Nlp& nlp, const std::vector<double>& x, int k);
+
 }  // namespace lobatto

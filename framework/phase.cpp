@@ -14,6 +14,7 @@ Phase& Phase::states(std::vector<VariableSpec> s) {
       throw InputError("phase '" + name_ + "': state '" + v.name + "' has lower bound above upper");
   states_ = std::move(s);
   resize_bounds();
+  for (const EndBound& b : end_bounds_) apply(b);
   return *this;
 }
 
@@ -85,35 +86,50 @@ double Phase::tf_guess() const {
   return pick_guess(tf_guess_, tf_);
 }
 
+// The end bounds are applied to the declared states; before states() they wait for it (the
+// builder's calls may come in any order).
+void Phase::apply(const EndBound& b) {
+  const char* call = b.final ? "final" : "initial";
+  std::vector<double>& lower = b.final ? xf_lower_ : x0_lower_;
+  std::vector<double>& upper = b.final ? xf_upper_ : x0_upper_;
+  if (b.state.empty()) {
+    if (b.values.size() != states_.size())
+      throw InputError("phase '" + name_ + "': " + call + "() takes " + std::to_string(states_.size()) +
+                       " values (one per state), got " + std::to_string(b.values.size()));
+    for (size_t i = 0; i < b.values.size(); ++i)
+      if (!std::isnan(b.values[i])) lower[i] = upper[i] = b.values[i];
+    return;
+  }
+  const int i = state_index(b.state);
+  lower[i] = b.lower;
+  upper[i] = b.upper;
+}
+
 Phase& Phase::initial(const std::vector<double>& x0) {
-  if (x0.size() != states_.size())
-    throw InputError("phase '" + name_ + "': initial() takes " + std::to_string(states_.size()) +
-                     " values, got " + std::to_string(x0.size()));
-  for (size_t i = 0; i < x0.size(); ++i)
-    if (!std::isnan(x0[i])) x0_lower_[i] = x0_upper_[i] = x0[i];
+  EndBound b{false, x0, "", 0, 0};
+  if (!states_.empty()) apply(b);
+  end_bounds_.push_back(std::move(b));
   return *this;
 }
 
 Phase& Phase::final(const std::vector<double>& xf) {
-  if (xf.size() != states_.size())
-    throw InputError("phase '" + name_ + "': final() takes " + std::to_string(states_.size()) +
-                     " values, got " + std::to_string(xf.size()));
-  for (size_t i = 0; i < xf.size(); ++i)
-    if (!std::isnan(xf[i])) xf_lower_[i] = xf_upper_[i] = xf[i];
+  EndBound b{true, xf, "", 0, 0};
+  if (!states_.empty()) apply(b);
+  end_bounds_.push_back(std::move(b));
   return *this;
 }
 
 Phase& Phase::initial_state(const std::string& state, double lower, double upper) {
-  const int i = state_index(state);
-  x0_lower_[i] = lower;
-  x0_upper_[i] = upper;
+  EndBound b{false, {}, state, lower, upper};
+  if (!states_.empty()) apply(b);
+  end_bounds_.push_back(std::move(b));
   return *this;
 }
 
 Phase& Phase::final_state(const std::string& state, double lower, double upper) {
-  const int i = state_index(state);
-  xf_lower_[i] = lower;
-  xf_upper_[i] = upper;
+  EndBound b{true, {}, state, lower, upper};
+  if (!states_.empty()) apply(b);
+  end_bounds_.push_back(std::move(b));
   return *this;
 }
 
@@ -173,14 +189,24 @@ Phase& Phase::guess(PhaseTrajectory g) {
   if (g.time.empty()) throw InputError("phase '" + name_ + "': the guess has no points");
   if (g.states.size() != g.time.size() || g.controls.size() != g.time.size())
     throw InputError("phase '" + name_ + "': the guess has time, states and controls of unequal length");
-  for (size_t k = 0; k < g.time.size(); ++k) {
-    if (g.states[k].size() != states_.size() || g.controls[k].size() != controls_.size())
-      throw InputError("phase '" + name_ + "': guess point " + std::to_string(k) +
-                       " does not have one value per state and control");
-  }
   guess_ = std::move(g);
+  // Checked against the states and controls now if they are declared, in any case when the phase
+  // is added to a problem (check_complete).
+  if (!states_.empty()) check_guess();
   return *this;
 }
+
+void Phase::check_guess() const {
+  if (!guess_) return;
+  for (size_t k = 0; k < guess_->time.size(); ++k)
+    if (guess_->states[k].size() != states_.size() || guess_->controls[k].size() != controls_.size())
+      throw InputError("phase '" + name_ + "': guess point " + std::to_string(k) + " has " +
+                       std::to_string(guess_->states[k].size()) + " states and " +
+                       std::to_string(guess_->controls[k].size()) + " controls, the phase " +
+                       std::to_string(states_.size()) + " and " + std::to_string(controls_.size()));
+}
+
+void Phase::check_complete() const { check_guess(); }
 
 std::vector<std::string> Phase::state_names() const {
   std::vector<std::string> r;

@@ -122,6 +122,9 @@ class Phase {
   std::vector<std::string> state_names() const;
   std::vector<std::string> control_names() const;
   int state_index(const std::string& n) const;  // throws InputError listing valid names
+  // Throws InputError if what was given in any order does not fit together (a guess's sizes);
+  // Problem::add calls it.
+  void check_complete() const;
   const VariableSpec& t0() const { return t0_; }
   const VariableSpec& tf() const { return tf_; }
   bool final_time_given() const { return final_time_given_; }
@@ -158,6 +161,17 @@ class Phase {
 
  private:
   void resize_bounds();
+  // A bound on the initial or final states, as given: kept, so that it is applied whenever the
+  // states are declared (before or after it) and again if they are declared anew.
+  struct EndBound {
+    bool final = false;
+    std::vector<double> values;  // initial(values) / final(values); empty: one named state
+    std::string state;
+    double lower = 0, upper = 0;
+  };
+  void apply(const EndBound& b);
+  void check_guess() const;
+  std::vector<EndBound> end_bounds_;
   struct Deferred {
     std::string name;
     FunctionFactory make;

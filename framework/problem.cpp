@@ -1,5 +1,6 @@
 #include "framework/problem.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "framework/errors.h"
@@ -9,6 +10,7 @@ namespace lobatto {
 Problem& Problem::add(Phase phase) {
   for (const auto& p : phases_)
     if (p.name() == phase.name()) throw InputError("two phases are named '" + phase.name() + "'");
+  phase.check_complete();
   phases_.push_back(std::move(phase));
   return *this;
 }
@@ -30,13 +32,9 @@ Problem& Problem::link(const std::string& from, const std::string& to, const std
   return *this;
 }
 
-Problem& Problem::link_continuity(const std::string& from, const std::string& to) {
-  const Phase& a = phases_.at(phase_index(from));
-  const Phase& b = phases_.at(phase_index(to));
-  std::vector<std::pair<int, int>> pairs;
-  for (int i = 0; i < a.num_states(); ++i)
-    for (int j = 0; j < b.num_states(); ++j)
-      if (a.state_specs()[i].name == b.state_specs()[j].name) pairs.push_back({i, j});
+// Equal states (the pairs of indices) and times across a junction.
+Problem& Problem::link_state_pairs(const std::string& from, const std::string& to,
+                                   std::vector<std::pair<int, int>> pairs) {
   const int n = static_cast<int>(pairs.size()) + 1;
   return link(
       from, to, "continuity", n,
@@ -45,6 +43,35 @@ Problem& Problem::link_continuity(const std::string& from, const std::string& to
         out[pairs.size()] = tb - ta;
       },
       std::vector<double>(n, 0.0), std::vector<double>(n, 0.0));
+}
+
+Problem& Problem::link_continuity(const std::string& from, const std::string& to) {
+  const Phase& a = phases_.at(phase_index(from));
+  const Phase& b = phases_.at(phase_index(to));
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < a.num_states(); ++i)
+    for (int j = 0; j < b.num_states(); ++j)
+      if (a.state_specs()[i].name == b.state_specs()[j].name) pairs.push_back({i, j});
+  auto unmatched = [&](const Phase& p, const Phase& other) {
+    const auto names = other.state_names();
+    for (const auto& s : p.state_specs())
+      if (std::find(names.begin(), names.end(), s.name) == names.end())
+        warnings_.push_back("link_continuity(" + from + ", " + to + "): state '" + s.name + "' of phase '" +
+                            p.name() + "' has no state of that name in phase '" + other.name() +
+                            "' and is not linked (name the linked states to silence this)");
+  };
+  unmatched(a, b);
+  unmatched(b, a);
+  return link_state_pairs(from, to, std::move(pairs));
+}
+
+Problem& Problem::link_continuity(const std::string& from, const std::string& to,
+                                  const std::vector<std::string>& states) {
+  const Phase& a = phases_.at(phase_index(from));
+  const Phase& b = phases_.at(phase_index(to));
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& s : states) pairs.push_back({a.state_index(s), b.state_index(s)});
+  return link_state_pairs(from, to, std::move(pairs));
 }
 
 Problem& Problem::minimize(Objective o) {

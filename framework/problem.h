@@ -130,8 +130,14 @@ class Problem {
   // The same with f prebuilt: a function of z = [xa, ta, xb, tb, p] for the sizes (nxa, nxb, np).
   Problem& link(const std::string& from, const std::string& to, const std::string& name, int outputs,
                 PrebuiltFunction f, std::vector<double> lower, std::vector<double> upper);
-  // Equal states (by name) and times across the junction.
+  // Equal states and times across the junction: the states both phases have by name, each state
+  // of either phase without a namesake in the other left unlinked with a warning (warnings());
+  // or the named states alone, each of which both phases must have.
   Problem& link_continuity(const std::string& from, const std::string& to);
+  Problem& link_continuity(const std::string& from, const std::string& to,
+                           const std::vector<std::string>& states);
+  // What the problem's builder noticed that may be a mistake (printed before a solve).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   Problem& minimize(Objective o);
   Problem& maximize(Objective o);
@@ -165,9 +171,12 @@ class Problem {
   const std::string& published_source() const { return published_source_; }
 
  private:
+  Problem& link_state_pairs(const std::string& from, const std::string& to,
+                            std::vector<std::pair<int, int>> pairs);
   std::vector<Phase> phases_;
   std::vector<Parameter> parameters_;
   std::vector<Linkage> linkages_;
+  std::vector<std::string> warnings_;
   Objective objective_ = integral_costs_only();
   double sign_ = 1.0;
   Summary summary_;

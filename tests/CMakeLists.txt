@@ -8,11 +8,13 @@ add_executable(lobatto_tests
   test_propagate.cpp
   test_lunar_model.cpp
   test_lunar_dynamics.cpp
+  test_non_finite.cpp
   test_lunar_transfer.cpp
   test_refine.cpp
   test_solvers.cpp
   test_fuzz_inputs.cpp
   test_periodic_controls.cpp
+  test_phase_builder.cpp
   test_second_order_jet.cpp
   test_parallel_for.cpp
   test_input_subset.cpp

@@ -1,6 +1,11 @@
 # An out-of-tree problem built against an installed lobatto:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/lobatto/prefix && cmake --build build
 cmake_minimum_required(VERSION 3.25)
+# A problem's derivatives are templates compiled into it, and unoptimised they run several times
+# slower: without a build type asked for, this one is Release.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "The build type (Debug, Release, RelWithDebInfo)" FORCE)
+endif()
 project(double_integrator LANGUAGES CXX)
 
 find_package(lobatto CONFIG REQUIRED)  # the target lobatto::lobatto, C++20, its dependencies
