@@ -70,6 +70,7 @@ lobatto_layer(lobatto_model
   framework/problem.cpp
   framework/problem_file.cpp
   framework/problem_registry.cpp
+  framework/dense_output.cpp
   framework/propagate.cpp
   framework/scaling.cpp
   framework/setting_domain.cpp

@@ -68,6 +68,8 @@ solve options:
   --refine-degrees MIN:MAX     radau: a split segment's pieces get MIN, degrees rise to MAX (3:14)
   --mesh FILE                  the segment fractions of every phase from a solution.json
   --threads N                  threads for the derivative evaluations (default 1; 0: all)
+  --dense N                    dense output: N samples per segment (default: the phase's, 10
+                               unless the problem says otherwise)
   --max-memory BYTES           the memory the NLP may take (K, M, G suffixes; default: what is
                                available now); a mesh estimated above it is refused
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)

@@ -165,6 +165,8 @@ bool apply_request_flag(const std::string& a, const std::function<std::string()>
     req.threads = thread_count(a, value());
   else if (a == "--max-memory")
     req.max_memory = byte_count(a, value());
+  else if (a == "--dense")
+    req.dense = positive_integer(a, value());
   else
     return false;
   return true;

@@ -21,7 +21,7 @@ namespace lobatto {
 nlohmann::json solution_json(const SolveOutcome& o) {
   using nlohmann::json;
   json j;
-  j["format"] = "lobatto-solution/1";
+  j["format"] = kSolutionFormat;
   j["problem"] = o.request.problem;
   j["case"] = o.request.case_name;
   j["settings"] = o.settings;
@@ -67,6 +67,12 @@ nlohmann::json solution_json(const SolveOutcome& o) {
       ph["costates"] = p.costates;
       ph["hamiltonian"] = p.hamiltonian;
     }
+    if (i < o.dense.size())
+      ph["dense"] = {
+          {"time", o.dense[i].time}, {"states", o.dense[i].states}, {"controls", o.dense[i].controls}};
+    for (const auto& v : o.verification)
+      if (v.phase == p.name && !v.simulated_time.empty())
+        ph["simulation"] = {{"time", v.simulated_time}, {"states", v.simulated_states}};
     phases.push_back(ph);
   }
   j["phases"] = phases;
@@ -81,11 +87,33 @@ nlohmann::json solution_json(const SolveOutcome& o) {
     ver[v.phase] = {{"max_abs_error", e}, {"final_abs_error", f}};
   }
   j["verification"] = ver;
+  json multipliers = json::array();
+  for (const auto& m : o.multipliers) multipliers.push_back({{"name", m.name}, {"value", m.value}});
+  j["multipliers"] = {{"constraints", multipliers}};
   j["summary"] = o.summary;
   return j;
 }
 
 namespace {
+// A phase's dense output as CSV, the same columns as the phase's CSV of its points.
+std::string dense_csv(const nlohmann::json& ph) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "time";
+  for (const auto& n : ph.at("state_names")) csv << "," << n.get<std::string>();
+  for (const auto& n : ph.at("control_names")) csv << "," << n.get<std::string>();
+  csv << "\n";
+  const auto& d = ph.at("dense");
+  const auto& time = d.at("time");
+  for (size_t k = 0; k < time.size(); ++k) {
+    csv << time[k].get<double>();
+    for (const auto& v : d.at("states").at(k)) csv << "," << v.get<double>();
+    for (const auto& v : d.at("controls").at(k)) csv << "," << v.get<double>();
+    csv << "\n";
+  }
+  return csv.str();
+}
+
 bool is_converged_file(const std::string& path) {
   std::ifstream f(path);
   if (!f) return false;
@@ -138,6 +166,13 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
     }
     staged.stage(dir + "/" + p.name + ".csv", csv.str());
     files[p.name + ".csv"] = {{"bytes", csv.str().size()}, {"fnv1a64", fnv1a64(csv.str())}};
+  }
+  for (const auto& ph : solution.at("phases")) {
+    if (!ph.contains("dense")) continue;
+    const std::string csv = dense_csv(ph);
+    const std::string name = ph.at("name").get<std::string>() + "-dense.csv";
+    staged.stage(dir + "/" + name, csv);
+    files[name] = {{"bytes", csv.size()}, {"fnv1a64", fnv1a64(csv)}};
   }
   nlohmann::json j = solution;
   j["files"] = files;
@@ -205,8 +240,10 @@ Trajectory read_trajectory(const std::string& path) {
 
 Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& origin) {
   // (not j.value(): that throws a json type_error for a document or "format" of another type)
-  if (!j.is_object() || !j.contains("format") || j["format"] != "lobatto-solution/1")
-    throw InputError(origin + " is not a lobatto-solution/1 file");
+  if (!j.is_object() || !j.contains("format") ||
+      (j["format"] != kSolutionFormat && j["format"] != kSolutionFormatV1))
+    throw InputError(origin + " is not a " + std::string(kSolutionFormat) + " (or " + kSolutionFormatV1 +
+                     ") file");
   Trajectory t;
   try {
     for (const auto& ph : j.at("phases")) {

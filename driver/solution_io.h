@@ -1,4 +1,4 @@
-// solution.json ("lobatto-solution/1") and one CSV per phase.
+// solution.json ("lobatto-solution/2"; "/1" files are still read) and the CSV files beside it.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,6 +8,9 @@
 #include "driver/solve.h"
 
 namespace lobatto {
+
+inline constexpr const char* kSolutionFormat = "lobatto-solution/2";
+inline constexpr const char* kSolutionFormatV1 = "lobatto-solution/1";  // read, not written
 
 nlohmann::json solution_json(const SolveOutcome& outcome);
 // Writes DIR/solution.json and DIR/<phase>.csv, each atomically (temporary file, then rename).

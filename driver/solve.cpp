@@ -424,8 +424,19 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   if (static_cast<int>(out.result.lambda.size()) == nlp->num_constraints() &&
       std::any_of(out.result.lambda.begin(), out.result.lambda.end(), [](double l) { return l != 0.0; }))
     nlp->add_costates(out.result.x.data(), out.result.lambda.data(), out.trajectory);
+  if (static_cast<int>(out.result.lambda.size()) == nlp->num_constraints())
+    for (int j = 0; j < nlp->num_constraints(); ++j)
+      if (!nlp->is_defect(j)) out.multipliers.push_back({nlp->constraint_name(j), out.result.lambda[j]});
   unwrap_periodic_controls(out.problem, out.trajectory);
-  if (request.verify) out.verification = verify(out.problem, out.trajectory);
+  // The simulation is recorded at up to 10 samples a segment (a line to draw, not a table).
+  std::vector<std::vector<double>> simulation_times;
+  for (int ip = 0; ip < out.problem.num_phases(); ++ip) {
+    const PhaseTrajectory& p = out.trajectory.phases[ip];
+    const int n = request.dense > 0 ? request.dense : out.problem.phase(ip).dense_output();
+    out.dense.push_back(dense_samples(p, n));
+    simulation_times.push_back(n <= 10 ? out.dense.back().time : dense_samples(p, 10).time);
+  }
+  if (request.verify) out.verification = verify(out.problem, out.trajectory, {}, simulation_times);
   if (out.problem.summary()) out.summary = out.problem.summary()(out.trajectory);
   return out;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/dense_output.h"
 #include "framework/problem_registry.h"
 #include "framework/propagate.h"
 #include "solvers/solver_registry.h"
@@ -30,8 +31,10 @@ struct SolveRequest {
   bool scaling = true;
   bool verify = true;
   std::optional<Trajectory> guess;
-  std::string presolve;   // "" (none) or "ceres-feasibility": applied to the scaled starting point
-  int threads = 1;        // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
+  std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
+  int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
+  int dense = 0;         // dense output's samples per segment (framework/dense_output.h); 0: each phase's own
+
   double max_memory = 0;  // bytes the NLP may take (estimated from the mesh); 0: the memory available now
 };
 
@@ -49,7 +52,16 @@ struct SolveOutcome {
   // Not converged: the first five values or derivatives that are not finite, at the last iterate
   // (or, with none there, at the starting point), by name.
   std::vector<NonFinite> non_finite;
-  std::vector<PhaseVerification> verification;
+  std::vector<PhaseVerification> verification;  // with the simulated trajectory of each phase
+  // Each phase sampled from its interpolants (request.dense per segment, and at every point).
+  std::vector<PhaseTrajectory> dense;
+  // The multipliers of the rows other than the defects (boundary, path, link, parameter rows),
+  // by the names of the diagnostics, for the problem as minimised (Ipopt's sign: L = J + g'lambda).
+  struct Multiplier {
+    std::string name;
+    double value = 0;
+  };
+  std::vector<Multiplier> multipliers;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
   nlohmann::json summary = nlohmann::json::object();
   bool converged() const { return result.status == SolveStatus::optimal; }

@@ -187,6 +187,14 @@ Phase& Phase::mesh(std::vector<double> fractions) {
   return *this;
 }
 
+Phase& Phase::dense_output(int samples_per_segment) {
+  if (samples_per_segment < 1)
+    throw InputError("phase '" + name_ + "': dense output takes at least 1 sample per segment, got " +
+                     std::to_string(samples_per_segment));
+  dense_ = samples_per_segment;
+  return *this;
+}
+
 Phase& Phase::segment_degrees(std::vector<int> degrees) {
   for (const int d : degrees)
     if (d < 1)

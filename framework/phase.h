@@ -114,6 +114,11 @@ class Phase {
   // per segment; none: the transcription's default. Kept when the mesh changes if it still fits.
   Phase& segment_degrees(std::vector<int> degrees);
 
+  // Dense output's samples per segment when the solve asks for none (--dense): for a phase whose
+  // segments each span much motion (a revolution of a spiral), more than the default 10.
+  Phase& dense_output(int samples_per_segment);
+  int dense_output() const { return dense_; }
+
   // Initial guess: sampled states and controls over time (interpolated onto the mesh).
   Phase& guess(PhaseTrajectory g);
 
@@ -198,6 +203,7 @@ class Phase {
   std::function<double(double)> grading_;
   double mesh_scale_ = 1.0;
   std::vector<int> degrees_;
+  int dense_ = 10;
   std::optional<PhaseTrajectory> guess_;
 };
 

@@ -115,7 +115,8 @@ PhaseTrajectory propagate(const Problem& problem, int ip, const std::vector<doub
 }
 
 std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& solution,
-                                      const PropagateOptions& options) {
+                                      const PropagateOptions& options,
+                                      const std::vector<std::vector<double>>& output_times) {
   std::vector<PhaseVerification> out;
   const int np = static_cast<int>(solution.parameters.size());
   for (int ip = 0; ip < problem.num_phases(); ++ip) {
@@ -127,15 +128,33 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
     v.states = ph.state_names();
     v.max_error.assign(ph.num_states(), 0.0);
     State x = pt.states[0];
+    static const std::vector<double> kNone;
+    const std::vector<double>& outputs =
+        static_cast<size_t>(ip) < output_times.size() ? output_times[ip] : kNone;
+    size_t next_output = 0;
+    v.simulated_time.push_back(pt.time[0]);
+    v.simulated_states.push_back(x);
     // Point by point, each step under the control polynomial of the segment that contains it.
-    for (int k = 0; k + 1 < pt.size(); ++k) {
+    bool diverged = false;
+    for (int k = 0; k + 1 < pt.size() && !diverged; ++k) {
       const double ta = pt.time[k], tb = pt.time[k + 1];
       const PhaseTrajectory::Segment* seg = segment_of(pt, 0.5 * (ta + tb));
       rhs.u = [&pt, seg](double t, const State&) { return seg ? pt.control_at(t, *seg) : pt.control_at(t); };
-      if (!step(rhs, x, ta, tb, options)) {  // diverged or stalled: the error is unbounded
+      while (next_output < outputs.size() && outputs[next_output] <= ta) ++next_output;
+      double t = ta;
+      for (; next_output < outputs.size() && outputs[next_output] < tb && !diverged; ++next_output) {
+        diverged = !step(rhs, x, t, outputs[next_output], options);
+        t = outputs[next_output];
+        v.simulated_time.push_back(t);
+        v.simulated_states.push_back(x);
+      }
+      if (diverged || !step(rhs, x, t, tb, options)) {  // diverged or stalled: the error is unbounded
         std::fill(v.max_error.begin(), v.max_error.end(), INFINITY);
+        std::fill(x.begin(), x.end(), INFINITY);
         break;
       }
+      v.simulated_time.push_back(tb);
+      v.simulated_states.push_back(x);
       for (int r = 0; r < ph.num_states(); ++r)
         v.max_error[r] = std::max(v.max_error[r], std::abs(x[r] - pt.states[k + 1][r]));
     }

@@ -33,11 +33,18 @@ struct PhaseVerification {
   std::vector<std::string> states;
   std::vector<double> max_error;    // over the solution's points
   std::vector<double> final_error;  // at the phase end
+  // The re-integration itself (the simulated trajectory): at the solution's points and at
+  // every output time asked for.
+  std::vector<double> simulated_time;
+  std::vector<std::vector<double>> simulated_states;
 };
 
-// Re-integrates each phase from its initial state under the solution's control interpolant.
+// Re-integrates each phase from its initial state under the solution's control interpolant,
+// recording the simulated states at the points and at output_times[phase] (e.g. the dense
+// output's times; none when empty).
 std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& solution,
-                                      const PropagateOptions& options = {});
+                                      const PropagateOptions& options = {},
+                                      const std::vector<std::vector<double>>& output_times = {});
 
 // Local error of each segment of phase ip: re-integrated from the solution's state at the
 // segment's start under the segment's own control polynomial, compared at its points; the

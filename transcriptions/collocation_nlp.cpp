@@ -702,6 +702,77 @@ std::vector<std::vector<double>> radau_costates(const PhaseLayout& L, const doub
   return costates;
 }
 
+// The fixed schemes (docs/transcriptions.md): defect j of a segment is the quadrature-weighted
+// residual of x' = f at its collocation point (the trapezoid's, over the whole segment, at its
+// middle), so -lambda_j estimates the costate there. The nodes get the segment's interpolant of
+// those estimates (averaged where two segments meet); with one estimate per segment, the
+// piecewise-linear interpolant through the segments' middles.
+std::vector<std::vector<double>> local_costates(const PhaseLayout& L, const double* lambda,
+                                                const std::vector<double>& time) {
+  struct Estimate {
+    double t;
+    std::vector<double> value;
+  };
+  std::vector<std::vector<Estimate>> est(L.S);
+  std::vector<std::vector<double>> costates(L.npts, std::vector<double>(L.nx, 0.0));
+  std::vector<bool> known(L.npts, false);
+  bool one_each = true;
+  for (int s = 0; s < L.S; ++s) {
+    const CollocationScheme& sc = L.scheme(s);
+    const double ta = time[L.first_point(s)], tb = time[L.point(s, sc.points() - 1)];
+    for (int jd = 0; jd < L.shape(s).ndef; ++jd) {
+      Estimate e;
+      const bool at_point = jd < static_cast<int>(sc.colloc.size());
+      e.t = at_point ? time[L.point(s, sc.colloc[jd])] : 0.5 * (ta + tb);
+      for (int r = 0; r < L.nx; ++r) e.value.push_back(-lambda[L.defect_row(s, jd, r)]);
+      if (at_point) {
+        costates[L.point(s, sc.colloc[jd])] = e.value;
+        known[L.point(s, sc.colloc[jd])] = true;
+      }
+      est[s].push_back(std::move(e));
+    }
+    one_each = one_each && est[s].size() == 1;
+  }
+  const auto lagrange = [&](const std::vector<Estimate>& e, double t) {
+    std::vector<double> v(L.nx, 0.0);
+    for (size_t a = 0; a < e.size(); ++a) {
+      double w = 1;
+      for (size_t b = 0; b < e.size(); ++b)
+        if (b != a) w *= (t - e[b].t) / (e[a].t - e[b].t);
+      for (int r = 0; r < L.nx; ++r) v[r] += w * e[a].value[r];
+    }
+    return v;
+  };
+  if (one_each) {
+    std::vector<Estimate> mids;
+    for (auto& e : est) mids.push_back(e[0]);
+    for (int k = 0; k < L.npts; ++k) {
+      if (known[k]) continue;
+      if (mids.size() == 1) {
+        costates[k] = mids[0].value;
+        continue;
+      }
+      size_t b = 1;
+      while (b + 1 < mids.size() && mids[b].t < time[k]) ++b;
+      costates[k] = lagrange({mids[b - 1], mids[b]}, time[k]);
+    }
+    return costates;
+  }
+  std::vector<int> sides(L.npts, 0);
+  for (int s = 0; s < L.S; ++s)
+    for (int j = 0; j < L.scheme(s).points(); ++j) {
+      const int k = L.point(s, j);
+      if (known[k]) continue;
+      const std::vector<double> v = lagrange(est[s], time[k]);
+      for (int r = 0; r < L.nx; ++r) costates[k][r] += v[r];
+      ++sides[k];
+    }
+  for (int k = 0; k < L.npts; ++k)
+    if (sides[k] > 1)
+      for (double& v : costates[k]) v /= sides[k];
+  return costates;
+}
+
 }  // namespace
 
 void CollocationNlp::add_costates(const double* x, const double* lambda, Trajectory& tr) const {
@@ -710,25 +781,32 @@ void CollocationNlp::add_costates(const double* x, const double* lambda, Traject
     const PhaseData& pd = phases_[ip];
     const PhaseLayout& L = pd.layout;
     PhaseTrajectory& pt = tr.phases.at(ip);
+    if (pt.derivatives.size() != static_cast<size_t>(L.npts) || pt.time.size() != static_cast<size_t>(L.npts))
+      continue;
     bool radau = true;
     for (int s = 0; s < L.S; ++s) radau = radau && !L.scheme(s).collocates_start;
-    if (!radau || pt.derivatives.size() != static_cast<size_t>(L.npts)) continue;
-    pt.costates = radau_costates(L, lambda);
+    pt.costates = radau ? radau_costates(L, lambda) : local_costates(L, lambda, pt.time);
     // H = sign L + costates . f at each point
     pt.hamiltonian.assign(L.npts, 0.0);
     std::vector<double> z(L.m);
     for (int k = 0; k < L.npts; ++k) {
       for (int r = 0; r < L.nx; ++r) pt.hamiltonian[k] += pt.costates[k][r] * pt.derivatives[k][r];
       if (!pd.integrand) continue;
-      for (int r = 0; r < L.nx; ++r) z[r] = x[L.state_variable(k, r)];
-      for (int r = 0; r < L.nu; ++r) z[L.nx + r] = x[L.control_variable(k, r)];
+      for (int r = 0; r < L.nx; ++r) z[r] = pt.states[k][r];
+      for (int r = 0; r < L.nu; ++r) z[L.nx + r] = pt.controls[k][r];
       for (int q = 0; q < L.np; ++q) z[L.nx + L.nu + q] = x[param_var_[q]];
-      z[L.m - 1] = L.time_at(k, x[L.t0v], x[L.tfv]);
+      z[L.m - 1] = pt.time[k];
       double integrand = 0;
       pd.integrand->value(z.data(), &integrand);
       pt.hamiltonian[k] += sign * integrand;
     }
   }
+}
+
+bool CollocationNlp::is_defect(int j) const {
+  for (const auto& pd : phases_)
+    if (j >= pd.layout.defect_row0 && j < pd.layout.path_row0) return true;
+  return false;
 }
 
 std::vector<int> CollocationNlp::segments() const {

@@ -62,6 +62,7 @@ class CollocationNlp : public TranscribedNlp {
   // Radau phases: the transformed adjoint (docs/transcriptions.md), the costate at a Radau point
   // -lambda of its defects, at the phase's start sum_j D(j, 0) lambda_j; other schemes: none.
   void add_costates(const double* x, const double* lambda, Trajectory& trajectory) const override;
+  bool is_defect(int j) const override;
 
  private:
   struct PhaseData;   // a phase's layout, functions, structure and kept evaluations

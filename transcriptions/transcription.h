@@ -22,6 +22,9 @@ class TranscribedNlp : public Nlp {
   // has a rule for them (the default has none and leaves them empty).
   virtual void add_costates(const double* /*x*/, const double* /*lambda*/, Trajectory& /*trajectory*/) const {
   }
+  // Whether constraint row j is a defect (a discretised x' = f), whose multipliers become the
+  // costates, rather than a boundary, path or link row.
+  virtual bool is_defect(int /*j*/) const { return false; }
 
   // Typical magnitude of each variable; for each constraint the magnitude of the state it
   // measures (defects) or 0. The automatic scaling starts from these.

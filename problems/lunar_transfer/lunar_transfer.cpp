@@ -97,7 +97,8 @@ Problem make_lunar_transfer(const Settings& s) {
       .initial_time(0.0, 40.0 * days_e)
       .final_time(0.0, 120.0 * days_e)
       .segments(40)
-      .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")));
+      .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")))
+      .dense_output(250);  // a segment spans a revolution or more (docs/solution-format.md)
   // Arrival: from the switch radius about the moon to the final circular orbit (l free).
   Phase moon("lunar-arrival", LunarArrival{model});
   moon.states(states(1.0, 200.0, 1.0))

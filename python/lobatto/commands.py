@@ -10,7 +10,7 @@ from typing import NamedTuple
 
 from ._extension import InputError, native
 from .problem import Problem, ProblemFile, load_problem, setting_text
-from .solution import SOLUTION_FORMAT, Solution
+from .solution import SOLUTION_FORMAT, SOLUTION_FORMATS, Solution
 
 
 def problems():
@@ -58,7 +58,7 @@ def _guess_text(guess):
     if isinstance(guess, Solution):
         return guess.json_text()
     if isinstance(guess, dict):
-        if guess.get("format") != SOLUTION_FORMAT:
+        if guess.get("format") not in SOLUTION_FORMATS:
             raise InputError("a guess dict must be a solution (format %r), got format %r" % (SOLUTION_FORMAT, guess.get("format")))
         return json.dumps(guess)
     if isinstance(guess, (str, os.PathLike)):

@@ -8,7 +8,8 @@ import numpy as np
 
 from ._extension import InputError, native
 
-SOLUTION_FORMAT = "lobatto-solution/1"
+SOLUTION_FORMAT = "lobatto-solution/2"
+SOLUTION_FORMATS = (SOLUTION_FORMAT, "lobatto-solution/1")  # what is read: /2 written, /1 still read
 
 
 def _array(rows, width):
@@ -19,6 +20,18 @@ def _array(rows, width):
 
 def _float(v):
     return math.nan if v is None else float(v)
+
+
+class _Samples:
+    """A phase's samples: time (1-D), states and, for dense output, controls (2-D, [sample][column])."""
+
+    def __init__(self, j, phase):
+        self.time = np.array([_float(v) for v in j.get("time", [])], dtype=float)
+        self.states = _array(j.get("states", []), len(phase.state_names))
+        self.controls = _array(j["controls"], len(phase.control_names)) if "controls" in j else None
+
+    def __repr__(self):
+        return "<lobatto samples: %d times>" % len(self.time)
 
 
 class SolutionPhase:
@@ -38,6 +51,9 @@ class SolutionPhase:
         self.degrees = np.array(j["degrees"], dtype=int) if j.get("degrees") is not None else None
         self.costates = _array(j["costates"], len(self.state_names)) if j.get("costates") is not None else None
         self.hamiltonian = np.array(j["hamiltonian"], dtype=float) if j.get("hamiltonian") is not None else None
+        # dense output (each segment's own interpolants) and the simulated (re-integrated) trajectory
+        self.dense = _Samples(j["dense"], self) if isinstance(j.get("dense"), dict) else None
+        self.simulation = _Samples(j["simulation"], self) if isinstance(j.get("simulation"), dict) else None
 
     def __repr__(self):
         return "<lobatto.SolutionPhase %r: %d points, states %s, controls %s>" % (
@@ -92,7 +108,7 @@ class Solution:
     """
 
     def __init__(self, j, text=None, outcome=None):
-        if not isinstance(j, dict) or j.get("format") != SOLUTION_FORMAT:
+        if not isinstance(j, dict) or j.get("format") not in SOLUTION_FORMATS:
             fmt = j.get("format") if isinstance(j, dict) else None
             raise InputError("not a lobatto solution (format %r, expected %r)" % (fmt, SOLUTION_FORMAT))
         self.json = j
@@ -179,7 +195,7 @@ def load(path):
         path = os.path.join(path, "solution.json")
     j, text = _read_json(path)
     fmt = j.get("format") if isinstance(j, dict) else None
-    if fmt != SOLUTION_FORMAT:
+    if fmt not in SOLUTION_FORMATS:
         hint = ""
         if isinstance(fmt, str) and fmt.startswith("lobatto-problem/"):
             hint = "; it is a problem file, read by lobatto.load_problem"

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Checks a solution.json against docs/solution-format.md ("lobatto-solution/1"): every documented
-field with its type, consistent sizes, increasing times, finite points, the mesh fractions, the
-verification's shape. The repository's own check, so that its tests need nothing outside it;
+"""Checks a solution.json against docs/solution-format.md ("lobatto-solution/2", or a "/1" file):
+every documented field with its type, consistent sizes, increasing times, finite points, the mesh
+fractions, the verification's shape; in a /2 file also the multipliers, and each phase's dense
+output, simulation, costates and Hamiltonian where present. The repository's own check, so that its tests need nothing outside it;
 ../shared/tools/validate-solution.py, where present, is run as well (tests/cli/validate.sh).
 
 usage: check_solution.py SOLUTION.json [--problem NAME]
@@ -25,12 +26,65 @@ NLP = ("variables", "constraints", "jacobian_nonzeros", "hessian_nonzeros")
 LUNAR_SUMMARY = ("tof_days", "mass_ratio", "departure_days_after_perigee", "arrival_days_after_perigee",
                  "earth_revolutions", "moon_revolutions")
 LUNAR_STATES = ["a", "l", "P1", "P2", "Q1", "Q2", "Gamma"]
+FORMATS = ("lobatto-solution/2", "lobatto-solution/1")
 PHASE = {"name": str, "segments": int, "time": list, "state_names": list, "control_names": list, "states": list,
          "controls": list, "mesh": list}
 
 
 def is_number(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def is_table(rows, width):
+    return isinstance(rows, list) and all(
+        isinstance(r, list) and len(r) == width and all(is_number(v) and math.isfinite(v) for v in r) for r in rows)
+
+
+def check_samples(block, where, names, widths, bad):
+    """A {time, <name>: [sample][width]} block: increasing finite times, one row per time."""
+    if not isinstance(block, dict):
+        bad.append("%s is not an object" % where)
+        return
+    t = block.get("time")
+    if not isinstance(t, list) or len(t) < 2 or not all(is_number(v) and math.isfinite(v) for v in t):
+        bad.append("%s.time is not a list of finite numbers" % where)
+        return
+    if any(b < a for a, b in zip(t, t[1:])):
+        bad.append("%s.time is decreasing" % where)
+    for name, width in zip(names, widths):
+        rows = block.get(name)
+        if not is_table(rows, width) or len(rows) != len(t):
+            bad.append("%s.%s is not %d rows of %d finite numbers" % (where, name, len(t), width))
+
+
+def check_phase_v2(p, where, nx, nu):
+    bad = []
+    n = len(p.get("time", []))
+    if "costates" in p or "hamiltonian" in p:
+        if not is_table(p.get("costates"), nx) or len(p["costates"]) != n:
+            bad.append("%s: costates is not %d rows of %d finite numbers" % (where, n, nx))
+        h = p.get("hamiltonian")
+        if not isinstance(h, list) or len(h) != n or not all(is_number(v) and math.isfinite(v) for v in h):
+            bad.append("%s: hamiltonian is not %d finite numbers" % (where, n))
+    if "dense" not in p:
+        bad.append("%s: no dense output" % where)
+    else:
+        check_samples(p["dense"], where + ".dense", ("states", "controls"), (nx, nu), bad)
+        d = p["dense"].get("time") if isinstance(p["dense"], dict) else None
+        if isinstance(d, list) and n and d and (d[0] != p["time"][0] or d[-1] != p["time"][-1]):
+            bad.append("%s.dense does not span the phase's points" % where)
+    if "simulation" in p:
+        check_samples(p["simulation"], where + ".simulation", ("states",), (nx,), bad)
+    return bad
+
+
+def check_multipliers(m):
+    if not isinstance(m, dict) or not isinstance(m.get("constraints"), list):
+        return ["multipliers.constraints is missing or not a list"]
+    for i, e in enumerate(m["constraints"]):
+        if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("value"))):
+            return ["multipliers.constraints[%d] is not {name, value}" % i]
+    return []
 
 
 def check(s, problem=None):
@@ -42,8 +96,11 @@ def check(s, problem=None):
             bad.append("missing field '%s'" % k)
         elif not isinstance(s[k], kind) or isinstance(s[k], bool):
             bad.append("'%s' is a %s" % (k, type(s[k]).__name__))
-    if s.get("format") != "lobatto-solution/1":
-        bad.append("format is %r, expected 'lobatto-solution/1'" % s.get("format"))
+    if s.get("format") not in FORMATS:
+        bad.append("format is %r, expected one of %s" % (s.get("format"), ", ".join(repr(f) for f in FORMATS)))
+    v2 = s.get("format") == FORMATS[0]
+    if v2:
+        bad += check_multipliers(s.get("multipliers"))
     if s.get("status") not in STATUSES:
         bad.append("status %r is none of %s" % (s.get("status"), ", ".join(sorted(STATUSES))))
     if problem is not None and s.get("problem") != problem:
@@ -84,6 +141,8 @@ def check(s, problem=None):
             bad.append("%s: a state or control row does not match its names" % where)
         elif any(not (is_number(v) and math.isfinite(v)) for row in xs + us for v in row):
             bad.append("%s: non-finite numbers in the states or controls" % where)
+        if v2:
+            bad += check_phase_v2(p, where, nx, nu)
         mesh = p.get("mesh", [])
         if isinstance(mesh, list) and mesh:
             if len(mesh) != p.get("segments") or any(not is_number(f) or f <= 0 for f in mesh) or abs(sum(mesh) - 1) > 1e-9:

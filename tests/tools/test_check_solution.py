@@ -32,7 +32,7 @@ def test_a_well_formed_solution_passes():
 
 def test_each_defect_is_named():
     assert broken(lambda s: s.pop("verification")) == ["missing field 'verification'"]
-    assert "format is 'lobatto-solution/2'" in broken(lambda s: s.update(format="lobatto-solution/2"))[0]
+    assert "format is 'lobatto-solution/3'" in broken(lambda s: s.update(format="lobatto-solution/3"))[0]
     assert "status 'done'" in broken(lambda s: s.update(status="done"))[0]
     assert broken(lambda s: s["nlp"].pop("hessian_nonzeros")) == ["nlp.hessian_nonzeros is not a non-negative integer"]
     assert "not strictly increasing" in broken(lambda s: s["phases"][0].update(time=[0, 1, 1]))[0]
@@ -43,3 +43,34 @@ def test_each_defect_is_named():
     assert "names a phase 'b'" in broken(lambda s: s["verification"].update(b=s["verification"]["a"]))[0]
     assert check(GOOD, "q") == ["problem is 'p', expected 'q'"]
     assert "lunar-transfer phases" in broken(lambda s: s.update(problem="lunar-transfer"))[0]
+
+
+GOOD2 = copy.deepcopy(GOOD)
+GOOD2["format"] = "lobatto-solution/2"
+GOOD2["multipliers"] = {"constraints": [{"name": "a: final x", "value": -0.5}]}
+GOOD2["phases"][0].update(
+    costates=[[1], [1], [1]], hamiltonian=[-1, -1, -1],
+    dense={"time": [0, 0.25, 0.5, 0.75, 1], "states": [[0], [0.5], [1], [1.5], [2]], "controls": [[1]] * 5},
+    simulation={"time": [0, 0.5, 1], "states": [[0], [1], [2]]})
+
+
+def broken2(change):
+    s = copy.deepcopy(GOOD2)
+    change(s)
+    return check(s)
+
+
+def test_a_version_2_solution_passes():
+    assert check(GOOD2) == []
+
+
+def test_each_defect_of_the_version_2_fields_is_named():
+    assert broken2(lambda s: s.pop("multipliers")) == ["multipliers.constraints is missing or not a list"]
+    assert "is not {name, value}" in broken2(lambda s: s["multipliers"]["constraints"][0].pop("value"))[0]
+    assert "no dense output" in broken2(lambda s: s["phases"][0].pop("dense"))[0]
+    assert "dense.states is not 5 rows" in broken2(lambda s: s["phases"][0]["dense"]["states"].pop())[0]
+    assert "dense.time is decreasing" in broken2(lambda s: s["phases"][0]["dense"].update(time=[0, 0.5, 0.25, 0.75, 1]))[0]
+    assert "does not span" in broken2(lambda s: s["phases"][0]["dense"].update(time=[0, 0.25, 0.5, 0.75, 0.9]))[0]
+    assert "costates is not 3 rows of 1" in broken2(lambda s: s["phases"][0]["costates"].pop())[0]
+    assert "hamiltonian is not 3 finite" in broken2(lambda s: s["phases"][0].update(hamiltonian=[0, 1]))[0]
+    assert "simulation.states is not 3 rows" in broken2(lambda s: s["phases"][0]["simulation"]["states"][1].append(3))[0]
