@@ -112,6 +112,8 @@ lobatto_layer(lobatto_commands
   apps/cli.cpp
   apps/plot_command.cpp
   apps/compare_command.cpp
+  apps/html_report.cpp
+  apps/report_command.cpp
   apps/sweep_command.cpp
   apps/sweep_grid.cpp
   apps/sweep_ledger.cpp
@@ -120,6 +122,7 @@ lobatto_layer(lobatto_commands
   apps/sweep_point.cpp
   apps/sweep_progress.cpp
   apps/sweep_record.cpp
+  apps/sweep_report.cpp
   apps/sweep_signals.cpp
   bench/bench_command.cpp)
 target_link_libraries(lobatto_commands PUBLIC lobatto_driver)

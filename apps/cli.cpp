@@ -26,8 +26,10 @@ int run_bench(const std::vector<std::string>& args);    // bench/bench_command.c
 int run_plot(const std::vector<std::string>& args);     // apps/plot_command.cpp
 int run_compare(const std::vector<std::string>& args);  // apps/compare_command.cpp
 int run_sweep(const std::vector<std::string>& args);    // apps/sweep_command.cpp
+int run_report(const std::vector<std::string>& args);   // apps/report_command.cpp
 std::vector<std::string> plot_solution(const std::string& solution,
-                                       const std::string& dir);  // apps/plot_command.cpp
+                                       const std::string& dir);    // apps/plot_command.cpp
+std::vector<std::string> report_solution(const std::string& dir);  // apps/report_command.cpp
 
 namespace {
 
@@ -40,6 +42,9 @@ commands:
   bench [options]              benchmarks (see 'lobatto bench --help')
   plot SOLUTION.json [--out DIR]
                                figures of a solution, PNG and SVG (see 'lobatto plot --help')
+  report DIR                   DIR/report.html from DIR/solution.json: one self-contained page with
+                               the summary, constraint, multiplier and verification reports and
+                               every figure (see 'lobatto report --help')
   compare PROBLEM [options]    transcriptions against mesh size: error, NLP size, time (see
                                'lobatto compare --help')
   sweep PROBLEM --grid KEY=V1,V2,... [options]
@@ -71,6 +76,7 @@ solve options:
   --max-memory BYTES           the memory the NLP may take (K, M, G suffixes; default: what is
                                available now); a mesh estimated above it is refused
   --plot                       then plot the written solution.json into DIR/plots (needs gnuplot)
+  --report                     then write DIR/report.html with its figures, as 'lobatto report DIR'
 )";
 
 int cmd_list() {
@@ -168,7 +174,7 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
 int cmd_solve(const std::vector<std::string>& args) {
   SolveRequest req;
   std::string out = ".";
-  bool force = false, plot = false;
+  bool force = false, plot = false, report = false;
   RefineOptions refine;
   refine.tolerance = 0;  // off
   for (size_t i = 0; i < args.size(); ++i) {
@@ -198,6 +204,8 @@ int cmd_solve(const std::vector<std::string>& args) {
       req.solver_options.quiet = true;
     else if (a == "--plot")
       plot = true;
+    else if (a == "--report")
+      report = true;
     else if (a == "--mesh") {
       const std::string path = value();
       req.mesh = read_mesh(path);
@@ -212,7 +220,7 @@ int cmd_solve(const std::vector<std::string>& args) {
   if (req.problem.empty()) throw InputError("solve needs a problem name; 'lobatto list' shows them");
   req.problem = resolve_problem(req.problem);  // a problem file: read and registered
   validate(req);
-  if (plot) gnuplot::require();
+  if (plot || report) gnuplot::require();
   // The output folder last of the checks (a refused solve creates nothing), and before any work.
   check_output_folder(out);
   for (const auto& [file, want_folder] : {std::pair{"/solution.json", false}, std::pair{"/failed", true}}) {
@@ -251,7 +259,10 @@ int cmd_solve(const std::vector<std::string>& args) {
                 target.c_str());
   else
     std::printf("written        %s\n", target.c_str());
-  if (plot) {
+  // The report of the solution written (DIR/failed's when a converged one was kept), with its own
+  // plots: --plot as well would only draw the same figures twice.
+  const std::string report_dir = std::filesystem::path(written).parent_path().string();
+  if (plot && !(report && report_dir == out)) {
     std::fflush(stdout);
     try {
       for (const auto& f : plot_solution(written, out + "/plots"))
@@ -260,6 +271,17 @@ int cmd_solve(const std::vector<std::string>& args) {
       throw;
     } catch (const std::runtime_error& e) {
       std::fprintf(stderr, "lobatto: plotting failed: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (report) {
+    std::fflush(stdout);
+    try {
+      for (const auto& f : report_solution(report_dir)) std::printf("written        %s\n", f.c_str());
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "lobatto: the report failed: %s\n", e.what());
       return 1;
     }
   }
@@ -297,7 +319,9 @@ int run_command(const std::vector<std::string>& arguments) {
   if (cmd == "plot") return run_plot(args);
   if (cmd == "compare") return run_compare(args);
   if (cmd == "sweep") return run_sweep(args);
-  throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, sweep, help");
+  if (cmd == "report") return run_report(args);
+  throw InputError("unknown command '" + cmd +
+                   "'; commands: list, solve, bench, plot, report, compare, sweep, help");
 }
 
 int run_cli(int argc, char** argv) {

@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "apps/gnuplot.h"
+#include "apps/html_report.h"
 #include "driver/arguments.h"
 #include "driver/output_folder.h"
 #include "driver/refine.h"
@@ -317,6 +318,22 @@ int order_of(const std::string& text) {
   return t.degree > 0 ? 2 * t.degree - 1 : make_transcription(t.name)->order();
 }
 
+// A Markdown table: the header, its rule, one line per row.
+std::string markdown_table(const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows) {
+  std::string r = "|";
+  for (const auto& h : header) r += " " + h + " |";
+  r += "\n|";
+  for (size_t k = 0; k < header.size(); ++k) r += "---|";
+  r += "\n";
+  for (const auto& row : rows) {
+    r += "|";
+    for (const auto& c : row) r += " " + c + " |";
+    r += "\n";
+  }
+  return r;
+}
+
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
 
 }  // namespace
@@ -573,21 +590,25 @@ int run_compare(const std::vector<std::string>& args) {
   for (const auto& a : args)
     command += " " + (a.find_first_of(" ;") == std::string::npos ? a : "'" + a + "'");
   md << "`" << command << "`\n\n";
-  md << "Problem " << base.problem << (base.case_name.empty() ? "" : ", case " + base.case_name)
-     << ", solver " << base.solver << "; " << rows.size() << " rows in " << num(elapsed, "%.0f") << " s"
-     << (refine > 0 ? "; mesh refinement to " + sci(refine, 1) + " per segment"
-                    : "; times are medians over " + std::to_string(repeat) + " solve(s)")
-     << ". Objective error: relative to the reference row (**ref**: the largest converged NLP of the "
-        "highest-order transcription). Re-integration: the largest state error at the phase end / over the "
-        "phase, per phase"
-     << (has_a ? "; final a: relative error in the final semimajor axis, per phase" : "") << ".\n\n";
-  md << "| transcription | " << (refine > 0 ? "pass | " : "")
-     << "segments | NLP vars | cons | jac nnz | iter | status | solve s | objective | obj. error | re-int. "
-        "end / max";
-  if (has_a) md << " | final a rel.";
-  if (refine > 0) md << " | segment error";
-  md << " |\n|---|" << (refine > 0 ? "---|" : "") << "---|---|---|---|---|---|---|---|---|---|"
-     << (has_a ? "---|" : "") << (refine > 0 ? "---|" : "") << "\n";
+  std::ostringstream intro;  // the table's explanation, in compare.md and report.html
+  intro
+      << "Problem " << base.problem << (base.case_name.empty() ? "" : ", case " + base.case_name)
+      << ", solver " << base.solver << "; " << rows.size() << " rows in " << num(elapsed, "%.0f") << " s"
+      << (refine > 0 ? "; mesh refinement to " + sci(refine, 1) + " per segment"
+                     : "; times are medians over " + std::to_string(repeat) + " solve(s)")
+      << ". Objective error: relative to the reference row (**ref**: the largest converged NLP of the "
+         "highest-order transcription). Re-integration: the largest state error at the phase end / over the "
+         "phase, per phase"
+      << (has_a ? "; final a: relative error in the final semimajor axis, per phase" : "") << ".";
+  md << intro.str() << "\n\n";
+  // The table's cells once, for compare.md and report.html.
+  std::vector<std::string> header = {"transcription"};
+  if (refine > 0) header.push_back("pass");
+  header.insert(header.end(), {"segments", "NLP vars", "cons", "jac nnz", "iter", "status", "solve s",
+                               "objective", "obj. error", "re-int. end / max"});
+  if (has_a) header.push_back("final a rel.");
+  if (refine > 0) header.push_back("segment error");
+  std::vector<std::vector<std::string>> cells;
   for (const auto& row : rows) {
     csv << row.transcription << "," << row.order << "," << (refine > 0 ? std::to_string(row.pass) + "," : "")
         << mesh_text(row.segments) << "," << total(row.segments) << "," << row.variables << ","
@@ -607,29 +628,31 @@ int run_compare(const std::vector<std::string>& args) {
     csv << "," << num(row.max_of(row.final_error), "%.3e") << "," << num(row.max_of(row.max_error), "%.3e");
     if (has_a) csv << "," << num(row.max_of(row.a_error), "%.3e");
     csv << "\n";
-    md << "| " << row.transcription << " | " << (refine > 0 ? std::to_string(row.pass) + " | " : "")
-       << mesh_text(row.segments) << " | " << row.variables << " | " << row.constraints << " | "
-       << row.jacobian_nonzeros << " | " << row.iterations << " | " << row.status << " | "
-       << num(row.median_s, "%.3f") << " | " << num(row.objective, "%.9g") << " | "
-       << (&row == ref ? std::string("**ref**") : sci(row.objective_error, 1)) << " | "
-       << (row.verified           ? verif
-           : row.verify_timed_out ? std::string("timed out")
-                                  : std::string("—"));
-    if (has_a)
-      md << " | "
-         << (row.verified           ? aerr
-             : row.verify_timed_out ? std::string("timed out")
-                                    : std::string("—"));
-    if (refine > 0) md << " | " << serr;
-    md << " |\n";
+    std::vector<std::string> c = {row.transcription};
+    if (refine > 0) c.push_back(std::to_string(row.pass));
+    const std::string unverified = row.verify_timed_out ? "timed out" : "—";
+    c.insert(c.end(),
+             {mesh_text(row.segments), std::to_string(row.variables), std::to_string(row.constraints),
+              std::to_string(row.jacobian_nonzeros), std::to_string(row.iterations), row.status,
+              num(row.median_s, "%.3f"), num(row.objective, "%.9g"),
+              &row == ref ? std::string("**ref**") : sci(row.objective_error, 1),
+              row.verified ? verif : unverified});
+    if (has_a) c.push_back(row.verified ? aerr : unverified);
+    if (refine > 0) c.push_back(serr);
+    cells.push_back(std::move(c));
   }
+  md << markdown_table(header, cells);
 
   // Observed rates and what each transcription needs for the target.
-  md << "\nObserved rates: least-squares slope of log error against log total segments over the converged "
-        "rows (error ~ N^-rate), and in brackets the slopes between consecutive meshes; the "
-        "transcription's order beside its name:\n\n| transcription | objective error | "
-     << (has_a ? "final a (rel.) | " : "") << "max state error over the phases |\n|---|---|"
-     << (has_a ? "---|" : "") << "---|\n";
+  const std::string rates_intro =
+      "Observed rates: least-squares slope of log error against log total segments over the converged "
+      "rows (error ~ N^-rate), and in brackets the slopes between consecutive meshes; the "
+      "transcription's order beside its name:";
+  md << "\n" << rates_intro << "\n\n";
+  std::vector<std::string> rates_header = {"transcription", "objective error"};
+  if (has_a) rates_header.push_back("final a (rel.)");
+  rates_header.push_back("max state error over the phases");
+  std::vector<std::vector<std::string>> rates;
   std::string summary = "target " + sci(target, 0) + " (" + accuracy_name + "):";
   for (const auto& t : transcriptions) {
     std::vector<std::pair<double, double>> eo, ea, em;
@@ -654,8 +677,9 @@ int run_compare(const std::vector<std::string>& args) {
       const std::string pw = pairwise_rates(p);
       return num(observed_rate(p), "%.1f") + (pw.empty() ? "" : " (" + pw + ")");
     };
-    md << "| " << t << " (" << order << ") | " << both(eo) << " | "
-       << (has_a ? both(ea) + " | " : std::string("")) << both(em) << " |\n";
+    rates.push_back({t + " (" + std::to_string(order) + ")", both(eo)});
+    if (has_a) rates.back().push_back(both(ea));
+    rates.back().push_back(both(em));
     char b[256];
     if (smallest)
       std::snprintf(b, sizeof b, " %s needs %d variables (%s), fastest %.2f s (%s);", t.c_str(),
@@ -666,7 +690,7 @@ int run_compare(const std::vector<std::string>& args) {
     summary += b;
   }
   if (!summary.empty() && summary.back() == ';') summary.back() = '.';
-  md << "\n" << summary << "\n";
+  md << markdown_table(rates_header, rates) << "\n" << summary << "\n";
 
   // Plots: one line per transcription, converged rows only.
   std::filesystem::create_directories(out);
@@ -777,11 +801,33 @@ int run_compare(const std::vector<std::string>& args) {
   md << "\n";
   set.add("compare.csv", csv.str());
   set.add("compare.md", md.str());
+  // The same tables and the figures as one page (the "**ref**" of Markdown as plain text).
+  for (auto& c : cells)
+    for (auto& cell : c)
+      if (cell == "**ref**") cell = "ref";
+  std::string page =
+      "<nav><a href=\"#results\">results</a><a href=\"#rates\">rates</a><a "
+      "href=\"#figures\">figures</a></nav>\n";
+  std::string intro_text = intro.str();
+  for (auto k = intro_text.find("**ref**"); k != std::string::npos; k = intro_text.find("**ref**"))
+    intro_text.replace(k, 7, "ref");
+  page += html::section("results", "Results", html::paragraph(intro_text) + html::table(header, cells));
+  page += html::section(
+      "rates", "Observed rates",
+      html::paragraph(rates_intro) + html::table(rates_header, rates) + html::paragraph(summary));
+  std::string svgs;
+  for (const auto& f : files)
+    if (f.ends_with(".svg"))
+      svgs += html::svg_figure(html::read_file(f), std::filesystem::path(f).filename().string());
+  page += html::section("figures", "Figures", svgs.empty() ? html::paragraph("No figures were made.") : svgs);
+  set.add("report.html", html::page(title, command, page));
   set.commit();
   std::fputs(md.str().c_str(), stdout);
   std::printf(
-      "written        %s/compare.csv\nwritten        %s/compare.md\nwritten        %s/compare.files.json\n",
-      out.c_str(), out.c_str(), out.c_str());
+      "written        %s/compare.csv\nwritten        %s/compare.md\nwritten        %s/report.html\nwritten   "
+      "     "
+      "%s/compare.files.json\n",
+      out.c_str(), out.c_str(), out.c_str(), out.c_str());
   for (const auto& f : files) std::printf("written        %s\n", f.c_str());
   return 0;
 }

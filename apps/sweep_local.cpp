@@ -9,6 +9,7 @@
 
 #include "apps/sweep_point.h"
 #include "apps/sweep_progress.h"
+#include "apps/sweep_report.h"
 #include "apps/sweep_signals.h"
 
 namespace lobatto {
@@ -36,6 +37,7 @@ int report_sweep(const SweepPlan& plan, SweepLedger& ledger, bool interrupted) {
   std::printf("sweep          %zu points: %zu converged, %zu not converged, %zu not done%s\n", ledger.total(),
               done - failed, failed, ledger.total() - done, interrupted ? " (interrupted)" : "");
   std::printf("written        %s/sweep.csv\n", plan.out.c_str());
+  std::printf("written        %s\n", write_sweep_report(plan, ledger, interrupted).c_str());
   return ledger.all_converged() && !interrupted ? 0 : 1;
 }
 
