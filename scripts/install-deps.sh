@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages lobatto needs to build, test and plot (and MPI, for `mpirun lobatto sweep`;
-# optional to CMake, which builds without it when it is missing). Idempotent: it checks
+# optional to CMake, which builds without it when it is missing; and Chromium, which the ctest
+# `report` opens the HTML reports in, checking the screenshots with python3-pil). Idempotent: it checks
 # each package first and runs apt-get only when something is missing.
 set -euo pipefail
 
@@ -16,6 +17,7 @@ packages=(
   libbenchmark-dev
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   gnuplot-nox
+  chromium python3-pil
   libopenmpi-dev openmpi-bin
 )
 

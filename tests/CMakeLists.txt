@@ -61,6 +61,10 @@ endif()
 # plot, compare and solve --plot (gnuplot), end to end.
 add_test(NAME plot_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot_compare.sh $<TARGET_FILE:lobatto_cli>)
 set_tests_properties(plot_compare PROPERTIES TIMEOUT 120)
+# The HTML reports of solve --report, report, compare and sweep, opened in headless Chromium
+# (installed by scripts/install-deps.sh; missing, the test fails and says so).
+add_test(NAME report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report.sh $<TARGET_FILE:lobatto_cli>)
+set_tests_properties(report PROPERTIES TIMEOUT 180)
 
 # The installed package and the out-of-tree example (docs/examples/double_integrator) built
 # against it. Needs the build tree built (ctest's caller does that).
@@ -74,7 +78,7 @@ add_test(NAME cli_doc
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_cli_doc.sh $<TARGET_FILE:lobatto_cli> ${PROJECT_SOURCE_DIR}/docs/cli.md)
 
 if(LOBATTO_SANITIZE)
-  set_tests_properties(cli sweep plot_compare install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
+  set_tests_properties(cli sweep plot_compare report install_and_example cli_doc PROPERTIES ENVIRONMENT "${LOBATTO_SANITIZE_ENV}")
   if(TEST sweep_mpi)
     # Open MPI's dlopen()ed components leak at exit and cannot be symbolised (LSan shows
     # "<unknown module>"), so no suppression can name them: leak checking is off for this test
