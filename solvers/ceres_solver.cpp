@@ -54,6 +54,8 @@
 // derivatives only: no numeric differentiation anywhere.
 #include "solvers/ceres_solver.h"
 
+#include <ceres/version.h>
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -66,6 +68,7 @@
 #include "framework/errors.h"
 #include "framework/interrupt.h"
 #include "solvers/ceres_feasibility.h"
+#include "solvers/option_text.h"
 #include "solvers/solver_registry.h"
 
 namespace lobatto {
@@ -141,6 +144,23 @@ Config parse(const SolverOptions& options) {
     throw InputError("ceres option '" + sqp_only[0] + "' is for method=sqp; method=al does not read it");
   if (c.sqp && !c.outer_given) c.max_outer = 500;  // one QP per iteration, not one subproblem
   return c;
+}
+
+// The options of option_keys() this solve runs with, defaults included; those the method does
+// not read (penalty0 and objective for sqp, qp_penalty for al) are left out.
+std::map<std::string, std::string> options_in_force(const Config& c) {
+  std::map<std::string, std::string> in_force = {{"method", c.sqp ? "sqp" : "al"},
+                                                 {"max_outer", std::to_string(c.max_outer)},
+                                                 {"max_inner", std::to_string(c.max_inner)},
+                                                 {"constraint_tol", option_text(c.constraint_tol)},
+                                                 {"dual_tol", option_text(c.dual_tol)}};
+  if (c.sqp) {
+    in_force["qp_penalty"] = option_text(c.qp_penalty);
+  } else {
+    in_force["penalty0"] = option_text(c.penalty0);
+    in_force["objective"] = c.model ? "model" : "sqrt";
+  }
+  return in_force;
 }
 
 double inf_norm(const std::vector<double>& v) {
@@ -911,9 +931,12 @@ void CeresSolver::check_options(const SolverOptions& options) const { parse(opti
 
 NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
   const Config cfg = parse(options);
-  if (cfg.sqp) return solve_sqp(nlp, x0, options, cfg);
-  return solve_al(nlp, x0, options, cfg);
+  NlpResult result = cfg.sqp ? solve_sqp(nlp, x0, options, cfg) : solve_al(nlp, x0, options, cfg);
+  result.options_in_force = options_in_force(cfg);
+  return result;
 }
+
+std::string CeresSolver::version() const { return CERES_VERSION_STRING; }
 
 LOBATTO_REGISTER_SOLVER(
     "ceres",

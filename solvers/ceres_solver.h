@@ -23,6 +23,7 @@ class CeresSolver : public Solver {
  public:
   void check_options(const SolverOptions& options) const override;
   NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) override;
+  std::string version() const override;
 };
 
 }  // namespace lobatto

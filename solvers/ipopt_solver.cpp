@@ -1,5 +1,6 @@
 #include "solvers/ipopt_solver.h"
 
+#include <IpoptConfig.h>
 #include <dlfcn.h>
 
 #include <IpIpoptApplication.hpp>
@@ -12,6 +13,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
+#include "solvers/option_text.h"
 #include "solvers/solver_registry.h"
 #include "solvers/upper_vector_state.h"
 
@@ -277,7 +279,36 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_app(const SolverOptions& options) 
   return app;
 }
 
+// Every registered option's value in force, the default where none was set (by lobatto, the
+// user or an ipopt.opt file read by Initialize): Ipopt's Get*Value return the default for an
+// unset option. An option that cannot be read is left out rather than failing the solve.
+std::map<std::string, std::string> options_in_force(Ipopt::IpoptApplication& app) {
+  std::map<std::string, std::string> in_force;
+  const Ipopt::OptionsList& list = *app.Options();
+  for (const auto& [name, option] : app.RegOptions()->RegisteredOptionsList()) {
+    try {
+      if (option->Type() == Ipopt::OT_Number) {
+        Ipopt::Number v = 0;
+        list.GetNumericValue(name, v, "");
+        in_force[name] = option_text(v);
+      } else if (option->Type() == Ipopt::OT_Integer) {
+        Ipopt::Index v = 0;
+        list.GetIntegerValue(name, v, "");
+        in_force[name] = std::to_string(v);
+      } else if (option->Type() == Ipopt::OT_String) {
+        std::string v;
+        list.GetStringValue(name, v, "");
+        in_force[name] = v;
+      }
+    } catch (...) {  // Ipopt's OPTION_INVALID and the like: skip this one
+    }
+  }
+  return in_force;
+}
+
 }  // namespace
+
+std::string IpoptSolver::version() const { return IPOPT_VERSION; }
 
 void IpoptSolver::check_options(const SolverOptions& options) const { make_app(options); }
 
@@ -289,6 +320,7 @@ NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     result.message = "Ipopt failed to initialise";
     return result;
   }
+  result.options_in_force = options_in_force(*app);
   InterruptScope interrupt;
   // With exact Hessians Ipopt asks for the Hessian at each iterate right after the Jacobian.
   bool exact = true;

@@ -10,6 +10,7 @@ class IpoptSolver : public Solver {
  public:
   void check_options(const SolverOptions& options) const override;
   NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) override;
+  std::string version() const override;
 };
 
 // The closest names to `name` among `candidates` (edit distance), for "did you mean" hints.

@@ -11,6 +11,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
+#include "solvers/option_text.h"
 #include "solvers/solver_registry.h"
 #include "solvers/upper_vector_state.h"
 
@@ -144,6 +145,17 @@ Config parse(const SolverOptions& options) {
         c.algorithm_label);
   if (c.algorithm->local_needs_ineq && !c.local_given) c.local_mma = true;
   return c;
+}
+
+// The options of option_keys() this solve runs with, defaults included; 'local' only where the
+// algorithm takes a local optimizer of its choosing (the AUGLAG variants with gradients).
+std::map<std::string, std::string> options_in_force(const Config& c) {
+  std::map<std::string, std::string> in_force = {
+      {"algorithm", c.algorithm_label},       {"constraint_tol", option_text(c.constraint_tol)},
+      {"xtol_rel", option_text(c.xtol_rel)},  {"ftol_rel", option_text(c.ftol_rel)},
+      {"maxeval", std::to_string(c.maxeval)}, {"maxtime", option_text(c.maxtime)}};
+  if (c.algorithm->auglag) in_force["local"] = c.local_mma ? "mma" : "lbfgs";
+  return in_force;
 }
 
 std::string result_name(nlopt::result r) { return nlopt_result_to_string(static_cast<nlopt_result>(r)); }
@@ -483,9 +495,18 @@ void report(nlopt::result status, const std::string& label, const std::string& w
 
 void NloptSolver::check_options(const SolverOptions& options) const { parse(options); }
 
+std::string NloptSolver::version() const {
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt_version(&major, &minor, &bugfix);
+  char text[48];
+  std::snprintf(text, sizeof text, "%d.%d.%d", major, minor, bugfix);
+  return text;
+}
+
 NlpResult NloptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
   const Config c = parse(options);
   NlpResult result;
+  result.options_in_force = options_in_force(c);
   const int n = nlp.num_variables();
   Adapter adapter(nlp, options.quiet, result);
   check_applicable(nlp, c, adapter);

@@ -28,6 +28,9 @@ struct NlpResult {
   double wall_seconds = 0.0;
   double eval_seconds = 0.0;        // inside NLP function and derivative evaluations
   double derivative_seconds = 0.0;  // of which Jacobian and Hessian evaluations
+  // Every option of the back end in force for this solve, defaults included, as text (recorded in
+  // solution.json's provenance, so that a solve can be repeated exactly).
+  std::map<std::string, std::string> options_in_force;
 };
 
 // The evaluations are compiled for this machine (-march=native), the back ends by Debian for
@@ -46,6 +49,8 @@ class Solver {
   // Throws InputError for an unknown option or a bad value, naming the valid ones.
   virtual void check_options(const SolverOptions& options) const = 0;
   virtual NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) = 0;
+  // The version of the library behind the back end (e.g. "3.11.9"); "" when it has none.
+  virtual std::string version() const { return ""; }
 };
 
 }  // namespace lobatto
