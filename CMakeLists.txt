@@ -104,10 +104,34 @@ target_link_libraries(lobatto_problems PUBLIC lobatto_model)
 lobatto_layer(lobatto_driver
   driver/arguments.cpp
   driver/output_folder.cpp
+  driver/provenance.cpp
   driver/refine.cpp
   driver/solution_io.cpp
   driver/solve.cpp)
 target_link_libraries(lobatto_driver PUBLIC lobatto_model lobatto_transcriptions lobatto_solvers)
+
+# Provenance (driver/provenance.cpp, the only file that sees these headers, so a new commit
+# recompiles one file): the version and build flags, fixed at configure time, and the git commit,
+# read at every build by cmake/GitRevision.cmake, which rewrites its header only when it changes.
+set(LOBATTO_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+get_directory_property(_lobatto_options COMPILE_OPTIONS)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _lobatto_type)
+string(JOIN " " LOBATTO_BUILD_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_lobatto_type}} ${_lobatto_options})
+string(REGEX REPLACE "  +" " " LOBATTO_BUILD_FLAGS "${LOBATTO_BUILD_FLAGS}")
+string(STRIP "${LOBATTO_BUILD_FLAGS}" LOBATTO_BUILD_FLAGS)
+string(REPLACE "\\" "\\\\" LOBATTO_BUILD_FLAGS "${LOBATTO_BUILD_FLAGS}")
+string(REPLACE "\"" "\\\"" LOBATTO_BUILD_FLAGS "${LOBATTO_BUILD_FLAGS}")
+configure_file(cmake/lobatto_build_info.h.in ${LOBATTO_GENERATED_DIR}/lobatto_build_info.h @ONLY)
+unset(_lobatto_options)
+unset(_lobatto_type)
+find_program(LOBATTO_GIT_EXECUTABLE git)
+add_custom_target(lobatto_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGIT=${LOBATTO_GIT_EXECUTABLE}
+          -DOUTPUT=${LOBATTO_GENERATED_DIR}/lobatto_git_revision.h -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${LOBATTO_GENERATED_DIR}/lobatto_git_revision.h
+  VERBATIM)
+add_dependencies(lobatto_driver lobatto_git_revision)
+set_source_files_properties(driver/provenance.cpp PROPERTIES INCLUDE_DIRECTORIES ${LOBATTO_GENERATED_DIR})
 lobatto_layer(lobatto_commands
   apps/cli.cpp
   apps/plot_command.cpp

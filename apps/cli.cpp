@@ -12,6 +12,7 @@
 #include "apps/gnuplot.h"
 #include "driver/arguments.h"
 #include "driver/output_folder.h"
+#include "driver/provenance.h"
 #include "driver/refine.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
@@ -45,6 +46,7 @@ commands:
   sweep PROBLEM --grid KEY=V1,V2,... [options]
                                every point of a grid of settings, in parallel processes or under
                                mpirun, resumable (see 'lobatto sweep --help')
+  version, --version           the version, git commit, compiler and build type, in one line
   help                         this text
 
 solve options:
@@ -288,6 +290,11 @@ int run_command(const std::vector<std::string>& arguments) {
   }
   const std::string cmd = args[0];
   args.erase(args.begin());
+  if (cmd == "version" || cmd == "--version") {
+    if (!args.empty()) throw InputError(cmd + " takes no arguments, got '" + args[0] + "'");
+    std::printf("%s\n", version_line().c_str());
+    return 0;
+  }
   if (cmd == "list") {
     if (!args.empty()) throw InputError("list takes no arguments, got '" + args[0] + "'");
     return cmd_list();
@@ -297,7 +304,8 @@ int run_command(const std::vector<std::string>& arguments) {
   if (cmd == "plot") return run_plot(args);
   if (cmd == "compare") return run_compare(args);
   if (cmd == "sweep") return run_sweep(args);
-  throw InputError("unknown command '" + cmd + "'; commands: list, solve, bench, plot, compare, sweep, help");
+  throw InputError("unknown command '" + cmd +
+                   "'; commands: list, solve, bench, plot, compare, sweep, version, help");
 }
 
 int run_cli(int argc, char** argv) {

@@ -1,3 +1,7 @@
 #include "apps/cli.h"
+#include "driver/provenance.h"
 
-int main(int argc, char** argv) { return lobatto::run_cli(argc, argv); }
+int main(int argc, char** argv) {
+  lobatto::set_command_line(argc, argv);  // for the provenance of the solutions written
+  return lobatto::run_cli(argc, argv);
+}

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "driver/output_folder.h"
+#include "driver/provenance.h"
 #include "framework/errors.h"
 
 namespace lobatto {
@@ -33,6 +34,7 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   j["iterations"] = o.result.iterations;
   j["solve_seconds"] = o.result.wall_seconds;
   j["max_violation"] = o.result.max_violation;
+  j["provenance"] = solve_provenance(o.request.solver, o.result.options_in_force);
   if (!o.request.presolve.empty())
     j["presolve"] = {{"name", o.request.presolve},
                      {"violation_before", o.presolve_violation_before},

@@ -22,6 +22,7 @@ add_executable(lobatto_tests
   test_expression_tape.cpp
   test_problem_files.cpp
   test_setting_domain.cpp
+  test_provenance.cpp
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
 )

@@ -54,6 +54,14 @@ check bad-ipopt-value 2 "Ipopt option 'mu_strategy' does not take 'fast'; valid:
   "$LOBATTO" solve orbit-raising --solver-option mu_strategy=fast --out "$d"
 check unknown-flag 2 "unknown option '--fast'" -- "$LOBATTO" solve orbit-raising --fast --out "$d"
 check no-command 2 "usage: lobatto" -- "$LOBATTO"
+# One line: lobatto 0.1.0 (git abc1234[-dirty] or unknown, GCC 12.2.0, Release); both spellings alike.
+version_re='^lobatto [0-9]+\.[0-9]+\.[0-9]+ \(git ([0-9a-f]{7}(-dirty)?|unknown), (GCC|Clang) [0-9]+\.[0-9]+\.[0-9]+, [A-Za-z]+\)$'
+check version-flag 0 "" -- "$LOBATTO" --version
+cp "$work/out" "$work/version"
+check version-command 0 "" -- "$LOBATTO" version
+[ "$(wc -l <"$work/out")" -eq 1 ] && grep -qE "$version_re" "$work/out" && cmp -s "$work/out" "$work/version" &&
+  passes=$((passes + 1)) || { echo "FAIL version output:"; cat "$work/version" "$work/out"; failures=$((failures + 1)); }
+check version-arguments 2 "version takes no arguments, got 'x'" -- "$LOBATTO" version x
 nothing_written "$d" "bad input"
 
 ok=$work/ok
@@ -62,6 +70,19 @@ if validate "$ok/solution.json" >"$work/v" 2>&1; then passes=$((passes + 1)); el
   echo "FAIL validate:"; cat "$work/v"; failures=$((failures + 1)); fi
 grep -q '"status": "optimal"' "$ok/solution.json" && [ -s "$ok/transfer.csv" ] && passes=$((passes + 1)) ||
   { echo "FAIL solve: no optimal status or CSV"; failures=$((failures + 1)); }
+# Its provenance: the command line as given, the back end's options in force (defaults too).
+if python3 - "$ok/solution.json" "$LOBATTO" "$ok" >"$work/p" 2>&1 <<'PY'
+import json, re, sys
+p = json.load(open(sys.argv[1]))["provenance"]
+assert p["command_line"] == [sys.argv[2], "solve", "orbit-raising", "--transcription", "hermite-simpson",
+                             "--out", sys.argv[3], "--quiet"], p["command_line"]
+assert p["solver"]["name"] == "ipopt" and re.fullmatch(r"\d+\.\d+\.\d+", p["solver"]["version"]), p["solver"]
+o = p["solver_options"]
+assert float(o["tol"]) == 1e-8 and o["mu_strategy"] == "monotone" and o["max_iter"] == "3000", o
+assert re.fullmatch(r"[0-9a-f]{40}|unknown", p["git_commit"]) and isinstance(p["git_dirty"], bool), p
+assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", p["date"]), p["date"]
+PY
+then passes=$((passes + 1)); else echo "FAIL solution.json provenance:"; cat "$work/p"; failures=$((failures + 1)); fi
 
 check progress 0 "iter" -- "$LOBATTO" solve brachistochrone --out "$work/progress"
 

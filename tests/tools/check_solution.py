@@ -10,6 +10,7 @@ The numbers themselves are not judged, only their form."""
 import json
 import math
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -27,6 +28,31 @@ LUNAR_SUMMARY = ("tof_days", "mass_ratio", "departure_days_after_perigee", "arri
 LUNAR_STATES = ["a", "l", "P1", "P2", "Q1", "Q2", "Gamma"]
 PHASE = {"name": str, "segments": int, "time": list, "state_names": list, "control_names": list, "states": list,
          "controls": list, "mesh": list}
+
+
+# The provenance block (optional: files written before it lack it), field by field.
+PROVENANCE = {"lobatto_version": str, "git_commit": str, "git_dirty": bool, "compiler": str, "build_type": str,
+              "build_flags": str, "solver": dict, "solver_options": dict, "date": str, "command_line": list}
+
+
+def check_provenance(p):
+    if not isinstance(p, dict):
+        return ["provenance is not an object"]
+    bad = ["provenance.%s missing or not a %s" % (k, kind.__name__)
+           for k, kind in PROVENANCE.items() if not isinstance(p.get(k), kind)]
+    commit = p.get("git_commit")
+    if isinstance(commit, str) and commit != "unknown" and not re.fullmatch(r"[0-9a-f]{40}", commit):
+        bad.append("provenance.git_commit %r is neither 40 hex digits nor 'unknown'" % commit)
+    if isinstance(p.get("date"), str) and not re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", p["date"]):
+        bad.append("provenance.date %r is not ISO 8601 UTC (YYYY-MM-DDTHH:MM:SSZ)" % p["date"])
+    solver = p.get("solver")
+    if isinstance(solver, dict) and not (isinstance(solver.get("name"), str) and isinstance(solver.get("version"), str)):
+        bad.append("provenance.solver is not {name, version}")
+    if isinstance(p.get("solver_options"), dict) and any(not isinstance(v, str) for v in p["solver_options"].values()):
+        bad.append("a provenance.solver_options value is not a string")
+    if isinstance(p.get("command_line"), list) and any(not isinstance(a, str) for a in p["command_line"]):
+        bad.append("a provenance.command_line argument is not a string")
+    return bad
 
 
 def is_number(v):
@@ -94,6 +120,8 @@ def check(s, problem=None):
         bad += ["summary lacks '%s'" % k for k in LUNAR_SUMMARY if k not in s.get("summary", {})]
         bad += ["%s: state_names %s" % (p.get("name"), p.get("state_names"))
                 for p in s.get("phases", []) if isinstance(p, dict) and p.get("state_names") != LUNAR_STATES]
+    if "provenance" in s:
+        bad += check_provenance(s["provenance"])
     ver = s.get("verification", {})
     for phase, v in ver.items() if isinstance(ver, dict) else []:
         if phase not in names:

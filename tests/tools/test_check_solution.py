@@ -16,6 +16,10 @@ GOOD = {
                 "states": [[0], [1], [2]], "controls": [[1], [1], [1]], "mesh": [0.5, 0.5]}],
     "parameters": [], "verification": {"a": {"max_abs_error": {"x": 1e-9}, "final_abs_error": {"x": 1e-10}}},
     "summary": {},
+    "provenance": {"lobatto_version": "0.1.0", "git_commit": "685c6a4924d14cf83cf6e0ced79fa3f5f4fecae6",
+                   "git_dirty": False, "compiler": "GCC 12.2.0", "build_type": "Release", "build_flags": "-O3",
+                   "solver": {"name": "ipopt", "version": "3.11.9"}, "solver_options": {"tol": "1e-08"},
+                   "date": "2026-12-24T19:00:00Z", "command_line": ["lobatto", "solve", "p"]},
 }
 
 
@@ -43,3 +47,14 @@ def test_each_defect_is_named():
     assert "names a phase 'b'" in broken(lambda s: s["verification"].update(b=s["verification"]["a"]))[0]
     assert check(GOOD, "q") == ["problem is 'p', expected 'q'"]
     assert "lunar-transfer phases" in broken(lambda s: s.update(problem="lunar-transfer"))[0]
+
+
+def test_provenance_is_optional_and_checked_when_present():
+    assert broken(lambda s: s.pop("provenance")) == []
+    assert broken(lambda s: s["provenance"].update(git_commit="unknown")) == []
+    assert "neither 40 hex digits" in broken(lambda s: s["provenance"].update(git_commit="abc1234"))[0]
+    assert broken(lambda s: s["provenance"].update(git_dirty="no")) == ["provenance.git_dirty missing or not a bool"]
+    assert "not ISO 8601" in broken(lambda s: s["provenance"].update(date="2026-12-24 19:00"))[0]
+    assert "solver_options value" in broken(lambda s: s["provenance"]["solver_options"].update(tol=1e-8))[0]
+    assert "{name, version}" in broken(lambda s: s["provenance"]["solver"].pop("version"))[0]
+    assert broken(lambda s: s.update(provenance=[])) == ["provenance is not an object"]
