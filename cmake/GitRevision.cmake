@@ -7,8 +7,20 @@
 set(commit "unknown")
 set(dirty "false")
 if(GIT)
-  execute_process(COMMAND "${GIT}" -C "${SOURCE_DIR}" rev-parse --verify HEAD
-                  OUTPUT_VARIABLE head RESULT_VARIABLE failed ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # The checkout must be SOURCE_DIR's own: a tarball unpacked inside another repository (a
+  # packaging one) is not built from that repository's commit.
+  execute_process(COMMAND "${GIT}" -C "${SOURCE_DIR}" rev-parse --show-toplevel
+                  OUTPUT_VARIABLE top RESULT_VARIABLE failed ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+  file(REAL_PATH "${SOURCE_DIR}" source)
+  if(NOT failed)
+    file(REAL_PATH "${top}" top)
+  endif()
+  if(NOT failed AND top STREQUAL source)
+    execute_process(COMMAND "${GIT}" -C "${SOURCE_DIR}" rev-parse --verify HEAD
+                    OUTPUT_VARIABLE head RESULT_VARIABLE failed ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+  else()
+    set(failed 1)
+  endif()
   if(NOT failed AND head MATCHES "^[0-9a-f]+$")
     set(commit "${head}")
     # Tracked files only (a build folder or a scratch file beside them is no change to the code);
