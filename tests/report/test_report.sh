@@ -81,13 +81,6 @@ json.dump(j, open(sys.argv[2], "w"))
 PY
 "$LOBATTO" report "$v2" >"$work/out" 2>"$work/err"
 status=$?
-if [ $status -eq 2 ] && grep -q "is not a lobatto-solution/1 file" "$work/err"; then
-  # The solution reader (driver/solution_io.cpp) does not take /2 yet: the same fields under /1.
-  echo "NOTE the solution reader refuses lobatto-solution/2 (exit 2, clearly); the /2 fields are checked under /1"
-  sed -i 's#"lobatto-solution/2"#"lobatto-solution/1"#' "$v2/solution.json"
-  "$LOBATTO" report "$v2" >"$work/out" 2>"$work/err"
-  status=$?
-fi
 [ $status -eq 0 ] && ok || { fail "report of a /2 file exited $status"; cat "$work/err"; }
 $CHECK "$CHROMIUM" "$v2/report.html" --svg "$v2"/plots/*.svg --text "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; done" \
   "Provenance" "<details>" "abc123" "note=&lt;b&gt;" "Multiplier report" "[m/s]" "0 to 1.8016038 s" &&
