@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
@@ -18,6 +19,28 @@
 #include "framework/errors.h"
 
 namespace lobatto {
+
+namespace {
+// A phase's declared outputs (Phase::outputs) at its dense samples.
+nlohmann::json outputs_json(const Phase& spec, const PhaseTrajectory& dense, const std::vector<double>& p) {
+  std::vector<std::string> names, units;
+  for (const auto& out : spec.outputs()) {
+    names.insert(names.end(), out.names.begin(), out.names.end());
+    units.insert(units.end(), out.units.begin(), out.units.end());
+  }
+  std::vector<std::vector<double>> values;
+  for (int k = 0; k < dense.size(); ++k) {
+    std::vector<double> row;
+    for (const auto& out : spec.outputs()) {
+      std::vector<double> v(out.names.size(), 0.0);
+      out.f(dense.states[k].data(), dense.controls[k].data(), p.data(), dense.time[k], v.data());
+      row.insert(row.end(), v.begin(), v.end());
+    }
+    values.push_back(std::move(row));
+  }
+  return {{"names", names}, {"units", units}, {"values", values}};
+}
+}  // namespace
 
 nlohmann::json solution_json(const SolveOutcome& o) {
   using nlohmann::json;
@@ -69,6 +92,19 @@ nlohmann::json solution_json(const SolveOutcome& o) {
       ph["costates"] = p.costates;
       ph["hamiltonian"] = p.hamiltonian;
     }
+    if (static_cast<int>(i) < o.problem.num_phases()) {
+      const Phase& spec = o.problem.phase(static_cast<int>(i));
+      std::vector<std::string> su, cu;
+      for (const auto& v : spec.state_specs()) su.push_back(v.unit);
+      for (const auto& v : spec.control_specs()) cu.push_back(v.unit);
+      ph["time_unit"] = spec.time_unit();
+      ph["state_units"] = su;
+      ph["control_units"] = cu;
+      if (!o.problem.time_axis_name().empty())
+        ph["common_time"] = {{"scale", spec.common_time_scale()}, {"offset", spec.common_time_offset()}};
+      if (i < o.dense.size() && !spec.outputs().empty())
+        ph["outputs"] = outputs_json(spec, o.dense[i], o.trajectory.parameters);
+    }
     if (i < o.dense.size())
       ph["dense"] = {
           {"time", o.dense[i].time}, {"states", o.dense[i].states}, {"controls", o.dense[i].controls}};
@@ -78,6 +114,8 @@ nlohmann::json solution_json(const SolveOutcome& o) {
     phases.push_back(ph);
   }
   j["phases"] = phases;
+  if (!o.problem.time_axis_name().empty())
+    j["time_axis"] = {{"name", o.problem.time_axis_name()}, {"unit", o.problem.time_axis_unit()}};
   j["parameters"] = o.trajectory.parameters;
   json ver = json::object();
   for (const auto& v : o.verification) {
@@ -91,27 +129,103 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   j["verification"] = ver;
   json multipliers = json::array();
   for (const auto& m : o.multipliers) multipliers.push_back({{"name", m.name}, {"value", m.value}});
-  j["multipliers"] = {{"constraints", multipliers}};
+  json bounds = json::array();
+  for (const auto& b : o.bound_multipliers)
+    bounds.push_back({{"name", b.name}, {"lower", b.lower}, {"upper", b.upper}});
+  j["multipliers"] = {{"constraints", multipliers}, {"bounds", bounds}};
   j["summary"] = o.summary;
   return j;
 }
 
 namespace {
-// A phase's dense output as CSV, the same columns as the phase's CSV of its points.
+// "name [unit]", or the name alone without a unit.
+std::string column(const std::string& name, const nlohmann::json& units, size_t i) {
+  const std::string u =
+      units.is_array() && i < units.size() && units[i].is_string() ? units[i].get<std::string>() : "";
+  return u.empty() ? name : name + " [" + u + "]";
+}
+
+// The header of a phase's CSVs: time, states, controls (with their units), then `extra`.
+std::string csv_header(const nlohmann::json& ph, const nlohmann::json& extra_names = nullptr,
+                       const nlohmann::json& extra_units = nullptr) {
+  const nlohmann::json none = nlohmann::json::array();
+  std::string h = column("time", nlohmann::json::array({ph.value("time_unit", "")}), 0);
+  const auto& su = ph.contains("state_units") ? ph["state_units"] : none;
+  const auto& cu = ph.contains("control_units") ? ph["control_units"] : none;
+  for (size_t i = 0; i < ph.at("state_names").size(); ++i)
+    h.append(",").append(column(ph["state_names"][i], su, i));
+  for (size_t i = 0; i < ph.at("control_names").size(); ++i)
+    h.append(",").append(column(ph["control_names"][i], cu, i));
+  if (extra_names.is_array())
+    for (size_t i = 0; i < extra_names.size(); ++i)
+      h.append(",").append(column(extra_names[i], extra_units, i));
+  return h.append("\n");
+}
+
+// A phase's dense output as CSV: the columns of its CSV of points, then its outputs.
 std::string dense_csv(const nlohmann::json& ph) {
   std::ostringstream csv;
   csv.precision(17);
-  csv << "time";
-  for (const auto& n : ph.at("state_names")) csv << "," << n.get<std::string>();
-  for (const auto& n : ph.at("control_names")) csv << "," << n.get<std::string>();
-  csv << "\n";
+  const bool outputs = ph.contains("outputs");
+  csv << csv_header(ph, outputs ? ph["outputs"].at("names") : nlohmann::json(),
+                    outputs ? ph["outputs"].at("units") : nlohmann::json());
   const auto& d = ph.at("dense");
   const auto& time = d.at("time");
   for (size_t k = 0; k < time.size(); ++k) {
     csv << time[k].get<double>();
     for (const auto& v : d.at("states").at(k)) csv << "," << v.get<double>();
     for (const auto& v : d.at("controls").at(k)) csv << "," << v.get<double>();
+    if (outputs)
+      for (const auto& v : ph["outputs"].at("values").at(k)) csv << "," << v.get<double>();
     csv << "\n";
+  }
+  return csv.str();
+}
+
+// Every phase's dense samples on the common time axis: the axis, the phase, then the states and
+// outputs that every phase has by name with the same unit (the lunar transfer: its ECI position
+// and velocity in km and km/s; its phases' elements are in different units).
+std::string trajectory_csv(const nlohmann::json& j) {
+  struct Column {
+    std::string name, unit;
+    bool operator==(const Column&) const = default;
+  };
+  const auto columns_of = [](const nlohmann::json& ph) {
+    std::vector<Column> c;
+    const nlohmann::json none = nlohmann::json::array();
+    const auto& su = ph.contains("state_units") ? ph["state_units"] : none;
+    for (size_t i = 0; i < ph.at("state_names").size(); ++i)
+      c.push_back({ph["state_names"][i], i < su.size() ? su[i].get<std::string>() : ""});
+    if (ph.contains("outputs"))
+      for (size_t i = 0; i < ph["outputs"].at("names").size(); ++i)
+        c.push_back({ph["outputs"]["names"][i], ph["outputs"]["units"].at(i)});
+    return c;
+  };
+  const auto& phases = j.at("phases");
+  std::vector<Column> shared = columns_of(phases.at(0));
+  for (const auto& ph : phases) {
+    const auto c = columns_of(ph);
+    std::erase_if(shared, [&c](const Column& s) { return std::find(c.begin(), c.end(), s) == c.end(); });
+  }
+  std::ostringstream csv;
+  csv.precision(17);
+  const auto& axis = j.at("time_axis");
+  csv << column(axis.at("name"), nlohmann::json::array({axis.value("unit", "")}), 0) << ",phase";
+  for (const auto& s : shared) csv << "," << (s.unit.empty() ? s.name : s.name + " [" + s.unit + "]");
+  csv << "\n";
+  for (const auto& ph : phases) {
+    const auto c = columns_of(ph);
+    std::vector<size_t> index;
+    for (const auto& s : shared) index.push_back(std::find(c.begin(), c.end(), s) - c.begin());
+    const double scale = ph.at("common_time").at("scale"), offset = ph["common_time"].at("offset");
+    const auto& d = ph.at("dense");
+    const size_t nx = ph.at("state_names").size();
+    for (size_t k = 0; k < d.at("time").size(); ++k) {
+      csv << offset + scale * d["time"][k].get<double>() << "," << ph.at("name").get<std::string>();
+      for (size_t i : index)
+        csv << "," << (i < nx ? d["states"][k][i] : ph["outputs"]["values"][k][i - nx]).get<double>();
+      csv << "\n";
+    }
   }
   return csv.str();
 }
@@ -153,13 +267,11 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
   // with the solution only when they match, so a set cut short by a kill never passes for one run's.
   StagedFiles staged;
   nlohmann::json files = nlohmann::json::object();
-  for (const auto& p : t.phases) {
+  for (size_t ip = 0; ip < t.phases.size(); ++ip) {
+    const PhaseTrajectory& p = t.phases[ip];
     std::ostringstream csv;
     csv.precision(17);
-    csv << "time";
-    for (const auto& n : p.state_names) csv << "," << n;
-    for (const auto& n : p.control_names) csv << "," << n;
-    csv << "\n";
+    csv << csv_header(solution["phases"][ip]);
     for (int k = 0; k < p.size(); ++k) {
       csv << p.time[k];
       for (double v : p.states[k]) csv << "," << v;
@@ -175,6 +287,14 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
     const std::string name = ph.at("name").get<std::string>() + "-dense.csv";
     staged.stage(dir + "/" + name, csv);
     files[name] = {{"bytes", csv.size()}, {"fnv1a64", fnv1a64(csv)}};
+  }
+  bool common = solution.contains("time_axis") && !solution.at("phases").empty();
+  for (const auto& ph : solution.at("phases"))
+    common = common && ph.contains("dense") && ph.contains("common_time");
+  if (common) {
+    const std::string csv = trajectory_csv(solution);
+    staged.stage(dir + "/trajectory.csv", csv);
+    files["trajectory.csv"] = {{"bytes", csv.size()}, {"fnv1a64", fnv1a64(csv)}};
   }
   nlohmann::json j = solution;
   j["files"] = files;

@@ -411,6 +411,8 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   out.result = solver->solve(scaled, y0, request.solver_options);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
+  out.result.bound_lower = scaled.bound_multipliers_from_scaled(out.result.bound_lower);
+  out.result.bound_upper = scaled.bound_multipliers_from_scaled(out.result.bound_upper);
   out.result.max_violation = max_violation(*nlp, out.result.x);
   out.objective = out.problem.objective_sign() * nlp->objective(out.result.x.data());
   out.result.objective = out.objective;
@@ -427,6 +429,12 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   if (static_cast<int>(out.result.lambda.size()) == nlp->num_constraints())
     for (int j = 0; j < nlp->num_constraints(); ++j)
       if (!nlp->is_defect(j)) out.multipliers.push_back({nlp->constraint_name(j), out.result.lambda[j]});
+  if (static_cast<int>(out.result.bound_lower.size()) == nlp->num_variables() &&
+      out.result.bound_upper.size() == out.result.bound_lower.size())
+    for (int i = 0; i < nlp->num_variables(); ++i)
+      if (std::isfinite(nlp->variable_lower()[i]) || std::isfinite(nlp->variable_upper()[i]))
+        out.bound_multipliers.push_back(
+            {nlp->variable_name(i), out.result.bound_lower[i], out.result.bound_upper[i]});
   unwrap_periodic_controls(out.problem, out.trajectory);
   // The simulation is recorded at up to 10 samples a segment (a line to draw, not a table).
   std::vector<std::vector<double>> simulation_times;

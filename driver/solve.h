@@ -62,6 +62,13 @@ struct SolveOutcome {
     double value = 0;
   };
   std::vector<Multiplier> multipliers;
+  // The multipliers of the bounds of every variable with a finite bound (both >= 0, in Ipopt's
+  // sense); none from a back end without them.
+  struct BoundMultiplier {
+    std::string name;
+    double lower = 0, upper = 0;
+  };
+  std::vector<BoundMultiplier> bound_multipliers;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
   nlohmann::json summary = nlohmann::json::object();
   bool converged() const { return result.status == SolveStatus::optimal; }

@@ -187,6 +187,28 @@ Phase& Phase::mesh(std::vector<double> fractions) {
   return *this;
 }
 
+Phase& Phase::time_unit(std::string unit) {
+  time_unit_ = std::move(unit);
+  return *this;
+}
+
+Phase& Phase::common_time(double scale, double offset) {
+  if (!(scale > 0) || !std::isfinite(scale) || !std::isfinite(offset))
+    throw InputError("phase '" + name_ + "': common_time takes a positive, finite scale and a finite offset");
+  common_scale_ = scale;
+  common_offset_ = offset;
+  return *this;
+}
+
+Phase& Phase::outputs(std::vector<std::string> names, std::vector<std::string> units, OutputFunction f) {
+  if (units.size() != names.size())
+    throw InputError("phase '" + name_ + "': outputs take one unit per name (\"\" for none), got " +
+                     std::to_string(names.size()) + " names and " + std::to_string(units.size()) + " units");
+  if (!f) throw InputError("phase '" + name_ + "': outputs need a function");
+  outputs_.push_back({std::move(names), std::move(units), std::move(f)});
+  return *this;
+}
+
 Phase& Phase::dense_output(int samples_per_segment) {
   if (samples_per_segment < 1)
     throw InputError("phase '" + name_ + "': dense output takes at least 1 sample per segment, got " +

@@ -28,6 +28,7 @@ struct VariableSpec {
   // choose a window of the circle, and a solution on one of them is an artefact of the window:
   // solve() widens the bounds by a period each side and re-solves (see framework/solve.h).
   double period = 0.0;
+  std::string unit = "";  // e.g. "km"; written with the solution (solution.json, CSV headers)
 };
 
 // A constraint lower <= g(...) <= upper with a name that appears in diagnostics.
@@ -113,6 +114,25 @@ class Phase {
   // (radau; the others have a fixed degree and refuse it): one value for every segment, or one
   // per segment; none: the transcription's default. Kept when the mesh changes if it still fits.
   Phase& segment_degrees(std::vector<int> degrees);
+
+  // The unit of the phase's time (e.g. "TU_E", "s"), written with the solution.
+  Phase& time_unit(std::string unit);
+  const std::string& time_unit() const { return time_unit_; }
+  // The phase's time on the problem's common time axis (Problem::time_axis): offset + scale t.
+  Phase& common_time(double scale, double offset = 0.0);
+  double common_time_scale() const { return common_scale_; }
+  double common_time_offset() const { return common_offset_; }
+  // Quantities derived from the solution, written at the dense output's samples
+  // (phases[i].outputs, <phase>-dense.csv; e.g. Cartesian position from orbital elements):
+  // f(x, u, p, t, out) writes one value per name. Plain doubles: nothing is differentiated.
+  using OutputFunction =
+      std::function<void(const double* x, const double* u, const double* p, double t, double* out)>;
+  struct Output {
+    std::vector<std::string> names, units;
+    OutputFunction f;
+  };
+  Phase& outputs(std::vector<std::string> names, std::vector<std::string> units, OutputFunction f);
+  const std::vector<Output>& outputs() const { return outputs_; }
 
   // Dense output's samples per segment when the solve asks for none (--dense): for a phase whose
   // segments each span much motion (a revolution of a spiral), more than the default 10.
@@ -204,6 +224,9 @@ class Phase {
   double mesh_scale_ = 1.0;
   std::vector<int> degrees_;
   int dense_ = 10;
+  std::string time_unit_;
+  double common_scale_ = 1.0, common_offset_ = 0.0;
+  std::vector<Output> outputs_;
   std::optional<PhaseTrajectory> guess_;
 };
 

@@ -86,6 +86,13 @@ Problem& Problem::maximize(Objective o) {
   return *this;
 }
 
+Problem& Problem::time_axis(std::string name, std::string unit) {
+  if (name.empty()) throw InputError("time_axis needs a name, e.g. \"days since launch\"");
+  time_axis_name_ = std::move(name);
+  time_axis_unit_ = std::move(unit);
+  return *this;
+}
+
 Problem& Problem::summary(Summary s) {
   summary_ = std::move(s);
   return *this;

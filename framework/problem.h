@@ -145,6 +145,12 @@ class Problem {
   // A problem-specific summary written into solution.json.
   using Summary = std::function<nlohmann::json(const Trajectory&)>;
   Problem& summary(Summary s);
+  // One time axis for every phase, in physical units (e.g. "days since lunar perigee", "day"):
+  // each phase's time on it is Phase::common_time's offset + scale t. Plots and trajectory.csv
+  // use it; without it, each phase keeps its own time.
+  Problem& time_axis(std::string name, std::string unit);
+  const std::string& time_axis_name() const { return time_axis_name_; }
+  const std::string& time_axis_unit() const { return time_axis_unit_; }
   // Quantities derived from a solution for plots (e.g. Cartesian positions, eccentricity).
   struct Series {
     std::string phase, name, label;  // label: axis text with units
@@ -180,6 +186,7 @@ class Problem {
   Objective objective_ = integral_costs_only();
   double sign_ = 1.0;
   Summary summary_;
+  std::string time_axis_name_, time_axis_unit_;
   SeriesFn series_;
   std::optional<double> published_;
   std::string published_source_;

@@ -115,4 +115,10 @@ std::vector<double> ScaledNlp::multipliers_from_scaled(const std::vector<double>
   return l;
 }
 
+std::vector<double> ScaledNlp::bound_multipliers_from_scaled(const std::vector<double>& z) const {
+  std::vector<double> r(z.size());
+  for (size_t i = 0; i < z.size(); ++i) r[i] = z[i] / (s_.f * s_.x[i]);
+  return r;
+}
+
 }  // namespace lobatto

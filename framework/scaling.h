@@ -35,6 +35,8 @@ class ScaledNlp : public Nlp {
   std::vector<double> to_scaled(const std::vector<double>& x) const;
   std::vector<double> from_scaled(const std::vector<double>& y) const;
   std::vector<double> multipliers_from_scaled(const std::vector<double>& lambda) const;
+  // The same for the multipliers of the variables' bounds (z / (objective scale * variable scale)).
+  std::vector<double> bound_multipliers_from_scaled(const std::vector<double>& z) const;
   const Scaling& scaling() const { return s_; }
 
  private:

@@ -171,10 +171,12 @@ class Adapter : public Ipopt::TNLP {
                    static_cast<int>(iter), obj, inf_pr, inf_du, mu, alpha_pr);
     return !interrupt_requested();  // false: Ipopt stops with USER_REQUESTED_STOP
   }
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double*,
-                         const double*, Ipopt::Index m, const double*, const double* lambda, double obj,
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double* z_L,
+                         const double* z_U, Ipopt::Index m, const double*, const double* lambda, double obj,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     r_.x.assign(x, x + n);
+    r_.bound_lower.assign(z_L, z_L + n);
+    r_.bound_upper.assign(z_U, z_U + n);
     r_.lambda.assign(lambda, lambda + m);
     r_.objective = obj;
     switch (status) {

@@ -21,6 +21,9 @@ struct NlpResult {
   SolveStatus status = SolveStatus::failed;
   std::string message;            // the back end's own words
   std::vector<double> x, lambda;  // last iterate and constraint multipliers
+  // The multipliers of the variables' lower and upper bounds (Ipopt's z_L, z_U, both >= 0);
+  // empty from a back end without them.
+  std::vector<double> bound_lower, bound_upper;
   double objective = 0.0;
   double max_violation = 0.0;
   int iterations = 0;

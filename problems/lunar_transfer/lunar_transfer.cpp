@@ -25,16 +25,25 @@ using std::numbers::pi;
 using lunar::ControlKind;
 using lunar::Model;
 // Units: each phase in its own canonical units, mu = 1 (lunar_dynamics.h).
-using lunar::kAccEarth, lunar::kAccMoon, lunar::kDay, lunar::kG0, lunar::kTuEarth, lunar::kTuMoon,
-    lunar::kVelEarth, lunar::kVelMoon, lunar::kMuMoonInEarthUnits;
+using lunar::kAccEarth, lunar::kAccMoon, lunar::kDay, lunar::kG0, lunar::kLuEarth, lunar::kLuMoon,
+    lunar::kTuEarth, lunar::kTuMoon, lunar::kVelEarth, lunar::kVelMoon, lunar::kMuMoonInEarthUnits;
 // The dynamics of the two phases and their link, in the narrowed (fast) form.
 using EarthDeparture = lunar::narrowed::EarthDepartureDynamics;
 using LunarArrival = lunar::narrowed::LunarArrivalDynamics;
 using PhaseLink = lunar::narrowed::PhaseContinuity;
 
-std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
-  return {{"a", a_lo, a_hi}, {"l", -2000, 2000}, {"P1", -0.7, 0.7},        {"P2", -0.7, 0.7},
-          {"Q1", -3, 3},     {"Q2", -3, 3},      {"Gamma", 1e-6, gamma_hi}};
+// In the phase's canonical units: lengths in its body's radius (R_E or R_M, "LU"), time in its
+// TU (806.8 s about the Earth, 1035 s about the moon).
+std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi, const std::string& lu,
+                                 const std::string& tu) {
+  const std::string acc = lu + "/" + tu + "^2";
+  return {{"a", a_lo, a_hi, 0, 0, lu},
+          {"l", -2000, 2000, 0, 0, "rad"},
+          {"P1", -0.7, 0.7},
+          {"P2", -0.7, 0.7},
+          {"Q1", -3, 3},
+          {"Q2", -3, 3},
+          {"Gamma", 1e-6, gamma_hi, 0, 0, acc}};
 }
 
 // beta's range is centred on the expected direction (prograde, beta ~ 0, on departure; braking,
@@ -44,8 +53,8 @@ std::vector<VariableSpec> states(double a_lo, double a_hi, double gamma_hi) {
 // paper's cases need; a wider start slows them and can end in a worse local optimum.
 std::vector<VariableSpec> controls(ControlKind k, double beta_centre, double turns) {
   if (k == ControlKind::angles)
-    return {{"alpha", -pi / 2, pi / 2},
-            {"beta", beta_centre - turns * pi, beta_centre + turns * pi, 0.0, 2 * pi}};
+    return {{"alpha", -pi / 2, pi / 2, 0, 0, "rad"},
+            {"beta", beta_centre - turns * pi, beta_centre + turns * pi, 0.0, 2 * pi, "rad"}};
   return {{"uR", -1.1, 1.1}, {"uT", -1.1, 1.1}, {"uN", -1.1, 1.1}};
 }
 
@@ -91,7 +100,9 @@ Problem make_lunar_transfer(const Settings& s) {
 
   // Departure: from the initial circular orbit (l free), within 40 days of lunar perigee.
   Phase earth("earth-departure", EarthDeparture{model});
-  earth.states(states(1.0, 120.0, 1e-2))
+  earth.states(states(1.0, 120.0, 1e-2, "R_E", "TU_E"))
+      .time_unit("TU_E")
+      .common_time(kTuEarth / kDay)
       .controls(controls(ck, 0.0, 1))
       .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
       .initial_time(0.0, 40.0 * days_e)
@@ -101,7 +112,9 @@ Problem make_lunar_transfer(const Settings& s) {
       .dense_output(250);  // a segment spans a revolution or more (docs/solution-format.md)
   // Arrival: from the switch radius about the moon to the final circular orbit (l free).
   Phase moon("lunar-arrival", LunarArrival{model});
-  moon.states(states(1.0, 200.0, 1.0))
+  moon.states(states(1.0, 200.0, 1.0, "R_M", "TU_M"))
+      .time_unit("TU_M")
+      .common_time(kTuMoon / kDay)
       .controls(controls(ck, pi, 1))
       .final({rf, kFree, 0.0, 0.0, 0.0, q2_f, kFree})
       .initial(
@@ -117,6 +130,30 @@ Problem make_lunar_transfer(const Settings& s) {
       .mesh_grading([g = spiral_grading(rf, switch_radius, s.number("mesh_grading"))](double t) {
         return 1.0 - g(1.0 - t);  // the arrival spirals inwards: fine segments at the end
       });
+  // Cartesian position and velocity in km and km/s: both phases in the Earth-centred inertial frame
+  // (the ECI basis of the paper), the arrival also moon-centred on its moon-plane basis.
+  const std::vector<std::string> eci = {"x_eci", "y_eci", "z_eci", "vx_eci", "vy_eci", "vz_eci"};
+  const std::vector<std::string> km = {"km", "km", "km", "km/s", "km/s", "km/s"};
+  earth.outputs(eci, km, [](const double* x, const double*, const double*, double, double* out) {
+    lunar::position_velocity(x, 1.0, out, out + 3);
+    for (int i = 0; i < 3; ++i) out[i] *= kLuEarth, out[3 + i] *= kVelEarth;
+  });
+  moon.outputs({"x_moon", "y_moon", "z_moon", "vx_moon", "vy_moon", "vz_moon"}, km,
+               [](const double* x, const double*, const double*, double, double* out) {
+                 lunar::position_velocity(x, 1.0, out, out + 3);
+                 for (int i = 0; i < 3; ++i) out[i] *= kLuMoon, out[3 + i] *= kVelMoon;
+               });
+  moon.outputs(eci, km, [model](const double* x, const double*, const double*, double t, double* out) {
+    double rv[6], rm[3], vm[3];
+    lunar::position_velocity(x, 1.0, rv, rv + 3);
+    lunar::moon_state(model->moon, t * (kTuMoon / kTuEarth), rm, vm);  // the moon, ECI, Earth units
+    const double* S = model->S;
+    for (int i = 0; i < 3; ++i) {
+      out[i] = rm[i] * kLuEarth + (S[3 * i] * rv[0] + S[3 * i + 1] * rv[1] + S[3 * i + 2] * rv[2]) * kLuMoon;
+      out[3 + i] =
+          vm[i] * kVelEarth + (S[3 * i] * rv[3] + S[3 * i + 1] * rv[4] + S[3 * i + 2] * rv[5]) * kVelMoon;
+    }
+  });
   if (ck == ControlKind::unit_vector) {
     auto unit = [](auto, auto u, auto) { return u[0] * u[0] + u[1] * u[1] + u[2] * u[2]; };
     earth.path("unit thrust", unit, 1, 1);
@@ -130,10 +167,10 @@ Problem make_lunar_transfer(const Settings& s) {
     guess_model->third_body = false;
     Problem g;
     g.add(Phase("earth-departure", EarthDeparture{guess_model})
-              .states(states(1, 120, 1e-2))
+              .states(states(1, 120, 1e-2, "R_E", "TU_E"))
               .controls(controls(ck, 0.0, 1)));
     g.add(Phase("lunar-arrival", LunarArrival{guess_model})
-              .states(states(1, 200, 1))
+              .states(states(1, 200, 1, "R_M", "TU_M"))
               .controls(controls(ck, pi, 1)));
     PropagateOptions po;
     po.samples = 400;
@@ -178,6 +215,7 @@ Problem make_lunar_transfer(const Settings& s) {
   // The phases meet: position, velocity, thrust acceleration and time continuous (Eqs. 31-35).
   p.link("earth-departure", "lunar-arrival", "position, velocity, thrust, time", 8, PhaseLink{model},
          std::vector<double>(8, 0.0), std::vector<double>(8, 0.0));
+  p.time_axis("days since lunar perigee", "day");
   // Minimum total time, departure to arrival.
   p.minimize(endpoint_objective("time of flight, days", [](const auto& e) {
     return (e.final_time(1) * kTuMoon - e.initial_time(0) * kTuEarth) * (1.0 / kDay);

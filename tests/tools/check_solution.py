@@ -110,6 +110,10 @@ def check_multipliers(m):
     for i, e in enumerate(m["constraints"]):
         if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("value"))):
             return ["multipliers.constraints[%d] is not {name, value}" % i]
+    for i, e in enumerate(m.get("bounds", [])):
+        if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("lower")) and
+                is_number(e.get("upper")) and e["lower"] >= 0 and e["upper"] >= 0):
+            return ["multipliers.bounds[%d] is not {name, lower >= 0, upper >= 0}" % i]
     return []
 
 

@@ -51,7 +51,8 @@ def test_each_defect_is_named():
 
 GOOD2 = copy.deepcopy(GOOD)
 GOOD2["format"] = "lobatto-solution/2"
-GOOD2["multipliers"] = {"constraints": [{"name": "a: final x", "value": -0.5}]}
+GOOD2["multipliers"] = {"constraints": [{"name": "a: final x", "value": -0.5}],
+                        "bounds": [{"name": "a: x at point 1", "lower": 0.0, "upper": 2.5}]}
 GOOD2["phases"][0].update(
     costates=[[1], [1], [1]], hamiltonian=[-1, -1, -1],
     dense={"time": [0, 0.25, 0.5, 0.75, 1], "states": [[0], [0.5], [1], [1.5], [2]], "controls": [[1]] * 5},
@@ -71,6 +72,7 @@ def test_a_version_2_solution_passes():
 def test_each_defect_of_the_version_2_fields_is_named():
     assert broken2(lambda s: s.pop("multipliers")) == ["multipliers.constraints is missing or not a list"]
     assert "is not {name, value}" in broken2(lambda s: s["multipliers"]["constraints"][0].pop("value"))[0]
+    assert "is not {name, lower >= 0" in broken2(lambda s: s["multipliers"]["bounds"][0].update(lower=-1))[0]
     assert "no dense output" in broken2(lambda s: s["phases"][0].pop("dense"))[0]
     assert "dense.states is not 5 rows" in broken2(lambda s: s["phases"][0]["dense"]["states"].pop())[0]
     assert "dense.time is decreasing" in broken2(lambda s: s["phases"][0]["dense"].update(time=[0, 0.5, 0.25, 0.75, 1]))[0]
