@@ -111,6 +111,10 @@ target_link_libraries(lobatto_driver PUBLIC lobatto_model lobatto_transcriptions
 lobatto_layer(lobatto_commands
   apps/cli.cpp
   apps/plot_command.cpp
+  apps/plot_input.cpp
+  apps/plot_histories.cpp
+  apps/plot_series.cpp
+  apps/gnuplot.cpp
   apps/compare_command.cpp
   apps/sweep_command.cpp
   apps/sweep_grid.cpp

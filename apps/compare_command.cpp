@@ -716,18 +716,18 @@ int run_compare(const std::vector<std::string>& args) {
     }
     return ls;
   };
-  std::vector<std::pair<int, std::string>> verif_cols = {{6, "max state error over the phases"}};
-  if (has_a) verif_cols.push_back({7, "final a (relative)"});
-  if (refine > 0) verif_cols.push_back({8, "max segment error (refinement)"});
-  const std::string verif_label = has_a ? "re-integration error (state error; relative error in final a)"
-                                        : "re-integration error (largest state error)";
-  auto figure = [&](const std::string& name, const std::string& sub, const std::string& xl,
-                    const std::string& yl, bool logx, bool logy, std::vector<gnuplot::Line> ls) {
-    if (ls.empty()) return;
-    gnuplot::Figure f;
-    f.name = name;
-    f.title = title;
-    f.data = data;
+  // One kind of error per axis: the verification figures get a panel per kind.
+  struct ErrorKind {
+    int column;
+    std::string title, label;
+  };
+  std::vector<ErrorKind> verif_kinds = {
+      {6, "largest state error over the phases", "absolute state error (each phase's units)"}};
+  if (has_a) verif_kinds.push_back({7, "error in the final a, worst phase", "relative error in the final a"});
+  if (refine > 0)
+    verif_kinds.push_back({8, "largest segment error (the refinement's estimate)", "segment error"});
+  auto panel = [&](const std::string& sub, const std::string& xl, const std::string& yl, bool logx, bool logy,
+                   std::vector<gnuplot::Line> ls) {
     gnuplot::Panel p;
     p.title = sub;
     p.xlabel = xl;
@@ -735,8 +735,8 @@ int run_compare(const std::vector<std::string>& args) {
     p.logx = logx;
     p.logy = logy;
     p.lines = std::move(ls);
-    p.key = logy ? "inside bottom left box opaque" : "inside bottom right box opaque";
-    if (!logy && ref) {  // the reference objective
+    p.key = "below box";  // outside the plot area: never over a curve
+    if (!logy && ref) {   // the reference objective
       char b[160];
       std::snprintf(
           b, sizeof b,
@@ -748,18 +748,36 @@ int run_compare(const std::vector<std::string>& args) {
                     ref->objective, ref->objective);
       p.extra.push_back(b);
     }
-    f.panels = {p};
+    return p;
+  };
+  auto figure = [&](const std::string& name, std::vector<gnuplot::Panel> panels) {
+    std::erase_if(panels, [](const gnuplot::Panel& p) { return p.lines.empty(); });
+    if (panels.empty()) return;
+    gnuplot::Figure f;
+    f.name = name;
+    f.title = title;
+    f.data = data;
+    f.cols = static_cast<int>(panels.size());
+    f.width = std::max(1280, 640 * f.cols);
+    f.height = 800;
+    f.panels = std::move(panels);
     figures.push_back(f);
   };
-  figure("verification-vs-variables", "verification error against NLP size", "NLP variables", verif_label,
-         true, true, lines(verif_cols, "1"));
-  figure("verification-vs-time", "verification error against solve time", "solve time, s (median)",
-         verif_label, true, true, lines(verif_cols, "2"));
-  figure("objective-vs-segments", "objective against mesh size", "segments (total over the phases)",
-         "objective", true, false, lines({{4, ""}}, "3"));
-  figure("objective-error-vs-segments", "objective error against mesh size (the reference row is left out)",
-         "segments (total over the phases)", "relative objective error against the reference", true, true,
-         lines({{5, ""}}, "3"));
+  auto verification = [&](const std::string& against, const std::string& xl, const std::string& xcol) {
+    std::vector<gnuplot::Panel> ps;
+    for (const auto& k : verif_kinds)
+      ps.push_back(
+          panel(k.title + " against " + against, xl, k.label, true, true, lines({{k.column, ""}}, xcol)));
+    return ps;
+  };
+  figure("verification-vs-variables", verification("NLP size", "NLP variables", "1"));
+  figure("verification-vs-time", verification("solve time", "solve time, s (median)", "2"));
+  figure("objective-vs-segments", {panel("objective against mesh size", "segments (total over the phases)",
+                                         "objective", true, false, lines({{4, ""}}, "3"))});
+  figure("objective-error-vs-segments",
+         {panel("objective error against mesh size (the reference row is left out)",
+                "segments (total over the phases)", "relative objective error against the reference", true,
+                true, lines({{5, ""}}, "3"))});
   // The tables and figures as one set under the folder's lock, compare.files.json last.
   OutputSet set(out, "compare.files.json", "lobatto compare");
   std::vector<std::string> files;

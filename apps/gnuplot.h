@@ -20,7 +20,7 @@ struct Line {
 struct Panel {
   std::string title, xlabel, ylabel, zlabel;
   bool three_d = false, logx = false, logy = false, equal_axes = false;
-  std::string key;                 // gnuplot "set key" arguments; "" for the default (outside, right)
+  std::string key;                 // gnuplot "set key" arguments; "" for the default (below the plot)
   std::vector<std::string> extra;  // further gnuplot commands, before the plot
   std::vector<Line> lines;
 };
@@ -30,6 +30,7 @@ struct Figure {
   std::string title;  // over the whole figure
   int width = 1280, height = 800;
   int rows = 1, cols = 1;
+  std::string layout;  // further "set multiplot layout" options, e.g. margins and spacing
   std::vector<Panel> panels;
   std::map<std::string, std::string> data;  // block name -> rows of whitespace-separated numbers
 };

@@ -26,7 +26,7 @@ using lunar::ControlKind;
 using lunar::Model;
 // Units: each phase in its own canonical units, mu = 1 (lunar_dynamics.h).
 using lunar::kAccEarth, lunar::kAccMoon, lunar::kDay, lunar::kG0, lunar::kTuEarth, lunar::kTuMoon,
-    lunar::kVelEarth, lunar::kVelMoon, lunar::kMuMoonInEarthUnits;
+    lunar::kVelEarth, lunar::kVelMoon, lunar::kMuMoonInEarthUnits, lunar::kLuEarth, lunar::kLuMoon;
 // The dynamics of the two phases and their link, in the narrowed (fast) form.
 using EarthDeparture = lunar::narrowed::EarthDepartureDynamics;
 using LunarArrival = lunar::narrowed::LunarArrivalDynamics;
@@ -200,7 +200,9 @@ Problem make_lunar_transfer(const Settings& s) {
   });
   // For plots: positions (departure on the ECI basis in R_E, arrival on the moon-plane basis in
   // R_M), radius, eccentricity and inclination, sampled densely from the interpolant; and the
-  // moon's position during the departure (its orbit).
+  // moon's position during the departure (its orbit). `frame` names each phase's basis and
+  // `body_radius` / `moon_radius` give the bodies' true radii in the phase's length unit, for the
+  // trajectory figures (apps/plot_figures.h).
   p.series([model](const Trajectory& t) {
     std::vector<Problem::Series> out;
     for (int ip = 0; ip < 2; ++ip) {
@@ -214,18 +216,33 @@ Problem make_lunar_transfer(const Settings& s) {
         r.label = std::move(label);
         return r;
       };
-      std::vector<Problem::Series> s = {series("x", "x, " + unit),
-                                        series("y", "y, " + unit),
-                                        series("z", "z, " + unit),
-                                        series("radius", "radius, " + unit),
-                                        series("semimajor_axis", "semimajor axis, " + unit),
-                                        series("eccentricity", "eccentricity"),
-                                        series("inclination", "inclination, deg"),
-                                        series("alpha", "alpha, deg"),
-                                        series("beta", "beta, deg")};
+      const std::string frame = ip == 0 ? " (ECI)" : " (moon-centred)";
+      const std::string plane = ip == 0 ? "the Earth's equator" : "the moon's orbital plane";
+      std::vector<Problem::Series> s = {
+          series("x", "X" + frame + ", " + unit), series("y", "Y" + frame + ", " + unit),
+          series("z", "Z" + frame + ", " + unit), series("radius", "radius, " + unit),
+          series("semimajor_axis", "semimajor axis, " + unit), series("eccentricity", "eccentricity"),
+          series("inclination", "inclination to " + plane + ", deg"),
+          // Eqs. (18)-(20): the thrust direction on the local radial, transverse, normal frame.
+          series("alpha", "α (out of the orbit plane, positive towards the angular momentum), deg"),
+          series("beta",
+                 "β (in the orbit plane from the transverse direction, positive radially outward), deg")};
       if (ip == 0)
         for (const char* n : {"moon_x", "moon_y", "moon_z"}) s.push_back(series(n, std::string(n) + ", R_E"));
-      for (auto& x : s) x.time_label = "time since lunar perigee, days";
+      for (auto& x : s) x.time_label = "days since lunar perigee";
+      // The radii in km (the Earth equatorial, the moon mean) over the phases' length units.
+      const double earth_radius = 6378.14 / kLuEarth, moon_radius = 1737.4 / kLuMoon;
+      out.push_back(series("frame", ip == 0 ? "ECI (Earth-centred inertial): X-Y the Earth's equator, "
+                                              "X towards the moon's perigee and node"
+                                            : "moon-centred non-rotating: X-Y the moon's orbital plane, "
+                                              "X towards the moon's perigee"));
+      out.push_back(series("body_radius", ip == 0 ? "Earth (radius 6378.14 km, to scale)"
+                                                  : "moon (radius 1737.4 km, to scale)"));
+      out.back().values = {ip == 0 ? earth_radius : moon_radius};
+      if (ip == 0) {
+        out.push_back(series("moon_radius", "moon (radius 1737.4 km, to scale)"));
+        out.back().values = {1737.4 / kLuEarth};
+      }
       const int samples = 4000;
       for (int k = 0; k < samples; ++k) {
         const double tt = ph.initial_time() + (ph.final_time() - ph.initial_time()) * k / (samples - 1.0);
