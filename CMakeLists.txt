@@ -136,6 +136,10 @@ set_source_files_properties(driver/provenance.cpp PROPERTIES INCLUDE_DIRECTORIES
 lobatto_layer(lobatto_commands
   apps/cli.cpp
   apps/plot_command.cpp
+  apps/plot_input.cpp
+  apps/plot_histories.cpp
+  apps/plot_series.cpp
+  apps/gnuplot.cpp
   apps/compare_command.cpp
   apps/html_report.cpp
   apps/report_command.cpp
