@@ -170,17 +170,19 @@ void validate(const SolveRequest& request) {
   const Problem problem = build_problem(request);
   if (request.guess) {  // a guess of other phases is refused now, not when it is read into the NLP
     const auto& g = request.guess->phases;
-    if (static_cast<int>(g.size()) != problem.num_phases())
-      throw InputError("the guess has " + std::to_string(g.size()) + " phases, the problem " +
-                       std::to_string(problem.num_phases()));
-    for (int i = 0; i < problem.num_phases(); ++i) {
-      const Phase& ph = problem.phase(i);
-      if (!g[i].name.empty() && g[i].name != ph.name())
-        throw InputError("the guess's phase " + std::to_string(i) + " is '" + g[i].name +
-                         "', the problem's '" + ph.name() + "'");
-      if (g[i].state_names != ph.state_names() || g[i].control_names != ph.control_names())
-        throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
+    bool common = false;
+    std::string have, want;
+    for (size_t k = 0; k < g.size(); ++k) {
+      have += (have.empty() ? "'" : ", '") + g[k].name + "'";
+      for (int i = 0; i < problem.num_phases(); ++i)
+        common =
+            common || g[k].name == problem.phase(i).name() || (g[k].name.empty() && static_cast<int>(k) == i);
     }
+    for (int i = 0; i < problem.num_phases(); ++i)
+      want += (want.empty() ? "'" : ", '") + problem.phase(i).name() + "'";
+    if (!common)
+      throw InputError("the guess has phases " + (have.empty() ? std::string("none") : have) +
+                       ", the problem " + want + ": none in common (a guess's phases are matched by name)");
   }
   const std::string transcription =
       request.transcription.empty() ? info.default_transcription : request.transcription;

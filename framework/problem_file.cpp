@@ -339,6 +339,7 @@ std::vector<Num> nums(const json& j, const std::string& path, const Sizes& s, in
 struct VarF {
   std::string name;
   Num lower, upper, scale, period;
+  std::string unit;
 };
 struct PieceF {
   std::string name;
@@ -362,6 +363,7 @@ struct PhaseF {
   std::vector<int> degrees;  // radau: one for every segment, or one per segment
   std::optional<GuessF> guess;
   std::optional<Num> time_period;
+  std::string time_unit;
 };
 struct LinkF {
   std::string name;
@@ -409,6 +411,7 @@ std::vector<VarF> parse_vars(const json& j, const std::string& path, const Sizes
     v.upper = num_or_null(j[k], "upper", p, s);
     v.scale = num_or_null(j[k], "scale", p, s);
     v.period = num_or_null(j[k], "period", p, s);
+    if (present(j[k], "unit")) v.unit = text(j[k]["unit"], p + ".unit");
     r.push_back(std::move(v));
   }
   return r;
@@ -630,6 +633,7 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
     }
     if (present(j, "guess")) ph.guess = parse_guess(j["guess"], p + ".guess", s, nx, s.nu[i]);
     if (present(j, "time_period")) ph.time_period = parse_num(j["time_period"], p + ".time_period", s);
+    if (present(j, "time_unit")) ph.time_unit = text(j["time_unit"], p + ".time_unit");
   }
 
   if (present(doc, "links")) {
@@ -811,7 +815,8 @@ Objective objective(const FileProblem& f, const Settings& settings) {
 }
 
 VariableSpec variable(const VarF& v, const Settings& s) {
-  return {v.name, v.lower.get(s, -kInf), v.upper.get(s, kInf), v.scale.get(s, 0.0), v.period.get(s, 0.0)};
+  return {v.name, v.lower.get(s, -kInf), v.upper.get(s, kInf), v.scale.get(s, 0.0), v.period.get(s, 0.0),
+          v.unit};
 }
 
 Problem make_problem(const FileProblem& f, const Settings& settings) {
@@ -891,6 +896,7 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
       phase.guess(std::move(g));
     }
     if (ph.time_period) phase.time_period(ph.time_period->get(settings, 0.0));
+    if (!ph.time_unit.empty()) phase.time_unit(ph.time_unit);
     problem.add(std::move(phase));
   }
   for (const auto& k : f.links) {

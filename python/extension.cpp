@@ -94,6 +94,8 @@ ParsedRequest parse_request(const py::dict& d) {
       flag("--refine-passes", text_of(value));
     } else if (key == "threads") {
       flag("--threads", text_of(value));
+    } else if (key == "dense") {
+      flag("--dense", text_of(value));
     } else if (key == "verify") {
       if (!value.cast<bool>()) flags.push_back("--no-verify");
     } else if (key == "scaling") {
@@ -106,7 +108,7 @@ ParsedRequest parse_request(const py::dict& d) {
       throw InputError(
           "unknown solve option '" + key +
           "'; valid: problem, case, settings, transcription, segments, solver, options, guess, refine, "
-          "refine_passes, refine_degrees, threads, verify, scaling, presolve, quiet");
+          "refine_passes, refine_degrees, threads, dense, verify, scaling, presolve, quiet");
     }
   }
   for (size_t i = 0; i < flags.size(); ++i) {

@@ -13,6 +13,7 @@ add_executable(lobatto_tests
   test_refine.cpp
   test_costates.cpp
   test_dense_output.cpp
+  test_guesses.cpp
   test_solvers.cpp
   test_fuzz_inputs.cpp
   test_periodic_controls.cpp

@@ -186,6 +186,19 @@ TEST(ProblemFiles, ParameterScalesAndAMissingPublishedValue) {
   EXPECT_REFUSED(d, "phases[0]: has no 'final_time'");
 }
 
+TEST(ProblemFiles, UnitsOfStatesControlsAndTimeAreRead) {
+  json d = small_problem();
+  d["phases"][0]["time_unit"] = "s";
+  d["phases"][0]["states"][0]["unit"] = "m";
+  const ProblemInfo info = problem_info_from_json(d, "doc");
+  const Problem p = info.make(Settings(info.settings));
+  EXPECT_EQ(p.phase(0).time_unit(), "s");
+  EXPECT_EQ(p.phase(0).state_specs()[0].unit, "m");
+  EXPECT_EQ(p.phase(0).control_specs()[0].unit, "");
+  d["phases"][0]["states"][0]["unit"] = 3;
+  EXPECT_THROW(problem_info_from_json(d, "doc"), InputError);
+}
+
 TEST(ProblemFiles, ACompiledInNameIsRefusedAndALaterFileReplacesAnEarlierOne) {
   json d = small_problem();
   d["name"] = "brachistochrone";

@@ -112,7 +112,7 @@ TEST(Provenance, IpoptRecordsEveryOptionInForce) {
   EXPECT_EQ(p.at("solver_options").at("mu_strategy"), "monotone");
   EXPECT_EQ(p.at("solver").at("name"), "ipopt");
   EXPECT_FALSE(p.at("solver").at("version").get<std::string>().empty());
-  EXPECT_EQ(solution_json(o).at("format"), "lobatto-solution/1");
+  EXPECT_EQ(solution_json(o).at("format"), "lobatto-solution/2");
 }
 
 TEST(Provenance, NloptRecordsItsOptionsWithDefaults) {

@@ -702,6 +702,39 @@ std::vector<std::vector<double>> radau_costates(const PhaseLayout& L, const doub
   return costates;
 }
 
+struct CostateEstimate {
+  double t;
+  std::vector<double> value;
+};
+
+std::vector<double> lagrange_at(const std::vector<CostateEstimate>& e, double t, int nx) {
+  std::vector<double> v(nx, 0.0);
+  for (size_t a = 0; a < e.size(); ++a) {
+    double w = 1;
+    for (size_t b = 0; b < e.size(); ++b)
+      if (b != a) w *= (t - e[b].t) / (e[a].t - e[b].t);
+    for (int r = 0; r < nx; ++r) v[r] += w * e[a].value[r];
+  }
+  return v;
+}
+
+// -lambda of each defect, at its collocation point's time (the trapezoid's: the segment's middle).
+std::vector<std::vector<CostateEstimate>> defect_estimates(const PhaseLayout& L, const double* lambda,
+                                                           const std::vector<double>& time) {
+  std::vector<std::vector<CostateEstimate>> est(L.S);
+  for (int s = 0; s < L.S; ++s) {
+    const CollocationScheme& sc = L.scheme(s);
+    const double ta = time[L.first_point(s)], tb = time[L.point(s, sc.points() - 1)];
+    for (int jd = 0; jd < L.shape(s).ndef; ++jd) {
+      CostateEstimate e;
+      e.t = jd < static_cast<int>(sc.colloc.size()) ? time[L.point(s, sc.colloc[jd])] : 0.5 * (ta + tb);
+      for (int r = 0; r < L.nx; ++r) e.value.push_back(-lambda[L.defect_row(s, jd, r)]);
+      est[s].push_back(std::move(e));
+    }
+  }
+  return est;
+}
+
 // The fixed schemes (docs/transcriptions.md): defect j of a segment is the quadrature-weighted
 // residual of x' = f at its collocation point (the trapezoid's, over the whole segment, at its
 // middle), so -lambda_j estimates the costate there. The nodes get the segment's interpolant of
@@ -709,52 +742,26 @@ std::vector<std::vector<double>> radau_costates(const PhaseLayout& L, const doub
 // piecewise-linear interpolant through the segments' middles.
 std::vector<std::vector<double>> local_costates(const PhaseLayout& L, const double* lambda,
                                                 const std::vector<double>& time) {
-  struct Estimate {
-    double t;
-    std::vector<double> value;
-  };
-  std::vector<std::vector<Estimate>> est(L.S);
+  const auto est = defect_estimates(L, lambda, time);
   std::vector<std::vector<double>> costates(L.npts, std::vector<double>(L.nx, 0.0));
   std::vector<bool> known(L.npts, false);
   bool one_each = true;
   for (int s = 0; s < L.S; ++s) {
     const CollocationScheme& sc = L.scheme(s);
-    const double ta = time[L.first_point(s)], tb = time[L.point(s, sc.points() - 1)];
-    for (int jd = 0; jd < L.shape(s).ndef; ++jd) {
-      Estimate e;
-      const bool at_point = jd < static_cast<int>(sc.colloc.size());
-      e.t = at_point ? time[L.point(s, sc.colloc[jd])] : 0.5 * (ta + tb);
-      for (int r = 0; r < L.nx; ++r) e.value.push_back(-lambda[L.defect_row(s, jd, r)]);
-      if (at_point) {
-        costates[L.point(s, sc.colloc[jd])] = e.value;
-        known[L.point(s, sc.colloc[jd])] = true;
-      }
-      est[s].push_back(std::move(e));
+    for (size_t jd = 0; jd < sc.colloc.size() && jd < est[s].size(); ++jd) {
+      costates[L.point(s, sc.colloc[jd])] = est[s][jd].value;
+      known[L.point(s, sc.colloc[jd])] = true;
     }
     one_each = one_each && est[s].size() == 1;
   }
-  const auto lagrange = [&](const std::vector<Estimate>& e, double t) {
-    std::vector<double> v(L.nx, 0.0);
-    for (size_t a = 0; a < e.size(); ++a) {
-      double w = 1;
-      for (size_t b = 0; b < e.size(); ++b)
-        if (b != a) w *= (t - e[b].t) / (e[a].t - e[b].t);
-      for (int r = 0; r < L.nx; ++r) v[r] += w * e[a].value[r];
-    }
-    return v;
-  };
   if (one_each) {
-    std::vector<Estimate> mids;
-    for (auto& e : est) mids.push_back(e[0]);
+    std::vector<CostateEstimate> mids;
+    for (const auto& e : est) mids.push_back(e[0]);
     for (int k = 0; k < L.npts; ++k) {
       if (known[k]) continue;
-      if (mids.size() == 1) {
-        costates[k] = mids[0].value;
-        continue;
-      }
       size_t b = 1;
       while (b + 1 < mids.size() && mids[b].t < time[k]) ++b;
-      costates[k] = lagrange({mids[b - 1], mids[b]}, time[k]);
+      costates[k] = mids.size() == 1 ? mids[0].value : lagrange_at({mids[b - 1], mids[b]}, time[k], L.nx);
     }
     return costates;
   }
@@ -763,7 +770,7 @@ std::vector<std::vector<double>> local_costates(const PhaseLayout& L, const doub
     for (int j = 0; j < L.scheme(s).points(); ++j) {
       const int k = L.point(s, j);
       if (known[k]) continue;
-      const std::vector<double> v = lagrange(est[s], time[k]);
+      const std::vector<double> v = lagrange_at(est[s], time[k], L.nx);
       for (int r = 0; r < L.nx; ++r) costates[k][r] += v[r];
       ++sides[k];
     }
@@ -815,36 +822,55 @@ std::vector<int> CollocationNlp::segments() const {
   return r;
 }
 
+// By names: each phase from the guess's phase of its name (or, unnamed, of its position), each
+// state and control from the guess's of its name; what the guess does not have keeps the
+// phase's own guess. So a solution of another mesh, or of a problem with other phases or states,
+// starts a solve.
 void CollocationNlp::set_initial_point(const Trajectory& guess) {
-  if (static_cast<int>(guess.phases.size()) != problem_.num_phases())
-    throw InputError("the guess has " + std::to_string(guess.phases.size()) + " phases, the problem " +
-                     std::to_string(problem_.num_phases()));
+  int matched = 0;
   for (int ip = 0; ip < problem_.num_phases(); ++ip) {
-    const PhaseLayout& pd = phases_[ip].layout;
-    const PhaseTrajectory& gp = guess.phases[ip];
-    const Phase& ph = problem_.phase(ip);
-    if (!gp.name.empty() && gp.name != ph.name())
-      throw InputError("the guess's phase " + std::to_string(ip) + " is '" + gp.name + "', the problem's '" +
-                       ph.name() + "'");
-    if (gp.state_names != ph.state_names() || gp.control_names != ph.control_names())
-      throw InputError("the guess for phase '" + ph.name() + "' has other states or controls");
-    const double t0 = gp.initial_time(), tf = gp.final_time();
-    x0_[pd.t0v] = clip(t0, x_lower[pd.t0v], x_upper[pd.t0v]);
-    x0_[pd.tfv] = clip(tf, x_lower[pd.tfv], x_upper[pd.tfv]);
-    for (int k = 0; k < pd.npts; ++k) {
-      const double t = t0 + pd.tau[k] * (tf - t0);
-      if (pd.xvar[k] >= 0) {
-        const auto xs = gp.state_at(t);
-        for (int r = 0; r < pd.nx; ++r)
-          x0_[pd.xvar[k] + r] = clip(xs[r], x_lower[pd.xvar[k] + r], x_upper[pd.xvar[k] + r]);
-      }
-      const auto us = gp.control_at(t);
-      for (int r = 0; r < pd.nu; ++r)
-        x0_[pd.uvar[k] + r] = clip(us[r], x_lower[pd.uvar[k] + r], x_upper[pd.uvar[k] + r]);
-    }
+    const PhaseTrajectory* gp = nullptr;
+    for (size_t g = 0; g < guess.phases.size() && !gp; ++g)
+      if (guess.phases[g].name == problem_.phase(ip).name() ||
+          (guess.phases[g].name.empty() && static_cast<int>(g) == ip))
+        gp = &guess.phases[g];
+    if (!gp || gp->time.empty()) continue;
+    ++matched;
+    set_phase_from_guess(ip, *gp);
+  }
+  if (matched == 0) {
+    std::string have, want;
+    for (const auto& g : guess.phases) have += (have.empty() ? "'" : ", '") + g.name + "'";
+    for (int ip = 0; ip < problem_.num_phases(); ++ip)
+      want += (want.empty() ? "'" : ", '") + problem_.phase(ip).name() + "'";
+    throw InputError("the guess has phases " + (have.empty() ? std::string("none") : have) +
+                     ", the problem " + want + ": none in common (a guess's phases are matched by name)");
   }
   for (size_t q = 0; q < param_var_.size() && q < guess.parameters.size(); ++q)
     x0_[param_var_[q]] = clip(guess.parameters[q], x_lower[param_var_[q]], x_upper[param_var_[q]]);
+}
+
+void CollocationNlp::set_phase_from_guess(int ip, const PhaseTrajectory& gp) {
+  const Phase& ph = problem_.phase(ip);
+  const PhaseLayout& pd = phases_[ip].layout;
+  std::vector<int> xs_of(pd.nx, -1), us_of(pd.nu, -1);
+  for (int r = 0; r < pd.nx; ++r) xs_of[r] = gp.state_index(ph.state_names()[r]);
+  for (int r = 0; r < pd.nu; ++r) us_of[r] = gp.control_index(ph.control_names()[r]);
+  const double t0 = gp.initial_time(), tf = gp.final_time();
+  x0_[pd.t0v] = clip(t0, x_lower[pd.t0v], x_upper[pd.t0v]);
+  x0_[pd.tfv] = clip(tf, x_lower[pd.tfv], x_upper[pd.tfv]);
+  const auto set = [this](int v, double value) { x0_[v] = clip(value, x_lower[v], x_upper[v]); };
+  for (int k = 0; k < pd.npts; ++k) {
+    const double t = t0 + pd.tau[k] * (tf - t0);
+    if (pd.xvar[k] >= 0) {
+      const auto xs = gp.state_at(t);
+      for (int r = 0; r < pd.nx; ++r)
+        if (xs_of[r] >= 0) set(pd.xvar[k] + r, xs[xs_of[r]]);
+    }
+    const auto us = gp.control_at(t);
+    for (int r = 0; r < pd.nu; ++r)
+      if (us_of[r] >= 0) set(pd.uvar[k] + r, us[us_of[r]]);
+  }
 }
 
 }  // namespace lobatto

@@ -72,6 +72,8 @@ class CollocationNlp : public TranscribedNlp {
   // every phase's rows, the endpoint blocks, and the structure of the derivatives.
   void add_phase(int ip);
   void set_phase_initial_point(int ip);
+  // Phase ip from its namesake in a guess (set_initial_point): by state and control names.
+  void set_phase_from_guess(int ip, const PhaseTrajectory& guess);
   void set_phase_scale_hints(int ip);
   void add_phase_rows(int ip);
   void add_start_control_blocks();

@@ -75,7 +75,7 @@ def _guess_text(guess):
 
 def solve(problem, case=None, settings=None, transcription=None, segments=None, solver="ipopt", options=None,
           guess=None, refine=None, refine_passes=None, threads=1, verify=True, scaling=True, presolve=None,
-          quiet=False, refine_degrees=None):
+          quiet=False, refine_degrees=None, dense=None):
     """Solves a problem (a registered name, a Problem, a problem file or its path) and returns
     the Solution; as `lobatto solve`, a solve that does not converge returns its last iterate
     with its status (bad input raises lobatto.InputError). Ctrl-C stops the solve at the next
@@ -98,6 +98,8 @@ def solve(problem, case=None, settings=None, transcription=None, segments=None, 
         request["refine"] = float(refine)
     if refine_passes is not None:
         request["refine_passes"] = int(refine_passes)
+    if dense is not None:
+        request["dense"] = int(dense)
     if refine_degrees is not None:  # (MIN, MAX): radau's ph refinement, as --refine-degrees MIN:MAX
         lo_degree, hi_degree = refine_degrees
         request["refine_degrees"] = "%d:%d" % (int(lo_degree), int(hi_degree))

@@ -35,18 +35,21 @@ def setting_text(v):
 
 
 class Var:
-    """A state or control: name, bounds (None: unbounded), scale (0: automatic) and period.
+    """A state or control: name, bounds (None: unbounded), scale (0: automatic), period and unit.
 
     As lobatto::VariableSpec: `period` > 0 declares an angle-like control, unchanged by
-    u -> u + period (see docs/tutorial.md).
+    u -> u + period (see docs/tutorial.md); `unit` (e.g. "km") is written with the solution.
     """
 
-    __slots__ = ("name", "lower", "upper", "scale", "period")
+    __slots__ = ("name", "lower", "upper", "scale", "period", "unit")
 
-    def __init__(self, name, lower=None, upper=None, scale=0.0, period=0.0):
+    def __init__(self, name, lower=None, upper=None, scale=0.0, period=0.0, unit=""):
         if not isinstance(name, str) or not name:
             raise InputError("a state or control needs a non-empty name, got %r" % (name,))
+        if not isinstance(unit, str):
+            raise InputError("the unit of %r must be a string such as 'km', got %r" % (name, unit))
         self.name, self.lower, self.upper, self.scale, self.period = name, lower, upper, scale, period
+        self.unit = unit
 
     @classmethod
     def of(cls, spec, kind, owner):
@@ -54,21 +57,24 @@ class Var:
             return spec
         if isinstance(spec, str):
             return cls(spec)
-        if isinstance(spec, (tuple, list)) and 1 <= len(spec) <= 5:
+        if isinstance(spec, (tuple, list)) and 1 <= len(spec) <= 6:
             return cls(*spec)
         raise InputError(
-            "%s: a %s is a Var, a name, or a tuple (name, lower, upper[, scale[, period]]), got %r"
+            "%s: a %s is a Var, a name, or a tuple (name, lower, upper[, scale[, period[, unit]]]), got %r"
             % (owner, kind, spec)
         )
 
     def to_json(self, what):
-        return {
+        j = {
             "name": self.name,
             "lower": _graph.number(self.lower, what + " lower bound", "lower"),
             "upper": _graph.number(self.upper, what + " upper bound", "upper"),
             "scale": _graph.number(self.scale, what + " scale"),
             "period": _graph.number(self.period, what + " period"),
         }
+        if self.unit:
+            j["unit"] = self.unit
+        return j
 
     def __repr__(self):
         return "Var(%r, %r, %r, scale=%r, period=%r)" % (self.name, self.lower, self.upper, self.scale, self.period)
@@ -148,6 +154,7 @@ class Phase:
         self._t0 = (0.0, 0.0, None)
         self._tf = None
         self._time_period = None
+        self._time_unit = ""
         self._ends = {"initial": [], "final": []}  # endpoint bound calls, applied in order
         self._dynamics = None
         self._path = []
@@ -193,6 +200,13 @@ class Phase:
 
     def final_time(self, lower, upper, guess=None):
         self._tf = (lower, upper, guess)
+        return self
+
+    def time_unit(self, unit):
+        """The unit of the phase's time (e.g. "s"), written with the solution."""
+        if not isinstance(unit, str):
+            raise InputError("%s: time_unit takes a string such as 's', got %r" % (self._what("time unit"), unit))
+        self._time_unit = unit
         return self
 
     def time_period(self, period):
@@ -446,6 +460,8 @@ class Phase:
             j["guess"] = self._guess_json()
         if self._time_period is not None:
             j["time_period"] = _graph.number(self._time_period, self._what("time period"))
+        if self._time_unit:
+            j["time_unit"] = self._time_unit
         return j
 
 

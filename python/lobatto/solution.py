@@ -54,6 +54,14 @@ class SolutionPhase:
         # dense output (each segment's own interpolants) and the simulated (re-integrated) trajectory
         self.dense = _Samples(j["dense"], self) if isinstance(j.get("dense"), dict) else None
         self.simulation = _Samples(j["simulation"], self) if isinstance(j.get("simulation"), dict) else None
+        # units as declared ("" for none), and the problem's derived outputs at the dense samples
+        self.time_unit = j.get("time_unit", "")
+        self.state_units = list(j.get("state_units", [""] * len(self.state_names)))
+        self.control_units = list(j.get("control_units", [""] * len(self.control_names)))
+        out = j.get("outputs")
+        self.output_names = list(out["names"]) if isinstance(out, dict) else []
+        self.output_units = list(out["units"]) if isinstance(out, dict) else []
+        self.outputs = _array(out["values"], len(self.output_names)) if isinstance(out, dict) else None
 
     def __repr__(self):
         return "<lobatto.SolutionPhase %r: %d points, states %s, controls %s>" % (

@@ -292,3 +292,24 @@ def test_ctrl_c_stops_a_python_solve_with_status_interrupted(engine):
         if child.poll() is None:
             child.kill()
             child.wait()
+
+
+def test_a_solution_has_units_dense_output_simulation_and_costates(engine, tmp_path):
+    p = brachistochrone.problem()
+    d = p.phases[0]
+    d.time_unit("s")
+    d.states([lo.Var("x", 0, 10, unit="m"), ("y", 0, 10, 0.0, 0.0, "m"), lo.Var("v", 0, 100, unit="m/s")])
+    s = lo.solve(p, transcription="hermite-simpson", segments=[6], dense=4, quiet=True)
+    ph = s.phases[0]
+    assert s.json["format"] == "lobatto-solution/2"
+    assert ph.time_unit == "s" and ph.state_units == ["m", "m", "m/s"] and ph.control_units == [""]
+    # hermite-simpson has points at 0, 1/2 and 1 of a segment: 4 steps a segment hit every one
+    assert len(ph.dense.time) == 6 * 4 + 1 and ph.dense.states.shape == (25, 3) and ph.dense.controls.shape == (25, 1)
+    assert set(ph.time) <= set(ph.dense.time)
+    assert ph.simulation.time[0] == ph.time[0] and ph.simulation.states.shape[1] == 3
+    assert ph.costates.shape == ph.states.shape and abs(ph.hamiltonian + 1).max() < 0.1
+    s.save(tmp_path / "u")
+    assert (tmp_path / "u" / "descent.csv").read_text().splitlines()[0] == "time [s],x [m],y [m],v [m/s],theta"
+    assert len((tmp_path / "u" / "descent-dense.csv").read_text().splitlines()) == 26
+    with pytest.raises(lo.InputError, match="unit"):
+        lo.Var("x", 0, 1, unit=3)

@@ -201,14 +201,14 @@ got=${PIPESTATUS[0]}
 if [ "$got" -eq 0 ] && grep -q '"status": "optimal"' "$pipe/solution.json"; then passes=$((passes + 1)); else
   echo "FAIL closed stdout: exit $got"; failures=$((failures + 1)); fi
 
-# A guess whose phase is named otherwise is refused, not read into the wrong phase.
+# A guess with no phase of the problem's names is refused, not read into the wrong phase.
 python3 - "$ok/solution.json" "$work/renamed.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 j["phases"][0]["name"] = "elsewhere"
 json.dump(j, open(sys.argv[2], "w"))
 PY
-check guess-phase-name 2 "the guess's phase 0 is 'elsewhere', the problem's 'transfer'" -- \
+check guess-phase-name 2 "the guess has phases 'elsewhere', the problem 'transfer': none in common" -- \
   "$LOBATTO" solve orbit-raising --guess "$work/renamed.json" --out "$work/renamed"
 nothing_written "$work/renamed" "guess of another phase"
 
@@ -261,9 +261,11 @@ for name, f in j.get("files", {}).items():
     if len(data) != f["bytes"] or "%016x" % h != f["fnv1a64"]:
         continue  # the manifest refuses it: a reader does not pair them
     rows = list(csv.reader(data.decode().splitlines()))[1:]
-    phase = [p for p in j["phases"] if p["name"] + ".csv" == name][0]
-    assert len(rows) == len(phase["time"]), name
-    assert all(abs(float(r[0]) - t) <= 1e-12 * max(1, abs(t)) for r, t in zip(rows, phase["time"])), name
+    dense = name.endswith("-dense.csv")
+    phase = [p for p in j["phases"] if p["name"] + ("-dense.csv" if dense else ".csv") == name][0]
+    times = phase["dense"]["time"] if dense else phase["time"]
+    assert len(rows) == len(times), name
+    assert all(abs(float(r[0]) - t) <= 1e-12 * max(1, abs(t)) for r, t in zip(rows, times)), name
 PY
 done
 "$LOBATTO" solve orbit-raising --segments 8 --quiet --out "$kd" >/dev/null 2>&1
@@ -275,7 +277,7 @@ full=$work/full
 "$LOBATTO" solve orbit-raising --out "$full" --quiet >/dev/null 2>&1
 cp "$full/solution.json" "$work/full-before.json"
 (ulimit -f 12; "$LOBATTO" solve orbit-raising --set tf=3.3 --out "$full" --quiet >"$work/out" 2>"$work/err"; echo $? >"$work/code")
-[ "$(cat "$work/code")" -eq 2 ] && grep -q "cannot write '$full/solution.json': File too large" "$work/err" &&
+[ "$(cat "$work/code")" -eq 2 ] && grep -q "cannot write '$full/.*': File too large" "$work/err" &&
   passes=$((passes + 1)) || { echo "FAIL a write past the file-size limit: exit $(cat "$work/code")"; cat "$work/err"; failures=$((failures + 1)); }
 cmp -s "$full/solution.json" "$work/full-before.json" && validate "$full/solution.json" >"$work/v" 2>&1 &&
   passes=$((passes + 1)) || { echo "FAIL a failed write changed the previous set:"; cat "$work/v"; failures=$((failures + 1)); }

@@ -58,7 +58,21 @@ python3 "$manifest" "$b/plots/plots.files.json" states-descent.png states-descen
   { fail "the plots do not match plots.files.json:"; cat "$work/m"; }
 nonempty plot "$b/plots/states-descent.png" "$b/plots/controls-descent.png" "$b/plots/states-descent.svg"
 grep -q "written.*states-descent.png" "$work/out" && ok || fail "plot does not list the files written"
-grep -q 'no dense output' "$b/plots/states-descent.gp" && ok || fail "a plot without dense output does not say so"
+grep -q 'no dense output' "$b/plots/states-descent.gp" && fail "a solution with dense output is plotted without it" || ok
+# an older file (format 1, no dense output): the plot says its lines are straight between points
+mkdir -p "$work/old"
+python3 - "$b/solution.json" "$work/old/solution.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["format"] = "lobatto-solution/1"
+for p in j["phases"]:
+    for k in ("dense", "simulation", "costates", "hamiltonian", "time_unit", "state_units", "control_units"):
+        p.pop(k, None)
+j.pop("files", None)
+json.dump(j, open(sys.argv[2], "w"))
+PY
+"$LOBATTO" plot "$work/old/solution.json" >/dev/null 2>&1 && grep -q 'no dense output' "$work/old/plots/states-descent.gp" && ok ||
+  fail "a plot without dense output does not say so"
 
 # rows of data block NAME in a gnuplot script
 block_rows() { awk -v b="\$$2 << EOD" '$0 == b {on = 1; next} $0 == "EOD" {on = 0} on && NF {n++} END {print n + 0}' "$1"; }

@@ -45,7 +45,7 @@ if "$LOBATTO" solve brachistochrone --segments 10 --quiet --out "$d" --report >"
   fail "solve --report exited $?"; cat "$work/err"; fi
 grep -q "written.*$d/report.html" "$work/out" && ok || fail "solve --report does not list report.html"
 svgs=("$d"/plots/*.svg)
-[ "${#svgs[@]}" -eq 2 ] && ok || fail "solve --report: ${#svgs[@]} SVG files in plots/, expected 2"
+[ "${#svgs[@]}" -eq 3 ] && ok || fail "solve --report: ${#svgs[@]} SVG files in plots/, expected 3 (states, controls, costates)"
 $CHECK "$CHROMIUM" "$d/report.html" --svg "${svgs[@]}" --text "Constraint report" "Verification" \
   "brachistochrone" "descent" && ok || fail "the brachistochrone report (above)"
 echo "solve --report and its check took $((SECONDS - start)) s"
