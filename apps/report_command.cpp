@@ -366,7 +366,8 @@ json read_solution(const std::string& dir) {
   } catch (const json::exception& e) {
     throw InputError("'" + path + "' is not valid JSON: " + e.what());
   }
-  const std::string format = j.is_object() ? j.value("format", "") : "";
+  const std::string format =
+      j.is_object() && j.contains("format") && j["format"].is_string() ? j["format"].get<std::string>() : "";
   if (format != "lobatto-solution/1" && format != "lobatto-solution/2")
     throw InputError("'" + path + "' is not a solution file (format '" + format +
                      "'); report reads lobatto-solution/1 and lobatto-solution/2");

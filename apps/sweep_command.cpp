@@ -34,6 +34,8 @@ const char* kSweepUsage =
   --refine TOL             refine each point's mesh until every segment's re-integration error <= TOL
   --refine-passes N        at most N re-solves per point when refining (default 6)
   --threads N              threads for each solve's derivative evaluations (default 1)
+  --dense N                dense output samples a segment in each point's solution (default 10,
+                           not the phases' own, so that a sweep's files stay small)
   --max-memory BYTES       the memory each point's NLP may take (default: what is available)
   --out DIR                where sweep.csv and points/<id>/ go (default: .); a rerun resumes
   --jobs N                 points solved at once, each in its own process (default: 1; not under mpirun)
@@ -70,6 +72,7 @@ int run_sweep(const std::vector<std::string>& args) {
     else throw InputError("sweep takes one problem, got '" + base.problem + "' and '" + a + "'");
     // clang-format on
   }
+  if (base.dense == 0) base.dense = 10;  // a lunar point at its phases' 250 writes 5.7 MB
   if (base.problem.empty()) throw InputError("sweep needs a problem name; 'lobatto list' shows them");
   base.problem = resolve_problem(base.problem);
   if (out.empty()) throw InputError("--out needs a folder name");

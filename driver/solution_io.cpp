@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -138,6 +139,9 @@ nlohmann::json solution_json(const SolveOutcome& o) {
 }
 
 namespace {
+// A number of the file, or NaN for the null a non-finite number is written as.
+double number_of(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
 // "name [unit]", or the name alone without a unit.
 std::string column(const std::string& name, const nlohmann::json& units, size_t i) {
   const std::string u =
@@ -172,30 +176,39 @@ std::string dense_csv(const nlohmann::json& ph) {
   const auto& d = ph.at("dense");
   const auto& time = d.at("time");
   for (size_t k = 0; k < time.size(); ++k) {
-    csv << time[k].get<double>();
-    for (const auto& v : d.at("states").at(k)) csv << "," << v.get<double>();
-    for (const auto& v : d.at("controls").at(k)) csv << "," << v.get<double>();
+    csv << number_of(time[k]);
+    for (const auto& v : d.at("states").at(k)) csv << "," << number_of(v);
+    for (const auto& v : d.at("controls").at(k)) csv << "," << number_of(v);
     if (outputs)
-      for (const auto& v : ph["outputs"].at("values").at(k)) csv << "," << v.get<double>();
+      for (const auto& v : ph["outputs"].at("values").at(k)) csv << "," << number_of(v);
     csv << "\n";
   }
   return csv.str();
 }
 
-// Every phase's dense samples on the common time axis: the axis, the phase, then the states and
-// outputs that every phase has by name with the same unit (the lunar transfer: its ECI position
-// and velocity in km and km/s; its phases' elements are in different units).
+// Every phase's dense samples on the common time axis: the axis, the phase, then the states when
+// every phase has the same, and the outputs that every phase has by name with the same unit (the
+// lunar transfer: its ECI position and velocity in km and km/s; its phases' elements are each
+// about another body).
 std::string trajectory_csv(const nlohmann::json& j) {
   struct Column {
     std::string name, unit;
     bool operator==(const Column&) const = default;
   };
-  const auto columns_of = [](const nlohmann::json& ph) {
+  // The states count only when every phase has the same ones in the same units (one state space,
+  // as phases joined by continuity have); otherwise a namesake may mean another thing.
+  bool same_states = true;
+  for (const auto& ph : j.at("phases"))
+    same_states =
+        same_states && ph.at("state_names") == j["phases"][0].at("state_names") &&
+        ph.value("state_units", nlohmann::json()) == j["phases"][0].value("state_units", nlohmann::json());
+  const auto columns_of = [same_states](const nlohmann::json& ph) {
     std::vector<Column> c;
     const nlohmann::json none = nlohmann::json::array();
     const auto& su = ph.contains("state_units") ? ph["state_units"] : none;
     for (size_t i = 0; i < ph.at("state_names").size(); ++i)
-      c.push_back({ph["state_names"][i], i < su.size() ? su[i].get<std::string>() : ""});
+      c.push_back({same_states ? ph["state_names"][i].get<std::string>() : std::string(),
+                   i < su.size() ? su[i].get<std::string>() : ""});
     if (ph.contains("outputs"))
       for (size_t i = 0; i < ph["outputs"].at("names").size(); ++i)
         c.push_back({ph["outputs"]["names"][i], ph["outputs"]["units"].at(i)});
@@ -207,6 +220,7 @@ std::string trajectory_csv(const nlohmann::json& j) {
     const auto c = columns_of(ph);
     std::erase_if(shared, [&c](const Column& s) { return std::find(c.begin(), c.end(), s) == c.end(); });
   }
+  std::erase_if(shared, [](const Column& s) { return s.name.empty(); });
   std::ostringstream csv;
   csv.precision(17);
   const auto& axis = j.at("time_axis");
@@ -221,9 +235,9 @@ std::string trajectory_csv(const nlohmann::json& j) {
     const auto& d = ph.at("dense");
     const size_t nx = ph.at("state_names").size();
     for (size_t k = 0; k < d.at("time").size(); ++k) {
-      csv << offset + scale * d["time"][k].get<double>() << "," << ph.at("name").get<std::string>();
+      csv << offset + scale * number_of(d["time"].at(k)) << "," << ph.at("name").get<std::string>();
       for (size_t i : index)
-        csv << "," << (i < nx ? d["states"][k][i] : ph["outputs"]["values"][k][i - nx]).get<double>();
+        csv << "," << number_of(i < nx ? d["states"].at(k).at(i) : ph["outputs"]["values"].at(k).at(i - nx));
       csv << "\n";
     }
   }
@@ -257,7 +271,21 @@ std::string write_solution_keeping_converged(const SolveOutcome& o, const std::s
   return target;
 }
 
+namespace {
+void write_solution_files(const nlohmann::json& solution, const std::string& dir);
+}  // namespace
+
 void write_solution_json(const nlohmann::json& solution, const std::string& dir) {
+  try {
+    write_solution_files(solution, dir);
+  } catch (const nlohmann::json::exception& e) {  // a file read back and edited (Solution.save)
+    throw InputError("the solution is not complete enough to write: " + std::string(e.what()));
+  }
+}
+
+namespace {
+// The files of write_solution_json (which turns a json exception into an InputError).
+void write_solution_files(const nlohmann::json& solution, const std::string& dir) {
   const Trajectory t = trajectory_from_json(solution, "the solution");
   check_output_folder(dir);
   const OutputLock lock(dir);  // another solve into this folder writes its set before or after
@@ -301,6 +329,7 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
   staged.stage(dir + "/solution.json", j.dump(1) + "\n");
   staged.publish();
 }
+}  // namespace
 
 std::vector<std::vector<double>> read_mesh(const std::string& path) {
   std::ifstream f(path);

@@ -144,6 +144,7 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
       double t = ta;
       for (; next_output < outputs.size() && outputs[next_output] < tb && !diverged; ++next_output) {
         diverged = !step(rhs, x, t, outputs[next_output], options);
+        if (diverged) break;  // the simulation ends at its last finite state
         t = outputs[next_output];
         v.simulated_time.push_back(t);
         v.simulated_states.push_back(x);

@@ -240,8 +240,9 @@ TEST_P(CostatesOnEveryTranscription, BrachistochroneConstantPositionCostates) {
     EXPECT_LT(spread_x, 1e-6) << n;
     EXPECT_LT(spread_y, 1e-6) << n;
     EXPECT_GT(std::abs(p.costates[0][0]), 0.01) << n;  // not trivially zero
-    EXPECT_LT(h, previous_h) << n;
-    EXPECT_LT(std::abs(p.costates.back()[2]), previous_v) << n;
+    // (falling until the dual tolerance's floor, 1e-7)
+    EXPECT_LT(h, std::max(previous_h, 1e-7)) << n;
+    EXPECT_LT(std::abs(p.costates.back()[2]), std::max(previous_v, 1e-7)) << n;
     previous_h = h;
     previous_v = std::abs(p.costates.back()[2]);
   }

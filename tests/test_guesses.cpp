@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "tests/test_support.h"
+#include "transcriptions/transcription_registry.h"
 
 using namespace lobatto;
 
@@ -53,8 +54,27 @@ TEST(Guesses, AMissingStateKeepsThePhasesOwnGuessAndAnExtraOneIsIgnored) {
   for (auto& p : g.phases) {
     p.segments.clear();
     p.derivatives.clear();
-    p.state_names = {"x", "y", "w"};  // v missing, w not the problem's
+    p.state_names = {"x", "y", "w"};  // v missing; w (v's column) not the problem's
   }
+  SolveRequest r;
+  r.problem = "brachistochrone";
+  r.segments = {12};
+  const Problem problem = build_problem(r);
+  auto nlp = make_transcription("hermite-simpson")->transcribe(problem);
+  const std::vector<double> cold = nlp->initial_point();
+  nlp->set_initial_point(g);
+  const std::vector<double> warm = nlp->initial_point();
+  int v_kept = 0, x_moved = 0;
+  for (int i = 0; i < nlp->num_variables(); ++i) {
+    const std::string n = nlp->variable_name(i);
+    if (n.find(": v at point") != std::string::npos) {
+      EXPECT_EQ(warm[i], cold[i]) << n;
+      ++v_kept;
+    }
+    if (n.find(": x at point") != std::string::npos && warm[i] != cold[i]) ++x_moved;
+  }
+  EXPECT_GT(v_kept, 10);
+  EXPECT_GT(x_moved, 10);  // x came from the guess
   const SolveOutcome o = brachistochrone(g);
   ASSERT_TRUE(o.converged()) << o.result.message;
   EXPECT_NEAR(o.objective, coarse.objective, 1e-3);

@@ -35,6 +35,36 @@ TEST(Propagate, FollowsTheClosedFormAndStopsAtTheEvent) {
   EXPECT_NEAR(st.states.back()[1], 0.5, 1e-8);
 }
 
+// The simulation of verify (solution.json's phases[i].simulation): at the points and the output
+// times asked for, and where the integration diverges it ends at its last finite state.
+TEST(Verify, RecordsTheSimulationAndEndsItWhereItDiverges) {
+  Phase ph("blowup", [](const auto* x, const auto*, const auto&, auto* dx) { dx[0] = x[0] * x[0]; });
+  ph.states({{"x"}});
+  Problem p;
+  p.add(ph);
+  Trajectory t;
+  PhaseTrajectory pt;
+  pt.name = "blowup";
+  pt.state_names = {"x"};
+  for (double tk : {0.0, 0.5, 1.5, 2.0}) {  // x = 1 / (1 - t) blows up at t = 1
+    pt.time.push_back(tk);
+    pt.states.push_back({tk < 1 ? 1.0 / (1.0 - tk) : 0.0});
+    pt.controls.push_back({});
+  }
+  t.phases.push_back(pt);
+  const auto v = verify(p, t, {}, {{0.1, 0.2, 0.3, 0.6, 0.9, 1.2}});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_TRUE(std::isinf(v[0].max_error[0]));
+  EXPECT_TRUE(std::isinf(v[0].final_error[0]));
+  const std::vector<double> expected_times = {0.0, 0.1, 0.2, 0.3, 0.5, 0.6, 0.9};
+  ASSERT_EQ(v[0].simulated_time, expected_times);
+  for (size_t k = 0; k < expected_times.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(v[0].simulated_states[k][0])) << k;
+    EXPECT_NEAR(v[0].simulated_states[k][0], 1.0 / (1.0 - expected_times[k]),
+                1e-8 / (1.0 - expected_times[k]));
+  }
+}
+
 TEST(Propagate, BackwardInTime) {
   const Problem p = kepler();
   auto none = [](double, const std::vector<double>&) { return std::vector<double>{}; };

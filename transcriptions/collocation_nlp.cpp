@@ -708,6 +708,8 @@ struct CostateEstimate {
 };
 
 std::vector<double> lagrange_at(const std::vector<CostateEstimate>& e, double t, int nx) {
+  for (size_t a = 1; a < e.size(); ++a)  // a segment of no length: its first estimate stands for all
+    if (!(e[a].t != e[0].t)) return e[0].value;
   std::vector<double> v(nx, 0.0);
   for (size_t a = 0; a < e.size(); ++a) {
     double w = 1;

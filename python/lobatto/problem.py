@@ -77,7 +77,8 @@ class Var:
         return j
 
     def __repr__(self):
-        return "Var(%r, %r, %r, scale=%r, period=%r)" % (self.name, self.lower, self.upper, self.scale, self.period)
+        return "Var(%r, %r, %r, scale=%r, period=%r, unit=%r)" % (
+            self.name, self.lower, self.upper, self.scale, self.period, self.unit)
 
 
 # ---- calling the user's functions ----

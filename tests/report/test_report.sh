@@ -98,6 +98,10 @@ echo '{"format": "lobatto-solution/9"}' >"$work/empty/solution.json"
 "$LOBATTO" report "$work/empty" >/dev/null 2>"$work/err"
 [ $? -eq 2 ] && grep -q "reads lobatto-solution/1 and lobatto-solution/2" "$work/err" && ok ||
   { fail "report of an unknown format: not refused"; cat "$work/err"; }
+echo '{"format": 7}' >"$work/empty/solution.json"
+"$LOBATTO" report "$work/empty" >/dev/null 2>"$work/err"
+[ $? -eq 2 ] && grep -q "reads lobatto-solution/1 and lobatto-solution/2" "$work/err" && ok ||
+  { fail "report of a format that is no string: not refused with exit 2"; cat "$work/err"; }
 
 # --- compare's page -------------------------------------------------------------------------
 c=$work/compare
