@@ -10,6 +10,7 @@
 
 #include "apps/cli.h"
 #include "driver/arguments.h"
+#include "driver/provenance.h"
 #include "driver/refine.h"
 #include "driver/solution_io.h"
 #include "driver/solve.h"
@@ -126,6 +127,16 @@ ParsedRequest parse_request(const py::dict& d) {
 PYBIND11_MODULE(_lobatto, m) {
   m.doc() = "lobatto's engine: problem registration, solves and the CLI's commands";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  // provenance's command_line: the Python process's (its interpreter, then sys.argv)
+  {
+    const py::module_ sys = py::module_::import("sys");
+    std::vector<std::string> args = {py::str(sys.attr("executable"))};
+    if (py::hasattr(sys, "argv"))
+      for (const auto& a : sys.attr("argv")) args.push_back(py::str(a));
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    set_command_line(static_cast<int>(argv.size()), argv.data());
+  }
 
   m.def("problems", [] {
     py::list r;

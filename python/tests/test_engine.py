@@ -313,3 +313,5 @@ def test_a_solution_has_units_dense_output_simulation_and_costates(engine, tmp_p
     assert len((tmp_path / "u" / "descent-dense.csv").read_text().splitlines()) == 26
     with pytest.raises(lo.InputError, match="unit"):
         lo.Var("x", 0, 1, unit=3)
+    cl = s.json["provenance"]["command_line"]
+    assert cl[0] == sys.executable and cl[1:] == sys.argv
