@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "apps/gnuplot.h"
+#include "apps/written_files.h"
 #include "driver/arguments.h"
 #include "driver/output_folder.h"
 #include "driver/provenance.h"
@@ -268,26 +269,12 @@ int cmd_solve(const std::vector<std::string>& args) {
   const std::string report_dir = std::filesystem::path(written).parent_path().string();
   if (plot && !(report && report_dir == out)) {
     std::fflush(stdout);
-    try {
-      for (const auto& f : plot_solution(written, out + "/plots"))
-        std::printf("written        %s\n", f.c_str());
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      std::fprintf(stderr, "lobatto: plotting failed: %s\n", e.what());
+    if (list_written([&] { return plot_solution(written, out + "/plots"); }, "plotting failed: ") != 0)
       return 1;
-    }
   }
   if (report) {
     std::fflush(stdout);
-    try {
-      for (const auto& f : report_solution(report_dir)) std::printf("written        %s\n", f.c_str());
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      std::fprintf(stderr, "lobatto: the report failed: %s\n", e.what());
-      return 1;
-    }
+    if (list_written([&] { return report_solution(report_dir); }, "the report failed: ") != 0) return 1;
   }
   return o.converged() ? 0 : 1;
 }

@@ -9,6 +9,7 @@
 #include "apps/gnuplot.h"
 #include "apps/plot_figures.h"
 #include "apps/plot_input.h"
+#include "apps/written_files.h"
 #include "driver/output_folder.h"
 #include "driver/solve.h"
 #include "framework/errors.h"
@@ -108,15 +109,7 @@ int run_plot(const std::vector<std::string>& args) {
     out = (parent.empty() ? std::string(".") : parent.string()) + "/plots";
   }
   check_output_folder(out);  // a folder that cannot be written is bad input (exit 2), not a gnuplot failure
-  try {
-    for (const auto& f : plot_solution(solution, out)) std::printf("written        %s\n", f.c_str());
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "lobatto: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return list_written([&] { return plot_solution(solution, out); });
 }
 
 }  // namespace lobatto

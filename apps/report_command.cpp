@@ -12,6 +12,7 @@
 
 #include "apps/gnuplot.h"
 #include "apps/html_report.h"
+#include "apps/written_files.h"
 #include "driver/output_folder.h"
 #include "driver/solve.h"
 #include "framework/errors.h"
@@ -415,15 +416,7 @@ int run_report(const std::vector<std::string>& args) {
   }
   if (dir.empty())
     throw InputError("report needs the folder of a solution.json; see 'lobatto report --help'");
-  try {
-    for (const auto& f : report_solution(dir)) std::printf("written        %s\n", f.c_str());
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "lobatto: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return list_written([&] { return report_solution(dir); });
 }
 
 }  // namespace lobatto
