@@ -4,9 +4,11 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "framework/library_entry.h"
 #include "framework/named_registry.h"
 #include "framework/problem.h"
 #include "framework/settings.h"
@@ -34,6 +36,8 @@ struct ProblemInfo {
   std::map<std::string, std::vector<int>> default_degrees;
   // Conditions on several settings together, checked before make() with each setting's domain.
   std::vector<SettingRelation> relations = {};
+  // Set for a problem of the library of published problems (framework/library_entry.h).
+  std::optional<LibraryEntry> library = {};
 };
 
 using ProblemFactory = std::function<ProblemInfo()>;

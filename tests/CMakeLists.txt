@@ -5,6 +5,7 @@ add_executable(lobatto_tests
   test_order_of_accuracy.cpp
   test_derivatives.cpp
   test_published_optima.cpp
+  test_problem_library.cpp
   test_propagate.cpp
   test_lunar_model.cpp
   test_lunar_dynamics.cpp

@@ -45,6 +45,10 @@ ProblemInfo info() {
   i.description = "brachistochrone, minimum time from (0,10) to x=10, y=5 (published tf = 1.80160 s)";
   i.settings = {{"g", "9.80665", "gravitational acceleration, m/s^2", SettingDomain::positive()}};
   i.make = make_brachistochrone;
+  // The trapezoid's second order needs three times the segments for t_f's published 6 digits.
+  i.default_segments = {
+      {"trapezoid", {60}}, {"hermite-simpson", {20}}, {"gauss-lobatto-7", {20}}, {"radau", {20}}};
+  i.library = LibraryEntry{.relative = 1e-5, .relative_for = {{"trapezoid", 1e-4}}};
   return i;
 }
 

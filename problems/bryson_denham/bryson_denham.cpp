@@ -35,6 +35,10 @@ ProblemInfo info() {
                      .shown_as("(0, 1/6]")
                      .because("the constrained-arc regime")}};
   i.make = make_bryson_denham;
+  // The constrained arc's corners cost the trapezoid most: 200 segments for 1e-3.
+  i.default_segments = {
+      {"trapezoid", {200}}, {"hermite-simpson", {30}}, {"gauss-lobatto-7", {30}}, {"radau", {30}}};
+  i.library = LibraryEntry{.relative = 1e-5, .relative_for = {{"trapezoid", 1e-3}}};
   return i;
 }
 

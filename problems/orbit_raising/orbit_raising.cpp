@@ -53,6 +53,10 @@ ProblemInfo info() {
                  SettingDomain::interval(0, 1.0 / OrbitRaising{}.mass_rate, SettingDomain::Ends::open)
                      .because("the mass is spent at t = 1 / mass rate")}};
   i.make = make_orbit_raising;
+  // r_f's published 6 digits: the trapezoid needs 100 segments for 2e-4.
+  i.default_segments = {
+      {"trapezoid", {100}}, {"hermite-simpson", {40}}, {"gauss-lobatto-7", {40}}, {"radau", {40}}};
+  i.library = LibraryEntry{.relative = 1e-5, .relative_for = {{"trapezoid", 2e-4}}};
   return i;
 }
 
