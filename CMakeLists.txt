@@ -208,3 +208,9 @@ add_executable(lobatto_tutorial docs/examples/double_integrator/main.cpp docs/ex
 set_target_properties(lobatto_tutorial PROPERTIES OUTPUT_NAME double_integrator
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
 target_link_libraries(lobatto_tutorial PRIVATE lobatto)
+# docs/multi-phase.md's worked example, built the same way: build/examples/burn_coast_burn.
+add_executable(lobatto_example_burn_coast_burn docs/examples/burn_coast_burn/main.cpp
+               docs/examples/burn_coast_burn/burn_coast_burn.cpp)
+set_target_properties(lobatto_example_burn_coast_burn PROPERTIES OUTPUT_NAME burn_coast_burn
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+target_link_libraries(lobatto_example_burn_coast_burn PRIVATE lobatto)

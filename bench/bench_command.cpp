@@ -100,8 +100,27 @@ std::vector<PointCost> point_costs(const Problem& pr, const Trajectory& guess, i
   return r;
 }
 
+// The problems of the library of published problems (framework/library_entry.h), by name.
+std::vector<std::string> library_problems() {
+  std::vector<std::string> names;
+  for (const auto* e : problem_registry().list())
+    if (e->factory().library) names.push_back(e->name);
+  return names;
+}
+
+// "yes" or "no" for a library problem solved on its default mesh (its LibraryEntry's bound on
+// the error to its published optimum), "" otherwise.
+std::string library_verdict(const std::string& problem, const std::string& transcription,
+                            const SolveOutcome& o) {
+  const auto entry = find_problem(problem).library;
+  const auto pub = o.problem.published_value();
+  if (!entry || !pub || !o.request.segments.empty() || !o.request.case_name.empty()) return "";
+  return o.converged() && entry->reached(o.objective, *pub, transcription) ? "yes" : "no";
+}
+
 const char* kBenchUsage = R"(usage: lobatto bench [options]
-  --problems a,b           problems (default: orbit-raising)
+  --problems a,b|all       problems (default: orbit-raising); all: the library of published
+                           problems (docs/problem-library.md), each on its default mesh
   --transcriptions a,b     transcriptions (default: all)
   --solvers a,b            back ends (default: ipopt); a back end may carry its own options,
                            NAME:KEY=VALUE[:KEY=VALUE...], e.g. ceres:method=al, so that one
@@ -155,6 +174,7 @@ int run_bench(const std::vector<std::string>& args) {
     } else
       throw InputError("unknown option '" + a + "' for bench; see 'lobatto bench --help'");
   }
+  if (problems == std::vector<std::string>{"all"}) problems = library_problems();
   for (auto& p : problems) p = resolve_problem(p);  // problem files read and registered
   for (const auto& p : problems) find_problem(p);
   for (const auto& t : transcriptions) make_transcription(t);
@@ -181,12 +201,13 @@ int run_bench(const std::vector<std::string>& args) {
   std::ostringstream csv, md;
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
          "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
-         "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb,threads\n";
+         "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb,threads,"
+         "within_library_tolerance\n";
   md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian "
         "µs/seg | "
         "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
-        "eval share | derivative share | peak RSS MB "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "eval share | derivative share | peak RSS MB | within library tolerance "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream points_csv, points_md;
   points_csv << "problem,case,phase,inputs,outputs,value_us,jacobian_us,hessians_us\n";
   points_md
@@ -268,13 +289,13 @@ int run_bench(const std::vector<std::string>& args) {
         if (!failure.empty()) {
           for (char& c : failure)
             if (c == '|' || c == '\n') c = ' ';
-          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,%s,,,,,,,,,,%.0f,%d\n",
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,%s,,,,,,,,,,%.0f,%d,\n",
                         csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
                         csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), jus,
                         hus, csv_field("error: " + failure).c_str(), peak_rss_mb(), resolve_threads(threads));
           csv << line;
           std::snprintf(line, sizeof line,
-                        "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f |\n",
+                        "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f | |\n",
                         problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus,
                         hus, failure.c_str(), peak_rss_mb());
           md << line;
@@ -286,24 +307,27 @@ int run_bench(const std::vector<std::string>& args) {
         const auto pub = last.problem.published_value();
         const double rel = pub ? std::abs(last.objective - *pub) / std::abs(*pub) : NAN;
         const double es = median(eval_share), ds = median(derivative_share);
+        const std::string within = library_verdict(problem, tname, last);
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
         std::snprintf(
             line, sizeof line,
-            "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d\n",
+            "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d,%s\n",
             csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
             csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), last.variables,
             last.constraints, last.jacobian_nonzeros, jus, hus,
             csv_field(to_string(last.result.status)).c_str(), last.objective, rel, last.result.iterations,
-            last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(), resolve_threads(threads));
+            last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(), resolve_threads(threads),
+            within.c_str());
         csv << line;
         std::snprintf(
             line, sizeof line,
             "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
-            "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f |\n",
+            "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f | %s |\n",
             problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), tname.c_str(), sname.c_str(),
             algorithm.c_str(), mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus,
             hus, to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
-            last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds, peak_rss_mb());
+            last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds, peak_rss_mb(),
+            within.c_str());
         md << line;
         std::fprintf(stderr, "bench: %s %s %s done (median %.3f s)\n", problem.c_str(), tname.c_str(),
                      sname.c_str(), med);

@@ -32,7 +32,7 @@ install(TARGETS lobatto_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # can change without changing the API. The install test compiles every installed header alone.
 set(LOBATTO_PUBLIC_HEADERS
   framework/autodiff.h framework/dense_output.h framework/errors.h framework/input_subset.h
-  framework/interrupt.h
+  framework/interrupt.h framework/library_entry.h
   framework/named_registry.h framework/nlp.h framework/phase.h framework/problem.h
   framework/problem_file.h framework/problem_registry.h framework/propagate.h
   framework/second_order_jet.h framework/setting_domain.h framework/settings.h
@@ -62,3 +62,14 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/lobattoConfigVersion.cmak
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/lobattoConfig.cmake ${PROJECT_BINARY_DIR}/lobattoConfigVersion.cmake
         DESTINATION ${LOBATTO_INSTALL_CMAKEDIR})
+
+# Examples a user can copy and build against the prefix (docs/multi-phase.md, docs/tutorial.md):
+#   PREFIX/share/lobatto/examples/double_integrator/, burn_coast_burn/ (each its own CMake project),
+#   PREFIX/share/lobatto/examples/problems/: the sources of the built-in problems, for reading,
+#   PREFIX/share/lobatto/examples/python/: the Python examples and their problem files.
+set(LOBATTO_INSTALL_EXAMPLESDIR "${CMAKE_INSTALL_DATADIR}/lobatto/examples")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/examples/ DESTINATION ${LOBATTO_INSTALL_EXAMPLESDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/ DESTINATION ${LOBATTO_INSTALL_EXAMPLESDIR}/problems
+        FILES_MATCHING PATTERN "*.cpp" PATTERN "*.h")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/examples/ DESTINATION ${LOBATTO_INSTALL_EXAMPLESDIR}/python
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.json")

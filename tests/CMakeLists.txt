@@ -28,6 +28,9 @@ add_executable(lobatto_tests
   test_provenance.cpp
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
+  # docs/multi-phase.md's worked example, solved by test_multi_phase_example.cpp.
+  test_multi_phase_example.cpp
+  ${PROJECT_SOURCE_DIR}/docs/examples/burn_coast_burn/burn_coast_burn.cpp
 )
 # compat/: the old header paths, which the tests (written against them) keep using.
 target_include_directories(lobatto_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/compat)

@@ -77,8 +77,8 @@ TEST_P(LibraryProblem, ReachesItsPublishedOptimumFromItsDefaultGuess) {
 
 INSTANTIATE_TEST_SUITE_P(Published, LibraryProblem, ::testing::ValuesIn(library_cases()),
                          [](const auto& info) {
-                           std::string s = info.param.problem + "_" + info.param.transcription + "_" +
-                                           info.param.solver;
+                           std::string s =
+                               info.param.problem + "_" + info.param.transcription + "_" + info.param.solver;
                            for (char& ch : s)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return s;

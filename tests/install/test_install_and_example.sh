@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The installed package, as a user outside the tree sees it: `cmake --install` the (already
 # built) build tree into a temporary prefix, check the installed `lobatto` runs from there, then
-# configure and build docs/examples/double_integrator against that prefix alone
-# (find_package(lobatto CONFIG REQUIRED)), list its problem and solve it, and compare the optimum
-# in solution.json with the closed form J* = L/vmax + (4 sqrt 2/3) vmax, T* = L/vmax + (2 sqrt 2/3) vmax.
+# configure and build docs/examples/double_integrator, as installed in PREFIX/share/lobatto/examples,
+# against that prefix alone (find_package(lobatto CONFIG REQUIRED)), list its problem and solve it,
+# and compare the optimum in solution.json with the closed form J* = L/vmax + (4 sqrt 2/3) vmax, T* = L/vmax + (2 sqrt 2/3) vmax.
 #
 # usage: test_install_and_example.sh CMAKE BUILD_DIR SOURCE_DIR CXX_COMPILER [LAUNCHER]
 # LOBATTO_BUILD_LOCK=FILE (optional) serialises the example's build with flock on FILE.
@@ -60,11 +60,20 @@ assert s.converged and abs(s.objective - 1.8016) < 1e-3, s.objective
 " >"$work/log" 2>&1) && ldd "$pydir"/lobatto/_lobatto*.so | grep -qF "$prefix/"; then
   pass; else cat "$work/log"; ldd "$pydir"/lobatto/_lobatto*.so; fail "the installed Python package does not solve with the installed library"; fi
 
-# The example, configured against the prefix only.
+# The examples are installed beside the package (share/lobatto/examples), the tutorial's and
+# docs/multi-phase.md's each a CMake project of its own, with the built-in problems' sources.
+examples=$prefix/share/lobatto/examples
+for f in double_integrator/CMakeLists.txt double_integrator/double_integrator.cpp burn_coast_burn/CMakeLists.txt \
+         burn_coast_burn/burn_coast_burn.cpp burn_coast_burn/main.cpp problems/orbit_raising/orbit_raising.cpp \
+         problems/lunar_transfer/lunar_transfer.cpp python/orbit_raising_two_phase.py; do
+  [ -e "$examples/$f" ] && pass || fail "not installed: share/lobatto/examples/$f"
+done
+
+# The installed example, configured against the prefix only.
 ex=$work/example
 launcher_args=()
 [ -n "$LAUNCHER" ] && launcher_args=(-DCMAKE_CXX_COMPILER_LAUNCHER="$LAUNCHER")
-if "$CMAKE" -S "$SOURCE/docs/examples/double_integrator" -B "$ex" -DCMAKE_BUILD_TYPE=Release \
+if "$CMAKE" -S "$examples/double_integrator" -B "$ex" -DCMAKE_BUILD_TYPE=Release \
      -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_COMPILER="$CXX" "${launcher_args[@]}" >"$work/log" 2>&1; then
   pass; else fail "configure the example"; fi
 grep -i "warning" "$work/log" && fail "warnings configuring the example" || pass
