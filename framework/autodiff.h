@@ -18,27 +18,31 @@ template <class T, int N>
 struct is_jet<Jet<T, N>> : std::true_type {};
 template <class T, class S>
 inline constexpr bool nested_and_arithmetic = is_jet<T>::value&& std::is_arithmetic_v<S>;
+// A number of another type than a plain Jet's own double (an int, a float, a long double).
+template <class T, class S>
+inline constexpr bool lifted_number = is_jet<T>::value || (std::is_arithmetic_v<S> && !std::is_same_v<S, T>);
 }  // namespace lobatto_detail
 
-// Ceres defines Jet<T, N> (op) T only for the Jet's own scalar T. For a nested Jet that T is
-// itself a Jet, so `2.0 * x` or `1.0 / r` would not compile in a problem's dynamics. These
-// overloads lift the plain number into the inner Jet first; ADL finds them.
-#define LOBATTO_NESTED_JET_BINARY(op)                                                 \
-  template <class T, int N, class S,                                                  \
-            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr> \
-  inline Jet<T, N> operator op(const Jet<T, N>& f, S s) {                             \
-    return f op T(static_cast<double>(s));                                            \
-  }                                                                                   \
-  template <class T, int N, class S,                                                  \
-            std::enable_if_t<lobatto_detail::nested_and_arithmetic<T, S>>* = nullptr> \
-  inline Jet<T, N> operator op(S s, const Jet<T, N>& f) {                             \
-    return T(static_cast<double>(s)) op f;                                            \
+// Ceres defines Jet<T, N> (op) T only for the Jet's own scalar T. So `2 * x` (an int) would not
+// compile in a problem's dynamics, nor, for a nested Jet whose T is itself a Jet, `2.0 * x` or
+// `1.0 / r`. These overloads lift the plain number into T first; ADL finds them. (Comparisons
+// with any number are Ceres's own.)
+#define LOBATTO_JET_NUMBER_BINARY(op)                                                                    \
+  template <class T, int N, class S,                                                                     \
+            std::enable_if_t<std::is_arithmetic_v<S> && lobatto_detail::lifted_number<T, S>>* = nullptr> \
+  inline Jet<T, N> operator op(const Jet<T, N>& f, S s) {                                                \
+    return f op T(static_cast<double>(s));                                                               \
+  }                                                                                                      \
+  template <class T, int N, class S,                                                                     \
+            std::enable_if_t<std::is_arithmetic_v<S> && lobatto_detail::lifted_number<T, S>>* = nullptr> \
+  inline Jet<T, N> operator op(S s, const Jet<T, N>& f) {                                                \
+    return T(static_cast<double>(s)) op f;                                                               \
   }
-LOBATTO_NESTED_JET_BINARY(+)
-LOBATTO_NESTED_JET_BINARY(-)
-LOBATTO_NESTED_JET_BINARY(*)
-LOBATTO_NESTED_JET_BINARY(/)
-#undef LOBATTO_NESTED_JET_BINARY
+LOBATTO_JET_NUMBER_BINARY(+)
+LOBATTO_JET_NUMBER_BINARY(-)
+LOBATTO_JET_NUMBER_BINARY(*)
+LOBATTO_JET_NUMBER_BINARY(/)
+#undef LOBATTO_JET_NUMBER_BINARY
 
 #define LOBATTO_NESTED_JET_COMPOUND(op)                                               \
   template <class T, int N, class S,                                                  \

@@ -82,7 +82,7 @@ class Phase {
   Phase& initial(const std::string& name, G g, double lower, double upper);
   template <class G>
   Phase& final(const std::string& name, G g, double lower, double upper);
-  // lower <= g(x0, t0, xf, tf, p) <= upper, a scalar function of both ends.
+  // lower <= g(x0, t0, xf, tf) <= upper (or g(x0, t0, xf, tf, p)), a scalar function of both ends.
   template <class G>
   Phase& boundary(const std::string& name, G g, double lower, double upper);
   Phase& initial(const std::string& name, PrebuiltFunction g, double lower, double upper);
@@ -236,110 +236,195 @@ namespace detail {
 template <class T>
 using cptr = const T*;
 
+// The callbacks' signatures, checked once with double (the static_asserts at each builder call
+// are the first and only error a wrong one gives, worded for the user; nothing is instantiated
+// after them, so the error is not repeated for every dual-number width).
+template <class G>
+inline constexpr bool point_with_p =
+    std::is_invocable_v<const G&, cptr<double>, cptr<double>, cptr<double>, const double&>;
+template <class G>
+inline constexpr bool point_without_p =
+    std::is_invocable_v<const G&, cptr<double>, cptr<double>, const double&>;
+template <class G>
+inline constexpr bool end_with_p = std::is_invocable_v<const G&, cptr<double>, const double&, cptr<double>>;
+template <class G>
+inline constexpr bool end_without_p = std::is_invocable_v<const G&, cptr<double>, const double&>;
+template <class G>
+inline constexpr bool both_ends_with_p =
+    std::is_invocable_v<const G&, cptr<double>, const double&, cptr<double>, const double&, cptr<double>>;
+template <class G>
+inline constexpr bool both_ends_without_p =
+    std::is_invocable_v<const G&, cptr<double>, const double&, cptr<double>, const double&>;
+
+// One value: not void, not a vector.
+template <class R>
+inline constexpr bool is_scalar_result = std::is_convertible_v<R, double>;
+template <class G, class... Args>
+constexpr bool returns_scalar() {
+  if constexpr (std::is_invocable_v<const G&, Args...>)
+    return is_scalar_result<std::invoke_result_t<const G&, Args...>>;
+  else
+    return false;
+}
+template <class G>
+constexpr bool point_returns_scalar() {
+  if constexpr (point_with_p<G>)
+    return returns_scalar<G, cptr<double>, cptr<double>, cptr<double>, const double&>();
+  else
+    return returns_scalar<G, cptr<double>, cptr<double>, const double&>();
+}
+template <class G>
+constexpr bool end_returns_scalar() {
+  if constexpr (end_with_p<G>)
+    return returns_scalar<G, cptr<double>, const double&, cptr<double>>();
+  else
+    return returns_scalar<G, cptr<double>, const double&>();
+}
+template <class G>
+constexpr bool both_ends_return_scalar() {
+  if constexpr (both_ends_with_p<G>)
+    return returns_scalar<G, cptr<double>, const double&, cptr<double>, const double&, cptr<double>>();
+  else
+    return returns_scalar<G, cptr<double>, const double&, cptr<double>, const double&>();
+}
+
 // Call g with or without the parameter pointer, whichever it accepts.
 template <class T, class G>
 T call_point(const G& g, const T* x, const T* u, const T* p, const T& t) {
-  if constexpr (std::is_invocable_v<const G&, cptr<T>, cptr<T>, cptr<T>, const T&>) {
-    return g(x, u, p, t);
-  } else {
-    static_assert(std::is_invocable_v<const G&, cptr<T>, cptr<T>, const T&>,
-                  "a path constraint or integrand takes (x, u, t) or (x, u, p, t) and returns the value");
-    return g(x, u, t);
-  }
+  if constexpr (point_with_p<G>)
+    return T(g(x, u, p, t));
+  else
+    return T(g(x, u, t));
 }
 template <class T, class G>
 T call_end(const G& g, const T* x, const T& t, const T* p) {
-  if constexpr (std::is_invocable_v<const G&, cptr<T>, const T&, cptr<T>>) {
-    return g(x, t, p);
-  } else {
-    static_assert(std::is_invocable_v<const G&, cptr<T>, const T&>,
-                  "an initial() or final() function takes (x, t) or (x, t, p) and returns the value");
-    return g(x, t);
-  }
+  if constexpr (end_with_p<G>)
+    return T(g(x, t, p));
+  else
+    return T(g(x, t));
+}
+template <class T, class G>
+T call_boundary(const G& g, const T* x0, const T& t0, const T* xf, const T& tf, const T* p) {
+  if constexpr (both_ends_with_p<G>)
+    return T(g(x0, t0, xf, tf, p));
+  else
+    return T(g(x0, t0, xf, tf));
 }
 }  // namespace detail
 
 template <class Dynamics>
 Phase::Phase(std::string name, Dynamics dynamics) : name_(std::move(name)) {
-  dynamics_ = [dyn = std::move(dynamics)](int nx, int nu, int np) {
-    auto f = [dyn, nx, nu, np](const auto* z, auto* out) {
-      using T = std::remove_cv_t<std::remove_pointer_t<decltype(z)>>;
-      const T* x = z;
-      const T* u = z + nx;
-      const T* p = z + nx + nu;
-      const T& t = z[nx + nu + np];
-      if constexpr (std::is_invocable_v<const Dynamics&, const T*, const T*, const T*, const T&, T*>) {
-        dyn(x, u, p, t, out);
-      } else {
-        static_assert(std::is_invocable_v<const Dynamics&, const T*, const T*, const T&, T*>,
-                      "dynamics take (x, u, t, dx) or (x, u, p, t, dx), writing dx");
-        dyn(x, u, t, out);
-      }
+  constexpr bool with_p = std::is_invocable_v<const Dynamics&, detail::cptr<double>, detail::cptr<double>,
+                                              detail::cptr<double>, const double&, double*>;
+  constexpr bool without_p = std::is_invocable_v<const Dynamics&, detail::cptr<double>, detail::cptr<double>,
+                                                 const double&, double*>;
+  static_assert(with_p || without_p, "dynamics take (x, u, t, dx) or (x, u, p, t, dx), writing dx");
+  if constexpr (with_p || without_p)
+    dynamics_ = [dyn = std::move(dynamics)](int nx, int nu, int np) {
+      auto f = [dyn, nx, nu, np](const auto* z, auto* out) {
+        using T = std::remove_cv_t<std::remove_pointer_t<decltype(z)>>;
+        const T* x = z;
+        const T* u = z + nx;
+        const T* p = z + nx + nu;
+        const T& t = z[nx + nu + np];
+        if constexpr (with_p)
+          dyn(x, u, p, t, out);
+        else
+          dyn(x, u, t, out);
+      };
+      return make_autodiff(f, nx + nu + np + 1, nx);
     };
-    return make_autodiff(f, nx + nu + np + 1, nx);
-  };
 }
 
 template <class G>
 Phase& Phase::path(const std::string& name, G g, double lower, double upper) {
-  path_.push_back({name,
-                   [g](int nx, int nu, int np) {
-                     auto f = [g, nx, nu, np](const auto* z, auto* out) {
-                       out[0] = detail::call_point(g, z, z + nx, z + nx + nu, z[nx + nu + np]);
-                     };
-                     return make_autodiff(f, nx + nu + np + 1, 1);
-                   },
-                   lower, upper});
+  constexpr bool callable = detail::point_with_p<G> || detail::point_without_p<G>;
+  static_assert(callable, "a path constraint takes (x, u, t) or (x, u, p, t) and returns its value");
+  static_assert(!callable || detail::point_returns_scalar<G>(),
+                "a path constraint must return its value, one scalar");
+  if constexpr (callable && detail::point_returns_scalar<G>())
+    path_.push_back({name,
+                     [g](int nx, int nu, int np) {
+                       auto f = [g, nx, nu, np](const auto* z, auto* out) {
+                         out[0] = detail::call_point(g, z, z + nx, z + nx + nu, z[nx + nu + np]);
+                       };
+                       return make_autodiff(f, nx + nu + np + 1, 1);
+                     },
+                     lower, upper});
   return *this;
 }
 
 template <class L>
 Phase& Phase::integral_cost(L l) {
-  integrand_ = [l](int nx, int nu, int np) {
-    auto f = [l, nx, nu, np](const auto* z, auto* out) {
-      out[0] = detail::call_point(l, z, z + nx, z + nx + nu, z[nx + nu + np]);
+  constexpr bool callable = detail::point_with_p<L> || detail::point_without_p<L>;
+  static_assert(callable, "an integral cost takes (x, u, t) or (x, u, p, t) and returns the integrand");
+  static_assert(!callable || detail::point_returns_scalar<L>(),
+                "an integral cost must return the integrand, one scalar");
+  if constexpr (callable && detail::point_returns_scalar<L>())
+    integrand_ = [l](int nx, int nu, int np) {
+      auto f = [l, nx, nu, np](const auto* z, auto* out) {
+        out[0] = detail::call_point(l, z, z + nx, z + nx + nu, z[nx + nu + np]);
+      };
+      return make_autodiff(f, nx + nu + np + 1, 1);
     };
-    return make_autodiff(f, nx + nu + np + 1, 1);
-  };
   return *this;
 }
 
 template <class G>
 Phase& Phase::initial(const std::string& name, G g, double lower, double upper) {
-  boundary_.push_back({name,
-                       [g](int nx, int, int np) {
-                         auto f = [g, nx](const auto* z, auto* out) {
-                           out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
-                         };
-                         return make_autodiff(f, nx + 1 + np, 1);
-                       },
-                       lower, upper, Ends::initial});
+  constexpr bool callable = detail::end_with_p<G> || detail::end_without_p<G>;
+  static_assert(callable,
+                "initial(name, g, lower, upper): g takes (x, t) or (x, t, p) and returns its value");
+  static_assert(!callable || detail::end_returns_scalar<G>(),
+                "initial(name, g, lower, upper): g must return its value, one scalar");
+  if constexpr (callable && detail::end_returns_scalar<G>())
+    boundary_.push_back({name,
+                         [g](int nx, int, int np) {
+                           auto f = [g, nx](const auto* z, auto* out) {
+                             out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
+                           };
+                           return make_autodiff(f, nx + 1 + np, 1);
+                         },
+                         lower, upper, Ends::initial});
   return *this;
 }
 
 template <class G>
 Phase& Phase::final(const std::string& name, G g, double lower, double upper) {
-  boundary_.push_back({name,
-                       [g](int nx, int, int np) {
-                         auto f = [g, nx](const auto* z, auto* out) {
-                           out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
-                         };
-                         return make_autodiff(f, nx + 1 + np, 1);
-                       },
-                       lower, upper, Ends::final});
+  constexpr bool callable = detail::end_with_p<G> || detail::end_without_p<G>;
+  static_assert(callable, "final(name, g, lower, upper): g takes (x, t) or (x, t, p) and returns its value");
+  static_assert(!callable || detail::end_returns_scalar<G>(),
+                "final(name, g, lower, upper): g must return its value, one scalar");
+  if constexpr (callable && detail::end_returns_scalar<G>())
+    boundary_.push_back({name,
+                         [g](int nx, int, int np) {
+                           auto f = [g, nx](const auto* z, auto* out) {
+                             out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
+                           };
+                           return make_autodiff(f, nx + 1 + np, 1);
+                         },
+                         lower, upper, Ends::final});
   return *this;
 }
 
 template <class G>
 Phase& Phase::boundary(const std::string& name, G g, double lower, double upper) {
-  boundary_.push_back({name,
-                       [g](int nx, int, int np) {
-                         auto f = [g, nx](const auto* z, auto* out) {
-                           out[0] = g(z, z[nx], z + nx + 1, z[2 * nx + 1], z + 2 * nx + 2);
-                         };
-                         return make_autodiff(f, 2 * nx + 2 + np, 1);
-                       },
-                       lower, upper});
+  constexpr bool callable = detail::both_ends_with_p<G> || detail::both_ends_without_p<G>;
+  static_assert(callable,
+                "boundary(name, g, lower, upper): g takes (x0, t0, xf, tf) or (x0, t0, xf, tf, p) and "
+                "returns its value");
+  static_assert(!callable || detail::both_ends_return_scalar<G>(),
+                "boundary(name, g, lower, upper): g must return its value, one scalar");
+  if constexpr (callable && detail::both_ends_return_scalar<G>())
+    boundary_.push_back({name,
+                         [g](int nx, int, int np) {
+                           auto f = [g, nx](const auto* z, auto* out) {
+                             out[0] = detail::call_boundary(g, z, z[nx], z + nx + 1, z[2 * nx + 1],
+                                                            z + 2 * nx + 2);
+                           };
+                           return make_autodiff(f, 2 * nx + 2 + np, 1);
+                         },
+                         lower, upper});
   return *this;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "framework/phase.h"
@@ -74,6 +75,12 @@ struct Objective {
 // blocks wherever it is evaluated, and reading another one later is refused (std::logic_error).
 template <class F>
 Objective endpoint_objective(std::string description, F f) {
+  static_assert(
+      std::is_invocable_v<const F&, const Endpoints<double>&>,
+      "endpoint_objective(description, f): f takes (const auto& e), e the phases' ends (Endpoints), and "
+      "returns the value");
+  static_assert(detail::returns_scalar<F, const Endpoints<double>&>(),
+                "endpoint_objective(description, f): f must return its value, one scalar");
   return {[f](const Problem&, const EndpointLayout& layout) {
             const EndpointMap full = EndpointMap::all(layout);
             std::vector<bool> read(full.num_blocks(), false);
@@ -123,7 +130,8 @@ class Problem {
   // scale: the parameter's scale factor (0: chosen automatically, as for a VariableSpec).
   Problem& parameter(const std::string& name, double lower, double upper, double guess, double scale);
 
-  // lower <= f(x_from(tf), tf, x_to(t0), t0, p) <= upper, f writing `outputs` values.
+  // lower <= f(x_from(tf), tf, x_to(t0), t0, p) <= upper: f(xa, ta, xb, tb, p, out), or without
+  // p, writing `outputs` values to out.
   template <class F>
   Problem& link(const std::string& from, const std::string& to, const std::string& name, int outputs, F f,
                 std::vector<double> lower, std::vector<double> upper);
@@ -202,12 +210,23 @@ Problem& Problem::link(const std::string& from, const std::string& to, const std
   l.outputs = outputs;
   l.lower = std::move(lower);
   l.upper = std::move(upper);
-  l.make = [f, outputs](int nxa, int nxb, int np) {
-    auto g = [f, nxa, nxb](const auto* z, auto* out) {
-      f(z, z[nxa], z + nxa + 1, z[nxa + nxb + 1], z + nxa + nxb + 2, out);
+  using P = const double*;
+  constexpr bool with_p = std::is_invocable_v<const F&, P, const double&, P, const double&, P, double*>;
+  constexpr bool without_p = std::is_invocable_v<const F&, P, const double&, P, const double&, double*>;
+  static_assert(
+      with_p || without_p,
+      "link(from, to, name, outputs, f, lower, upper): f takes (xa, ta, xb, tb, out) or (xa, ta, xb, tb, "
+      "p, out), writing its outputs to out");
+  if constexpr (with_p || without_p)
+    l.make = [f, outputs](int nxa, int nxb, int np) {
+      auto g = [f, nxa, nxb](const auto* z, auto* out) {
+        if constexpr (with_p)
+          f(z, z[nxa], z + nxa + 1, z[nxa + nxb + 1], z + nxa + nxb + 2, out);
+        else
+          f(z, z[nxa], z + nxa + 1, z[nxa + nxb + 1], out);
+      };
+      return make_autodiff(g, nxa + nxb + 2 + np, outputs);
     };
-    return make_autodiff(g, nxa + nxb + 2 + np, outputs);
-  };
   phase_index(from);
   phase_index(to);
   linkages_.push_back(std::move(l));

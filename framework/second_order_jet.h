@@ -148,6 +148,10 @@ struct SecondOrderJet {
   friend bool operator>(const SecondOrderJet& x, double c) { return x.a > c; }
   friend bool operator<=(const SecondOrderJet& x, double c) { return x.a <= c; }
   friend bool operator>=(const SecondOrderJet& x, double c) { return x.a >= c; }
+  friend bool operator==(const SecondOrderJet& x, double c) { return x.a == c; }
+  friend bool operator!=(const SecondOrderJet& x, double c) { return x.a != c; }
+  friend bool operator==(double c, const SecondOrderJet& x) { return c == x.a; }
+  friend bool operator!=(double c, const SecondOrderJet& x) { return c != x.a; }
   friend bool operator<(double c, const SecondOrderJet& x) { return c < x.a; }
   friend bool operator>(double c, const SecondOrderJet& x) { return c > x.a; }
   friend bool operator<=(double c, const SecondOrderJet& x) { return c <= x.a; }

@@ -26,6 +26,7 @@ add_executable(lobatto_tests
   test_problem_files.cpp
   test_setting_domain.cpp
   test_provenance.cpp
+  test_callback_constants.cpp
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
   # docs/multi-phase.md's worked example, solved by test_multi_phase_example.cpp.
@@ -79,6 +80,9 @@ add_test(NAME install_and_example
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_and_example.sh ${CMAKE_COMMAND}
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(install_and_example PROPERTIES TIMEOUT 240)
+
+# A wrong callback signature gives one readable error (static_asserts in framework/phase.h, problem.h).
+add_test(NAME compile_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compile_errors/check.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR})
 
 # docs/cli.md and the helps print the same options.
 add_test(NAME cli_doc
