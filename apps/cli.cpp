@@ -148,6 +148,9 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
     std::fprintf(f, "verification   %s: max state error %.2e (%s)\n", v.phase.c_str(), *it,
                  v.states[k].c_str());
   }
+  for (const auto& l : o.link_verification)
+    std::fprintf(f, "verification   link '%s' (%s -> %s): %.2e with %s re-integrated\n", l.name.c_str(),
+                 l.from.c_str(), l.to.c_str(), l.violation, l.from.c_str());
   if (!o.summary.empty()) {
     const ProblemInfo info = find_problem(o.request.problem);
     const ProblemCase* c = nullptr;

@@ -128,6 +128,10 @@ nlohmann::json solution_json(const SolveOutcome& o) {
     ver[v.phase] = {{"max_abs_error", e}, {"final_abs_error", f}};
   }
   j["verification"] = ver;
+  json links = json::array();
+  for (const auto& l : o.link_verification)
+    links.push_back({{"name", l.name}, {"from", l.from}, {"to", l.to}, {"violation", l.violation}});
+  j["link_verification"] = links;
   json multipliers = json::array();
   for (const auto& m : o.multipliers) multipliers.push_back({{"name", m.name}, {"value", m.value}});
   json bounds = json::array();

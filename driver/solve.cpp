@@ -446,7 +446,10 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
     out.dense.push_back(dense_samples(p, n));
     simulation_times.push_back(n <= 10 ? out.dense.back().time : dense_samples(p, 10).time);
   }
-  if (request.verify) out.verification = verify(out.problem, out.trajectory, {}, simulation_times);
+  if (request.verify) {
+    out.verification = verify(out.problem, out.trajectory, {}, simulation_times);
+    out.link_verification = verify_links(out.problem, out.trajectory, out.verification);
+  }
   if (out.problem.summary()) out.summary = out.problem.summary()(out.trajectory);
   return out;
 }

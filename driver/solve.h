@@ -52,7 +52,8 @@ struct SolveOutcome {
   // Not converged: the first five values or derivatives that are not finite, at the last iterate
   // (or, with none there, at the starting point), by name.
   std::vector<NonFinite> non_finite;
-  std::vector<PhaseVerification> verification;  // with the simulated trajectory of each phase
+  std::vector<PhaseVerification> verification;      // with the simulated trajectory of each phase
+  std::vector<LinkVerification> link_verification;  // each link after the re-integration
   // Each phase sampled from its interpolants (request.dense per segment, and at every point).
   std::vector<PhaseTrajectory> dense;
   // The multipliers of the rows other than the defects (boundary, path, link, parameter rows),

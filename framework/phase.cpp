@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 #include "framework/errors.h"
 
@@ -247,7 +248,50 @@ void Phase::check_guess() const {
                        std::to_string(states_.size()) + " and " + std::to_string(controls_.size()));
 }
 
-void Phase::check_complete() const { check_guess(); }
+namespace {
+std::string interval_text(double lower, double upper) {
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  if (lower == upper) return num(lower);
+  std::string r = "[";
+  r.append(num(lower)).append(", ").append(num(upper)).append("]");
+  return r;
+}
+}  // namespace
+
+// An end value a solver could never reach is the user's mistake: say which before any work.
+void Phase::check_end_bounds() const {
+  for (size_t i = 0; i < states_.size(); ++i) {
+    const VariableSpec& s = states_[i];
+    for (const bool final_end : {false, true}) {
+      const double lower = final_end ? xf_lower_[i] : x0_lower_[i];
+      const double upper = final_end ? xf_upper_[i] : x0_upper_[i];
+      // (appended piece by piece: GCC 12's -Wrestrict misfires on a chain of + from a literal)
+      std::string what = "phase '";
+      what.append(name_).append("': the ").append(final_end ? "final" : "initial");
+      what.append(" value of state '").append(s.name).append("' ");
+      if (lower > upper)
+        throw InputError(what + "has a lower bound above its upper bound (" + interval_text(lower, upper) +
+                         ")");
+      if (lower > s.upper || upper < s.lower)
+        throw InputError(what + "(" + interval_text(lower, upper) + ") is outside the state's bounds " +
+                         interval_text(s.lower, s.upper) +
+                         "; widen the state's bounds or change the end value");
+    }
+  }
+  if (t0_.lower > tf_.upper)
+    throw InputError("phase '" + name_ + "': the initial time's lower bound (" +
+                     interval_text(t0_.lower, t0_.lower) + ") is above the final time's upper bound (" +
+                     interval_text(tf_.upper, tf_.upper) + ")");
+}
+
+void Phase::check_complete() const {
+  check_end_bounds();
+  check_guess();
+}
 
 std::vector<std::string> Phase::state_names() const {
   std::vector<std::string> r;

@@ -201,6 +201,7 @@ class Phase {
   };
   void apply(const EndBound& b);
   void check_guess() const;
+  void check_end_bounds() const;
   std::vector<EndBound> end_bounds_;
   struct Deferred {
     std::string name;

@@ -167,6 +167,36 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
   return out;
 }
 
+std::vector<LinkVerification> verify_links(const Problem& problem, const Trajectory& solution,
+                                           const std::vector<PhaseVerification>& verification) {
+  std::vector<LinkVerification> out;
+  const int np = static_cast<int>(solution.parameters.size());
+  for (const Linkage& l : problem.linkages()) {
+    const int a = problem.phase_index(l.from), b = problem.phase_index(l.to);
+    const PhaseTrajectory &pa = solution.phases.at(a), &pb = solution.phases.at(b);
+    LinkVerification v{l.name, l.from, l.to, INFINITY};
+    const PhaseVerification* sim = nullptr;
+    for (const auto& pv : verification)
+      if (pv.phase == l.from) sim = &pv;
+    if (sim && !sim->simulated_time.empty() && sim->simulated_time.back() == pa.time.back()) {
+      const int nxa = problem.phase(a).num_states(), nxb = problem.phase(b).num_states();
+      std::vector<double> z = sim->simulated_states.back();
+      z.push_back(pa.time.back());
+      z.insert(z.end(), pb.states.front().begin(), pb.states.front().end());
+      z.push_back(pb.time.front());
+      z.insert(z.end(), solution.parameters.begin(), solution.parameters.end());
+      std::vector<double> g(l.outputs);
+      l.make(nxa, nxb, np)->value(z.data(), g.data());
+      v.violation = 0;
+      for (int k = 0; k < l.outputs; ++k)
+        v.violation = std::max({v.violation, l.lower[k] - g[k], g[k] - l.upper[k]});
+      if (!std::isfinite(v.violation)) v.violation = INFINITY;
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 std::vector<double> segment_errors(const Problem& problem, const Trajectory& solution, int ip,
                                    const PropagateOptions& options) {
   const Phase& ph = problem.phase(ip);

@@ -46,6 +46,16 @@ std::vector<PhaseVerification> verify(const Problem& problem, const Trajectory& 
                                       const PropagateOptions& options = {},
                                       const std::vector<std::vector<double>>& output_times = {});
 
+// Each link evaluated with its `from` phase's re-integrated final state in place of the
+// solution's, and `to`'s initial state (where its own re-integration starts): whether the
+// junctions still hold when the phases are simulated rather than collocated.
+struct LinkVerification {
+  std::string name, from, to;
+  double violation = 0;  // the largest violation of the link's bounds (infinite: `from` diverged)
+};
+std::vector<LinkVerification> verify_links(const Problem& problem, const Trajectory& solution,
+                                           const std::vector<PhaseVerification>& verification);
+
 // Local error of each segment of phase ip: re-integrated from the solution's state at the
 // segment's start under the segment's own control polynomial, compared at its points; the
 // largest |error| / (1 + max |x|) over states and points.

@@ -66,6 +66,26 @@ TEST(BurnCoastBurnThrust, TheLossToHohmannShrinksAsTheThrustGrows) {
   EXPECT_LT(delta_v[2], 1.0001 * hohmann);
 }
 
+// Every link is checked again with its first phase re-integrated (LinkVerification): on GL7's
+// mesh the junctions hold to rounding, on a coarse trapezoid mesh the coast's drift shows.
+TEST(BurnCoastBurnLinks, HoldAfterReintegrationOnlyWhereTheMeshResolvesThePhases) {
+  auto links = [](const char* transcription, int segments) {
+    SolveRequest r;
+    r.problem = "burn-coast-burn";
+    r.transcription = transcription;
+    r.segments = {segments};
+    r.solver_options.quiet = true;
+    const SolveOutcome o = solve(r);
+    EXPECT_EQ(o.result.status, SolveStatus::optimal) << transcription;
+    EXPECT_EQ(o.link_verification.size(), 3u);
+    return o.link_verification;
+  };
+  for (const auto& l : links("gauss-lobatto-7", 10)) EXPECT_LT(l.violation, 1e-10) << l.name;
+  const auto coarse = links("trapezoid", 10);
+  ASSERT_EQ(coarse[1].from, "coast");
+  EXPECT_GT(coarse[1].violation, 1e-4) << "the coast re-integrated on 10 trapezoid segments";
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryTranscription, BurnCoastBurn,
                          ::testing::Values("trapezoid", "hermite-simpson", "gauss-lobatto-7", "radau"),
                          [](const auto& info) {

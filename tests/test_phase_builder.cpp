@@ -149,3 +149,39 @@ TEST(PhaseBuilder, ContinuityWarnsOfEveryStateLeftUnlinked) {
   wrong.add(phase_with("burn", {"r", "v", "m"})).add(phase_with("coast", {"r", "v"}));
   EXPECT_THROW(wrong.link_continuity("burn", "coast", {"r", "m"}), InputError);
 }
+
+// An end value outside its state's bounds, or an empty end interval, or times that cannot be
+// ordered, is refused when the phase is added (before any solve), naming the state and both.
+TEST(PhaseBuilder, EndValuesOutsideTheStateBoundsAreRefusedBeforeSolving) {
+  auto refused = [](Phase p) -> std::string {
+    Problem pr;
+    try {
+      pr.add(std::move(p));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  Phase fine("p", dynamics);
+  fine.states(kStates).controls(kControls).time(0, 1).initial({0, 0}).final_state("x", 5, 20);
+  EXPECT_EQ(refused(fine), "");
+  Phase outside("p", dynamics);
+  outside.states(kStates).controls(kControls).time(0, 1).initial({11, 0});
+  EXPECT_EQ(
+      refused(outside),
+      "phase 'p': the initial value of state 'x' (11) is outside the state's bounds [-10, 10]; widen the "
+      "state's bounds or change the end value");
+  Phase above("p", dynamics);
+  above.states(kStates).controls(kControls).time(0, 1).final_state("v", 4, 5);
+  EXPECT_NE(
+      refused(above).find("the final value of state 'v' ([4, 5]) is outside the state's bounds [-3, 3]"),
+      std::string::npos);
+  Phase empty("p", dynamics);
+  empty.states(kStates).controls(kControls).time(0, 1).final_state("x", 2, 1);
+  EXPECT_NE(refused(empty).find("has a lower bound above its upper bound ([2, 1])"), std::string::npos);
+  Phase times("p", dynamics);
+  times.states(kStates).controls(kControls).initial_time(5, 6).final_time(1, 2);
+  EXPECT_NE(
+      refused(times).find("the initial time's lower bound (5) is above the final time's upper bound (2)"),
+      std::string::npos);
+}

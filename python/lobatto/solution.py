@@ -137,6 +137,7 @@ class Solution:
         self.largest_violations = list(j.get("largest_violations", []))
         self.parameters = np.array([_float(v) for v in j.get("parameters", [])], dtype=float)
         self.verification = dict(j.get("verification", {}))
+        self.link_verification = list(j.get("link_verification", []))
         self.summary = dict(j.get("summary", {}))
         self.phases = SolutionPhases([SolutionPhase(p) for p in j.get("phases", [])])
 
