@@ -29,6 +29,7 @@ def problem():
     p.minimize(lo.final_time("descent"))
     # The time scales as 1/sqrt(g) (v = sqrt(g) w, t = s / sqrt(g) remove g): the published value
     # at g = 9.80665, scaled.
+    p.default_segments("trapezoid", 60)  # as the compiled problem: the trapezoid needs more
     p.published_optimum(1.80160 * lo.sqrt(9.80665 / g), "Dymos brachistochrone, tf = 1.8016 s at g = 9.80665, scaled by sqrt(9.80665 / g)")
     return p
 

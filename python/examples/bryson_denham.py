@@ -20,6 +20,7 @@ def problem():
     arc.integral_cost(lambda x, u, t: 0.5 * u[0] * u[0])
     arc.segments(30)
     p.minimize(lo.integral_costs_only())
+    p.default_segments("trapezoid", 200)  # as the compiled problem: the trapezoid needs more
     p.published_optimum(4.0 / (9.0 * l), "Bryson & Ho (1975), J* = 4/(9 l)")
     return p
 

@@ -47,6 +47,7 @@ def problem():
     transfer.final_state("vr", 0)
     transfer.segments(40)
     p.maximize(lo.final_value("transfer", "r"))
+    p.default_segments("trapezoid", 100)  # as the compiled problem: the trapezoid needs more
     p.published_optimum(1.52528, "Bryson & Ho (1975), r(tf) = 1.525 (for tf = 3.32)")
     return p
 
