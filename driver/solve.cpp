@@ -209,6 +209,9 @@ SolveOutcome solve(const SolveRequest& request) {
   Problem problem = build_problem(request, &settings);
   SolveRequest r = request;
   if (r.transcription.empty()) r.transcription = info.default_transcription;
+  // The problem's own options for this back end first, so that the request's override them.
+  if (auto it = info.solver_options.find(r.solver); it != info.solver_options.end())
+    r.solver_options.values.insert(r.solver_options.values.begin(), it->second.begin(), it->second.end());
   SolveOutcome out = solve(std::move(problem), r);
   out.settings = settings;
   return out;

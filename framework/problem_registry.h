@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/library_entry.h"
@@ -36,6 +37,9 @@ struct ProblemInfo {
   std::map<std::string, std::vector<int>> default_degrees;
   // Conditions on several settings together, checked before make() with each setting's domain.
   std::vector<SettingRelation> relations = {};
+  // Options a back end gets for this problem before the user's own (which win), by back end:
+  // e.g. {{"ipopt", {{"tol", "1e-10"}}}} for a problem whose optimum the default tol leaves loose.
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> solver_options = {};
   // Set for a problem of the library of published problems (framework/library_entry.h).
   std::optional<LibraryEntry> library = {};
 };

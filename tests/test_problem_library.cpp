@@ -86,3 +86,24 @@ INSTANTIATE_TEST_SUITE_P(Published, LibraryProblem, ::testing::ValuesIn(library_
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(LibraryProblem);
 
 }  // namespace
+
+namespace {
+
+// A problem's own back-end options (ProblemInfo::solver_options: van-der-pol asks Ipopt for
+// tol = 1e-10) apply before the user's, which win.
+TEST(ProblemSolverOptions, ComeBeforeTheUsersOwn) {
+  SolveRequest r;
+  r.problem = "van-der-pol";
+  r.transcription = "hermite-simpson";
+  r.verify = false;
+  r.solver_options.quiet = true;
+  const SolveOutcome own = solve(r);
+  ASSERT_TRUE(own.result.options_in_force.count("tol"));
+  EXPECT_EQ(std::stod(own.result.options_in_force.at("tol")), 1e-10);
+  r.solver_options.values = {{"tol", "1e-7"}};
+  const SolveOutcome users = solve(r);
+  EXPECT_EQ(std::stod(users.result.options_in_force.at("tol")), 1e-7);
+  EXPECT_LT(users.result.iterations, own.result.iterations);
+}
+
+}  // namespace

@@ -39,11 +39,14 @@ ProblemInfo info() {
   i.description = "Van der Pol oscillator, Balsa-Canto et al. (2002) case 6.1 (PROPT x3(5) = 2.867259538)";
   i.make = make_van_der_pol;
   // The control leaves its bound u = -0.3 at a corner, so the schemes converge slowly, and at
-  // Ipopt's default tol (1e-8, scaled) x3(5) carries NLP errors of 1e-6 to 1e-5 on fine meshes: the
-  // default meshes are where both stay near 1e-6. The trapezoid's second order: 5e-5 on 400.
+  // Ipopt's default tol (1e-8, scaled) x3(5) carries NLP errors of 1e-6 to 1e-5 on fine meshes,
+  // more than the mesh's: this problem asks for tol = 1e-10 (docs/library/van-der-pol.md).
+  i.solver_options = {{"ipopt", {{"tol", "1e-10"}}}};
   i.default_segments = {
-      {"trapezoid", {400}}, {"hermite-simpson", {80}}, {"gauss-lobatto-7", {40}}, {"radau", {40}}};
-  i.library = LibraryEntry{.relative = 4e-6, .relative_for = {{"trapezoid", 1.5e-4}}};
+      {"trapezoid", {400}}, {"hermite-simpson", {80}}, {"gauss-lobatto-7", {80}}, {"radau", {80}}};
+  // Three times the measured errors; Hermite-Simpson's mesh error is 2.1e-6, the trapezoid's 4.7e-5.
+  i.library =
+      LibraryEntry{.relative = 3e-7, .relative_for = {{"trapezoid", 1.5e-4}, {"hermite-simpson", 6e-6}}};
   return i;
 }
 
