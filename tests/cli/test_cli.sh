@@ -35,7 +35,7 @@ grep -q "gauss-lobatto-7" "$work/out" && grep -q "orbit-raising" "$work/out" && 
   { echo "FAIL list: output lacks names"; failures=$((failures + 1)); }
 
 d=$work/bad
-check unknown-problem 2 "unknown problem 'nope'; valid: brachistochrone" -- "$LOBATTO" solve nope --out "$d"
+check unknown-problem 2 "unknown problem 'nope'; valid:" -- "$LOBATTO" solve nope --out "$d"
 check unknown-transcription 2 "unknown transcription 'simpson'; valid:" -- \
   "$LOBATTO" solve orbit-raising --transcription simpson --out "$d"
 check unknown-solver 2 "unknown solver 'snopt'; valid:" -- "$LOBATTO" solve orbit-raising --solver snopt --out "$d"
