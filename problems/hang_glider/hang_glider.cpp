@@ -32,10 +32,11 @@ struct HangGlider {
 Problem make_hang_glider(const Settings&) {
   const double x_0 = 0.0, y_0 = 1000.0, y_f = 900.0, vx_0 = 13.23, vx_f = 13.23, vy_0 = -1.288, vy_f = -1.288;
   Phase phase("glide", HangGlider{});
-  phase.states({{"x", 0.0, 2000.0, 0, 0, "m"},
-                {"y", 0.0, 2000.0, 0, 0, "m"},
-                {"vx", 0.0, 50.0, 0, 0, "m/s"},
-                {"vy", -50.0, 50.0, 0, 0, "m/s"}})
+  phase
+      .states({{"x", 0.0, 2000.0, 0, 0, "m"},
+               {"y", 0.0, 2000.0, 0, 0, "m"},
+               {"vx", 0.0, 50.0, 0, 0, "m/s"},
+               {"vy", -50.0, 50.0, 0, 0, "m/s"}})
       .controls({{"cL", 0.0, 1.4}})
       .time_unit("s")
       .initial_time(0, 0)
@@ -59,7 +60,8 @@ Problem make_hang_glider(const Settings&) {
 
 ProblemInfo info() {
   ProblemInfo i;
-  i.description = "COPS hang glider through a thermal: maximise x(tf), free tf (published 1255.05 m, nh = 100)";
+  i.description =
+      "COPS hang glider through a thermal: maximise x(tf), free tf (published 1255.05 m, nh = 100)";
   i.make = make_hang_glider;
   // The trapezoid on COPS' nh = 100, against COPS' discrete 1255.05: lobatto's auto-scaled solve
   // ends on a neighbouring discrete optimum, 1254.61 (--scaling none: 1255.0586).
