@@ -305,7 +305,10 @@ int run_bench(const std::vector<std::string>& args) {
         }
         const double med = median(wall);
         const auto pub = last.problem.published_value();
-        const double rel = pub ? std::abs(last.objective - *pub) / std::abs(*pub) : NAN;
+        // A library problem's row is compared with its reference for this transcription.
+        const auto entry = find_problem(problem).library;
+        const double ref = pub && entry ? entry->reference(tname, *pub) : pub ? *pub : NAN;
+        const double rel = pub ? std::abs(last.objective - ref) / std::abs(ref) : NAN;
         const double es = median(eval_share), ds = median(derivative_share);
         const std::string within = library_verdict(problem, tname, last);
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());

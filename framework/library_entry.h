@@ -19,13 +19,23 @@ struct LibraryEntry {
   std::map<std::string, double> relative_for = {};
   // The back ends that reach it too, each on every transcription (Ipopt always).
   std::vector<std::string> solvers = {"ipopt"};
+  // Another reference for one transcription: where the published value is discrete (one mesh of
+  // one scheme, matched by that transcription), the others are held to the converged value.
+  std::map<std::string, double> reference_for = {};
+
+  double reference(const std::string& transcription, double published) const {
+    auto it = reference_for.find(transcription);
+    return it == reference_for.end() ? published : it->second;
+  }
 
   double relative_bound(const std::string& transcription) const {
     auto it = relative_for.find(transcription);
     return it == relative_for.end() ? relative : it->second;
   }
-  bool reached(double value, double reference, const std::string& transcription) const {
-    return std::abs(value - reference) <= absolute + relative_bound(transcription) * std::abs(reference);
+  // Within the bounds of this transcription's reference (`published`, or its reference_for).
+  bool reached(double value, double published, const std::string& transcription) const {
+    const double r = reference(transcription, published);
+    return std::abs(value - r) <= absolute + relative_bound(transcription) * std::abs(r);
   }
 };
 

@@ -64,8 +64,8 @@ TEST_P(LibraryProblem, ReachesItsPublishedOptimumFromItsDefaultGuess) {
   const SolveOutcome o = solve(r);
   ASSERT_EQ(o.result.status, SolveStatus::optimal) << o.result.message;
   ASSERT_TRUE(o.problem.published_value());
-  const double reference = *o.problem.published_value();
   const LibraryEntry entry = *find_problem(c.problem).library;
+  const double reference = entry.reference(c.transcription, *o.problem.published_value());
   std::printf("%s %s %s: %.10g vs %.10g (error %.2e), %d iterations\n", c.problem.c_str(),
               c.transcription.c_str(), c.solver.c_str(), o.objective, reference, o.objective - reference,
               o.result.iterations);

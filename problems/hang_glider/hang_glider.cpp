@@ -64,13 +64,17 @@ ProblemInfo info() {
       "COPS hang glider through a thermal: maximise x(tf), free tf (published 1255.05 m, nh = 100)";
   i.make = make_hang_glider;
   // The trapezoid on COPS' nh = 100, against COPS' discrete 1255.05: lobatto's auto-scaled solve
-  // ends on a neighbouring discrete optimum, 1254.61 (--scaling none: 1255.0586).
-  // The others converge to 1247.99, 5.6e-3 below the discrete value: their bound is that offset
-  // plus ~0.5 m. Coarser meshes find spurious optima (hermite-simpson 50: 1491.6, gauss-lobatto-7
-  // 30: 1313.2, 15: x on its bound 2000).
+  // ends on a neighbouring discrete optimum, 1254.61 (--scaling none: 1255.0586). The others
+  // are held to the converged 1247.9876 (docs/library/hang-glider.md), about 3x their errors.
+  // Coarser meshes find spurious optima (hermite-simpson 50: 1491.6, gauss-lobatto-7 30: 1313.2,
+  // 15: x on its bound 2000).
   i.default_segments = {
       {"trapezoid", {100}}, {"hermite-simpson", {100}}, {"gauss-lobatto-7", {60}}, {"radau", {30}}};
-  i.library = LibraryEntry{.relative = 6e-3, .relative_for = {{"trapezoid", 1e-3}}};
+  i.library = LibraryEntry{
+      .relative = 6e-6,
+      .relative_for = {{"trapezoid", 1e-3}, {"hermite-simpson", 2e-3}, {"gauss-lobatto-7", 1e-6}},
+      .reference_for = {
+          {"hermite-simpson", 1247.9876}, {"gauss-lobatto-7", 1247.9876}, {"radau", 1247.9876}}};
   return i;
 }
 
