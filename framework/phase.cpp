@@ -134,6 +134,16 @@ Phase& Phase::final_state(const std::string& state, double lower, double upper) 
   return *this;
 }
 
+Phase& Phase::initial_control(const std::string& control, double lower, double upper) {
+  control_end_bounds_.push_back({false, control, lower, upper});
+  return *this;
+}
+
+Phase& Phase::final_control(const std::string& control, double lower, double upper) {
+  control_end_bounds_.push_back({true, control, lower, upper});
+  return *this;
+}
+
 Phase& Phase::default_mesh_scale(double k) {
   if (!(k > 0) || !std::isfinite(k))
     throw InputError("phase '" + name_ + "': the default mesh scale must be a positive number, got " +
@@ -281,6 +291,23 @@ void Phase::check_end_bounds() const {
                          interval_text(s.lower, s.upper) +
                          "; widen the state's bounds or change the end value");
     }
+  }
+  for (const ControlEndBound& b : control_end_bounds_) {
+    std::string what = "phase '";
+    what.append(name_).append("': ").append(b.final ? "final_control" : "initial_control").append("('");
+    what.append(b.control).append("') ");
+    const auto it = std::find_if(controls_.begin(), controls_.end(),
+                                 [&](const VariableSpec& c) { return c.name == b.control; });
+    if (it == controls_.end()) {
+      std::string valid;
+      for (const auto& c : controls_) valid.append(valid.empty() ? "" : ", ").append(c.name);
+      throw InputError(what +
+                       "names no control of the phase; controls are: " + (valid.empty() ? "none" : valid));
+    }
+    if (b.lower > b.upper) throw InputError(what + "has a lower bound above its upper bound");
+    if (b.lower > it->upper || b.upper < it->lower)
+      throw InputError(what + "(" + interval_text(b.lower, b.upper) + ") is outside the control's bounds " +
+                       interval_text(it->lower, it->upper));
   }
   if (t0_.lower > tf_.upper)
     throw InputError("phase '" + name_ + "': the initial time's lower bound (" +

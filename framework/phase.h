@@ -76,6 +76,23 @@ class Phase {
   Phase& initial_state(const std::string& state, double lower, double upper);
   Phase& final_state(const std::string& state, double value) { return final_state(state, value, value); }
   Phase& final_state(const std::string& state, double lower, double upper);
+  // Bounds on a control at the phase's first or last point (within its own bounds): a force
+  // that must end at zero, a throttle that starts full. With Radau the first point's control is
+  // the first segment's polynomial there.
+  Phase& initial_control(const std::string& control, double value) {
+    return initial_control(control, value, value);
+  }
+  Phase& initial_control(const std::string& control, double lower, double upper);
+  Phase& final_control(const std::string& control, double value) {
+    return final_control(control, value, value);
+  }
+  Phase& final_control(const std::string& control, double lower, double upper);
+  struct ControlEndBound {
+    bool final;
+    std::string control;
+    double lower, upper;
+  };
+  const std::vector<ControlEndBound>& control_end_bounds() const { return control_end_bounds_; }
 
   // lower <= g(x, t) <= upper at the initial / final point; g may also take (x, t, p).
   template <class G>
@@ -229,6 +246,7 @@ class Phase {
   double common_scale_ = 1.0, common_offset_ = 0.0;
   std::vector<Output> outputs_;
   std::optional<PhaseTrajectory> guess_;
+  std::vector<ControlEndBound> control_end_bounds_;
 };
 
 // ----- implementation of the templates -----

@@ -206,8 +206,12 @@ void CollocationNlp::add_phase(int ip) {
     // row (add_start_control_blocks); the bounds hold where the control is a variable of its own.
     const bool tied = k == 0 && !L.scheme(0).collocates_start;
     for (int r = 0; r < L.nu; ++r) {
-      x_lower.push_back(tied ? -kInf : us[r].lower);
-      x_upper.push_back(tied ? kInf : us[r].upper);
+      double lo = tied ? -kInf : us[r].lower, hi = tied ? kInf : us[r].upper;
+      for (const auto& b : ph.control_end_bounds())  // Phase::initial_control / final_control
+        if (b.control == us[r].name && ((!b.final && k == 0) || (b.final && k == L.npts - 1)))
+          lo = std::max(lo, b.lower), hi = std::min(hi, b.upper);
+      x_lower.push_back(lo);
+      x_upper.push_back(hi);
       var_names_.push_back(ph.name() + ": " + us[r].name + " at point " + std::to_string(k));
     }
   }
