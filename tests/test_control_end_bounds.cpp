@@ -6,6 +6,7 @@
 
 #include "driver/solve.h"
 #include "framework/errors.h"
+#include "tests/test_support.h"
 
 using namespace lobatto;
 
@@ -30,15 +31,7 @@ TEST(ControlEndBounds, TheCartPolesForceEndsAtZeroOnEveryTranscription) {
 }
 
 TEST(ControlEndBounds, AreCheckedWhenThePhaseIsAdded) {
-  auto added = [](Phase p) -> std::string {
-    Problem pr;
-    try {
-      pr.add(std::move(p));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto added = test::error_adding;
   auto phase = [] {
     Phase p("arc", [](const auto* x, const auto* u, const auto&, auto* dx) { dx[0] = u[0] + 0 * x[0]; });
     p.states({{"x", -1, 1}}).controls({{"u", -2, 2}}).time(0, 1);

@@ -9,6 +9,7 @@
 #include "framework/errors.h"
 #include "framework/phase.h"
 #include "framework/problem.h"
+#include "tests/test_support.h"
 
 using namespace lobatto;
 
@@ -153,15 +154,7 @@ TEST(PhaseBuilder, ContinuityWarnsOfEveryStateLeftUnlinked) {
 // An end value outside its state's bounds, or an empty end interval, or times that cannot be
 // ordered, is refused when the phase is added (before any solve), naming the state and both.
 TEST(PhaseBuilder, EndValuesOutsideTheStateBoundsAreRefusedBeforeSolving) {
-  auto refused = [](Phase p) -> std::string {
-    Problem pr;
-    try {
-      pr.add(std::move(p));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  };
+  const auto refused = test::error_adding;
   Phase fine("p", dynamics);
   fine.states(kStates).controls(kControls).time(0, 1).initial({0, 0}).final_state("x", 5, 20);
   EXPECT_EQ(refused(fine), "");

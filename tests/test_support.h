@@ -1,6 +1,9 @@
 // Helpers shared by the tests: solve a problem built in code with a named transcription.
 #pragma once
 
+#include <string>
+
+#include "framework/errors.h"
 #include "framework/solve.h"
 
 namespace lobatto::test {
@@ -18,6 +21,17 @@ struct TwoBody {
     dx[3] = -x[1] / r3;
   }
 };
+
+// The message of the InputError that adding the phase to a problem raises; "" when accepted.
+inline std::string error_adding(Phase phase) {
+  Problem problem;
+  try {
+    problem.add(std::move(phase));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 inline SolveOutcome solve_with(const Problem& p, const std::string& transcription, bool verify = false,
                                std::vector<std::pair<std::string, std::string>> options = {}) {
