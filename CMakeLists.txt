@@ -81,6 +81,7 @@ lobatto_layer(lobatto_transcriptions
   transcriptions/collocation_scheme.cpp
   transcriptions/internal/collocation_assembly.cpp
   transcriptions/internal/collocation_structure.cpp
+  transcriptions/internal/control_rows.cpp
   transcriptions/internal/endpoint_blocks.cpp
   transcriptions/internal/phase_layout.cpp
   transcriptions/internal/point_evaluation.cpp

@@ -309,6 +309,22 @@ void Phase::check_end_bounds() const {
       throw InputError(what + "(" + interval_text(b.lower, b.upper) + ") is outside the control's bounds " +
                        interval_text(it->lower, it->upper));
   }
+  for (const auto* list : {&integrals_, &end_points_})
+    for (const Deferred& d : *list)
+      if (!(d.lower <= d.upper))
+        throw InputError("phase '" + name_ + "': constraint '" + d.name + "' has bounds " +
+                         interval_text(d.lower, d.upper) + ": the lower bound must not be above the upper");
+  for (const ControlSmoothness& c : control_smoothness_) {
+    std::string what = "phase '";
+    what.append(name_).append("': control_rate/control_continuity('").append(c.control).append("') ");
+    if (std::none_of(controls_.begin(), controls_.end(),
+                     [&](const VariableSpec& v) { return v.name == c.control; })) {
+      std::string valid;
+      for (const auto& v : controls_) valid.append(valid.empty() ? "" : ", ").append(v.name);
+      throw InputError(what +
+                       "names no control of the phase; controls are: " + (valid.empty() ? "none" : valid));
+    }
+  }
   if (t0_.lower > tf_.upper)
     throw InputError("phase '" + name_ + "': the initial time's lower bound (" +
                      interval_text(t0_.lower, t0_.lower) + ") is above the final time's upper bound (" +
@@ -357,6 +373,59 @@ std::vector<Phase::BoundaryPiece> Phase::boundary_constraints(int np) const {
   for (const auto& d : boundary_)
     r.push_back({d.name, d.make(num_states(), num_controls(), np), d.lower, d.upper, d.ends});
   return r;
+}
+
+std::vector<Phase::BoundaryPiece> Phase::end_point_constraints(int np) const {
+  std::vector<BoundaryPiece> r;
+  for (const auto& d : end_points_)
+    r.push_back({d.name, d.make(num_states(), num_controls(), np), d.lower, d.upper, d.ends});
+  return r;
+}
+
+std::vector<Phase::PointPiece> Phase::integral_constraints(int np) const {
+  std::vector<PointPiece> r;
+  for (const auto& d : integrals_)
+    r.push_back({d.name, d.make(num_states(), num_controls(), np), {d.lower}, {d.upper}});
+  return r;
+}
+
+Phase& Phase::integral_constraint(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  integrals_.push_back({name, std::move(g.make), lower, upper});
+  return *this;
+}
+
+Phase& Phase::initial_point(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  end_points_.push_back({name, std::move(g.make), lower, upper, Ends::initial});
+  return *this;
+}
+
+Phase& Phase::final_point(const std::string& name, PrebuiltFunction g, double lower, double upper) {
+  end_points_.push_back({name, std::move(g.make), lower, upper, Ends::final});
+  return *this;
+}
+
+Phase::ControlSmoothness& Phase::smoothness_of(const std::string& control) {
+  for (auto& c : control_smoothness_)
+    if (c.control == control) return c;
+  control_smoothness_.push_back({control});
+  return control_smoothness_.back();
+}
+
+Phase& Phase::control_rate(const std::string& control, double lower, double upper) {
+  if (!(lower <= upper) || lower == kInf || upper == -kInf)
+    throw InputError("phase '" + name_ + "': control_rate('" + control + "', " + interval_text(lower, upper) +
+                     "): the bounds must satisfy lower <= upper, with room between them");
+  ControlSmoothness& c = smoothness_of(control);
+  c.rate_lower = lower;
+  c.rate_upper = upper;
+  return *this;
+}
+
+Phase& Phase::control_continuity(const std::string& control, bool rate) {
+  ControlSmoothness& c = smoothness_of(control);
+  c.continuous = true;
+  c.rate_continuous = c.rate_continuous || rate;
+  return *this;
 }
 
 Phase::Phase(std::string name, PrebuiltFunction dynamics)

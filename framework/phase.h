@@ -114,6 +114,33 @@ class Phase {
   Phase& integral_cost(L l);
   Phase& path(const std::string& name, PrebuiltFunction g, double lower, double upper);
   Phase& integral_cost(PrebuiltFunction l);
+  // lower <= the integral of g(x, u, t) (or g(x, u, p, t)) over the phase <= upper: an
+  // isoperimetric constraint, taken with the transcription's quadrature (the integral cost's).
+  template <class G>
+  Phase& integral_constraint(const std::string& name, G g, double lower, double upper);
+  Phase& integral_constraint(const std::string& name, PrebuiltFunction g, double lower, double upper);
+  // lower <= g(x, u, t) <= upper (or g(x, u, p, t)), g as a path constraint's, at the phase's
+  // first or last point only: an end condition or an end value that reads the controls.
+  template <class G>
+  Phase& initial_point(const std::string& name, G g, double lower, double upper);
+  template <class G>
+  Phase& final_point(const std::string& name, G g, double lower, double upper);
+  Phase& initial_point(const std::string& name, PrebuiltFunction g, double lower, double upper);
+  Phase& final_point(const std::string& name, PrebuiltFunction g, double lower, double upper);
+
+  // lower <= du/dt <= upper for a control, at every point of every segment: the rate of the
+  // segment's control interpolant (the one dense output samples).
+  Phase& control_rate(const std::string& control, double lower, double upper);
+  // The control's interpolants meet where segments meet, and with `rate` their rates too. The
+  // fixed schemes' interpolants share the point between segments, so they always meet; Radau's
+  // are separate polynomials through each segment's Radau points unless this ties them.
+  Phase& control_continuity(const std::string& control, bool rate = false);
+  struct ControlSmoothness {
+    std::string control;
+    double rate_lower = -kInf, rate_upper = kInf;
+    bool continuous = false, rate_continuous = false;
+  };
+  const std::vector<ControlSmoothness>& control_smoothness() const { return control_smoothness_; }
 
   // n segments: uniform, or distributed by the grading when one is set.
   Phase& segments(int n);
@@ -205,6 +232,9 @@ class Phase {
     Ends ends;
   };
   std::vector<BoundaryPiece> boundary_constraints(int np) const;
+  // initial_point() and final_point(): functions of a point's z = [x, u, p, t], ends initial or final.
+  std::vector<BoundaryPiece> end_point_constraints(int np) const;
+  std::vector<PointPiece> integral_constraints(int np) const;
 
  private:
   void resize_bounds();
@@ -235,7 +265,8 @@ class Phase {
   double t0_guess_ = kFree, tf_guess_ = kFree;
   double time_period_ = 0.0;
   std::vector<double> x0_lower_, x0_upper_, xf_lower_, xf_upper_;
-  std::vector<Deferred> path_, boundary_;
+  ControlSmoothness& smoothness_of(const std::string& control);
+  std::vector<Deferred> path_, boundary_, end_points_, integrals_;
   FunctionFactory integrand_;
   std::vector<double> mesh_ = std::vector<double>(10, 0.1);
   std::function<double(double)> grading_;
@@ -247,6 +278,7 @@ class Phase {
   std::vector<Output> outputs_;
   std::optional<PhaseTrajectory> guess_;
   std::vector<ControlEndBound> control_end_bounds_;
+  std::vector<ControlSmoothness> control_smoothness_;
 };
 
 // ----- implementation of the templates -----
@@ -355,37 +387,83 @@ Phase::Phase(std::string name, Dynamics dynamics) : name_(std::move(name)) {
     };
 }
 
+namespace detail {
+template <class G>
+inline constexpr bool point_callable = point_with_p<G> || point_without_p<G>;
+template <class G>
+constexpr bool point_function_ok() {
+  if constexpr (point_callable<G>)
+    return point_returns_scalar<G>();
+  else
+    return false;
+}
+// A scalar function g(x, u, t) or g(x, u, p, t) of a point's z = [x, u, p, t].
+template <class G>
+FunctionFactory point_function(G g) {
+  return [g](int nx, int nu, int np) {
+    auto f = [g, nx, nu, np](const auto* z, auto* out) {
+      out[0] = call_point(g, z, z + nx, z + nx + nu, z[nx + nu + np]);
+    };
+    return make_autodiff(f, nx + nu + np + 1, 1);
+  };
+}
+}  // namespace detail
+
 template <class G>
 Phase& Phase::path(const std::string& name, G g, double lower, double upper) {
-  constexpr bool callable = detail::point_with_p<G> || detail::point_without_p<G>;
-  static_assert(callable, "a path constraint takes (x, u, t) or (x, u, p, t) and returns its value");
-  static_assert(!callable || detail::point_returns_scalar<G>(),
+  static_assert(detail::point_callable<G>,
+                "a path constraint takes (x, u, t) or (x, u, p, t) and returns its value");
+  static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
                 "a path constraint must return its value, one scalar");
-  if constexpr (callable && detail::point_returns_scalar<G>())
-    path_.push_back({name,
-                     [g](int nx, int nu, int np) {
-                       auto f = [g, nx, nu, np](const auto* z, auto* out) {
-                         out[0] = detail::call_point(g, z, z + nx, z + nx + nu, z[nx + nu + np]);
-                       };
-                       return make_autodiff(f, nx + nu + np + 1, 1);
-                     },
-                     lower, upper});
+  if constexpr (detail::point_function_ok<G>())
+    path_.push_back({name, detail::point_function(g), lower, upper});
   return *this;
 }
 
 template <class L>
 Phase& Phase::integral_cost(L l) {
-  constexpr bool callable = detail::point_with_p<L> || detail::point_without_p<L>;
-  static_assert(callable, "an integral cost takes (x, u, t) or (x, u, p, t) and returns the integrand");
-  static_assert(!callable || detail::point_returns_scalar<L>(),
+  static_assert(detail::point_callable<L>,
+                "an integral cost takes (x, u, t) or (x, u, p, t) and returns the integrand");
+  static_assert(!detail::point_callable<L> || detail::point_returns_scalar<L>(),
                 "an integral cost must return the integrand, one scalar");
-  if constexpr (callable && detail::point_returns_scalar<L>())
-    integrand_ = [l](int nx, int nu, int np) {
-      auto f = [l, nx, nu, np](const auto* z, auto* out) {
-        out[0] = detail::call_point(l, z, z + nx, z + nx + nu, z[nx + nu + np]);
-      };
-      return make_autodiff(f, nx + nu + np + 1, 1);
-    };
+  if constexpr (detail::point_function_ok<L>()) integrand_ = detail::point_function(l);
+  return *this;
+}
+
+template <class G>
+Phase& Phase::integral_constraint(const std::string& name, G g, double lower, double upper) {
+  static_assert(
+      detail::point_callable<G>,
+      "integral_constraint(name, g, lower, upper): g takes (x, u, t) or (x, u, p, t) and returns the "
+      "integrand");
+  static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
+                "integral_constraint(name, g, lower, upper): g must return the integrand, one scalar");
+  if constexpr (detail::point_function_ok<G>())
+    integrals_.push_back({name, detail::point_function(g), lower, upper});
+  return *this;
+}
+
+template <class G>
+Phase& Phase::initial_point(const std::string& name, G g, double lower, double upper) {
+  static_assert(
+      detail::point_callable<G>,
+      "initial_point(name, g, lower, upper): g takes (x, u, t) or (x, u, p, t) and returns its value");
+  static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
+                "initial_point(name, g, lower, upper): g must return its value, one scalar");
+  if constexpr (detail::point_function_ok<G>())
+    end_points_.push_back({name, detail::point_function(g), lower, upper, Ends::initial});
+  return *this;
+}
+
+template <class G>
+Phase& Phase::final_point(const std::string& name, G g, double lower, double upper) {
+  static_assert(
+      detail::point_callable<G>,
+      "final_point(name, g, lower, upper): g takes (x, u, t) or (x, u, p, t) and returns its value");
+  static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
+                "final_point(name, g, lower, upper): g must return its value, one scalar");
+  if constexpr (detail::point_function_ok<G>())
+    end_points_.push_back({name, detail::point_function(g), lower, upper, Ends::final});
   return *this;
 }
 

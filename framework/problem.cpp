@@ -74,6 +74,33 @@ Problem& Problem::link_continuity(const std::string& from, const std::string& to
   return link_state_pairs(from, to, std::move(pairs));
 }
 
+Problem& Problem::link_controls(const std::string& from, const std::string& to,
+                                const std::vector<std::string>& controls) {
+  const Phase& a = phases_.at(phase_index(from));
+  const Phase& b = phases_.at(phase_index(to));
+  auto index = [&](const Phase& p, const std::string& name) {
+    const auto names = p.control_names();
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it != names.end()) return static_cast<int>(it - names.begin());
+    std::string valid;
+    for (const auto& n : names) valid.append(valid.empty() ? "" : ", ").append(n);
+    throw InputError("link_controls(" + from + ", " + to + "): phase '" + p.name() + "' has no control '" +
+                     name + "'; its controls are: " + (valid.empty() ? "none" : valid));
+  };
+  ControlLink link{from, to, {}};
+  if (controls.empty()) {
+    for (const auto& name : a.control_names())
+      for (const auto& other : b.control_names())
+        if (name == other) link.controls.push_back({index(a, name), index(b, name)});
+    if (link.controls.empty())
+      throw InputError("link_controls(" + from + ", " + to +
+                       "): the phases have no control of the same name");
+  }
+  for (const auto& name : controls) link.controls.push_back({index(a, name), index(b, name)});
+  control_links_.push_back(std::move(link));
+  return *this;
+}
+
 Problem& Problem::minimize(Objective o) {
   objective_ = std::move(o);
   sign_ = 1.0;
@@ -128,12 +155,19 @@ EndpointLayout Problem::endpoint_layout() const {
   }
   l.parameter_offset = off;
   l.parameters = static_cast<int>(parameters_.size());
-  l.width = off + l.parameters;
+  off += l.parameters;
+  for (const auto& p : phases_) {
+    l.control_offsets.push_back(off);
+    l.control_sizes.push_back(p.num_controls());
+    off += 2 * p.num_controls();
+  }
+  l.width = off;
   return l;
 }
 
 EndpointMap EndpointMap::all(const EndpointLayout& layout) {
   EndpointMap m;
+  m.phases_ = static_cast<int>(layout.offsets.size());
   for (size_t i = 0; i < layout.offsets.size(); ++i) {
     const int o = layout.offsets[i], n = layout.sizes[i];
     m.start_.insert(m.start_.end(), {o, o + n, o + n + 1, o + 2 * n + 1});
@@ -141,13 +175,25 @@ EndpointMap EndpointMap::all(const EndpointLayout& layout) {
   }
   m.start_.push_back(layout.parameter_offset);
   m.size_.push_back(layout.parameters);
+  for (size_t i = 0; i < layout.control_offsets.size(); ++i) {
+    const int o = layout.control_offsets[i], n = layout.control_sizes[i];
+    m.start_.insert(m.start_.end(), {o, o + n});
+    m.size_.insert(m.size_.end(), {n, n});
+  }
   return m;
 }
 
 int EndpointMap::block_index(int phase, Block b) const {
-  if (phase < 0 || 4 * phase + 4 >= num_blocks())
+  if (phase < 0 || phase >= phases_)
     throw std::logic_error("an objective asked for the endpoints of phase " + std::to_string(phase) + " of " +
-                           std::to_string((num_blocks() - 1) / 4));
+                           std::to_string(phases_));
+  if (b == initial_control || b == final_control) {
+    const int k = 4 * phases_ + 1 + 2 * phase + (b == final_control ? 1 : 0);
+    if (k >= num_blocks())
+      throw std::logic_error("an objective asked for the controls of phase " + std::to_string(phase) +
+                             ", which its endpoint layout does not have");
+    return k;
+  }
   return 4 * phase + static_cast<int>(b);
 }
 
@@ -155,7 +201,8 @@ int EndpointMap::at(int phase, Block b) const {
   const int k = block_index(phase, b);
   if (touched) (*touched)[k] = true;
   if (start_[k] < 0) {
-    static const char* names[] = {"initial state", "initial time", "final state", "final time"};
+    static const char* names[] = {"initial state", "initial time",    "final state",
+                                  "final time",    "initial control", "final control"};
     throw std::logic_error(std::string("the objective read the ") + names[b] + " of phase " +
                            std::to_string(phase) +
                            ", which it did not read when the problem was transcribed: an endpoint objective "
@@ -165,7 +212,7 @@ int EndpointMap::at(int phase, Block b) const {
 }
 
 int EndpointMap::parameters_at() const {
-  const int k = num_blocks() - 1;
+  const int k = 4 * phases_;
   if (touched) (*touched)[k] = true;
   if (start_[k] < 0)
     throw std::logic_error(
@@ -176,6 +223,7 @@ int EndpointMap::parameters_at() const {
 
 EndpointMap EndpointMap::restricted(const std::vector<bool>& keep, std::vector<int>& positions) const {
   EndpointMap m;
+  m.phases_ = phases_;
   positions.clear();
   for (int k = 0; k < num_blocks(); ++k) {
     m.size_.push_back(size_[k]);

@@ -17,10 +17,12 @@ namespace lobatto {
 
 class Problem;
 
-// Layout of the objective's input: per phase [x0, t0, xf, tf], then the parameters.
+// Layout of the objective's input: per phase [x0, t0, xf, tf], then the parameters, then per
+// phase [u0, uf] (its controls at its first and last point).
 struct EndpointLayout {
   std::vector<int> offsets, sizes;
   int parameter_offset = 0, parameters = 0, width = 0;
+  std::vector<int> control_offsets, control_sizes;
 };
 
 // Where each endpoint block (a phase's initial state, initial time, final state, final time; the
@@ -29,7 +31,7 @@ struct EndpointLayout {
 // set, records the blocks read instead.
 class EndpointMap {
  public:
-  enum Block { initial_state, initial_time, final_state, final_time };
+  enum Block { initial_state, initial_time, final_state, final_time, initial_control, final_control };
   static EndpointMap all(const EndpointLayout& layout);
   int at(int phase, Block b) const;
   int parameters_at() const;
@@ -41,7 +43,8 @@ class EndpointMap {
 
  private:
   int block_index(int phase, Block b) const;
-  std::vector<int> start_, size_;  // per block: 4 per phase, then the parameters
+  int phases_ = 0;
+  std::vector<int> start_, size_;  // per block: 4 per phase, the parameters, then 2 per phase
 };
 
 // The endpoint variables of every phase, as the objective sees them.
@@ -54,6 +57,9 @@ struct Endpoints {
   const T* final_state(int i) const { return z + map->at(i, EndpointMap::final_state); }
   const T& final_time(int i) const { return z[map->at(i, EndpointMap::final_time)]; }
   const T* parameters() const { return z + map->parameters_at(); }
+  // The controls at phase i's first and last point.
+  const T* initial_control(int i) const { return z + map->at(i, EndpointMap::initial_control); }
+  const T* final_control(int i) const { return z + map->at(i, EndpointMap::final_control); }
 };
 
 // The Mayer part of an objective as transcriptions use it: a function of the layout's entries
@@ -144,6 +150,15 @@ class Problem {
   Problem& link_continuity(const std::string& from, const std::string& to);
   Problem& link_continuity(const std::string& from, const std::string& to,
                            const std::vector<std::string>& states);
+  // Equal controls across the junction (from's last point, to's first): the controls both phases
+  // have by name, or the named ones, each of which both phases must have.
+  Problem& link_controls(const std::string& from, const std::string& to,
+                         const std::vector<std::string>& controls = {});
+  struct ControlLink {
+    std::string from, to;
+    std::vector<std::pair<int, int>> controls;  // (from's, to's)
+  };
+  const std::vector<ControlLink>& control_links() const { return control_links_; }
   // What the problem's builder noticed that may be a mistake (printed before a solve).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
@@ -190,6 +205,7 @@ class Problem {
   std::vector<Phase> phases_;
   std::vector<Parameter> parameters_;
   std::vector<Linkage> linkages_;
+  std::vector<ControlLink> control_links_;
   std::vector<std::string> warnings_;
   Objective objective_ = integral_costs_only();
   double sign_ = 1.0;

@@ -67,7 +67,7 @@ std::string at(const std::string& path, size_t k) { return path + "[" + std::to_
 // ----- graphs -----
 
 struct Leaf {
-  enum Kind { constant, setting, state, control, time, parameter, x0, t0, xf, tf } kind = constant;
+  enum Kind { constant, setting, state, control, time, parameter, x0, t0, xf, tf, u0, uf } kind = constant;
   int index = -1, phase = -1;
   double value = 0;
   std::string name;  // a setting's
@@ -116,7 +116,7 @@ const char* may_read(Context::Kind k) {
     case Context::link:
       return "xf and tf of the 'from' phase, x0 and t0 of the 'to' phase, p (and constants, settings)";
     case Context::objective:
-      return "x0, t0, xf, tf of any phase, p (and constants, settings)";
+      return "x0, t0, xf, tf, u0, uf of any phase, p (and constants, settings)";
   }
   return "";
 }
@@ -170,6 +170,17 @@ Leaf parse_leaf(const json& n, const std::string& path, const Context& c, const 
   }
   const bool point = op == "x" || op == "u" || op == "t";
   const bool start = op == "x0" || op == "t0", end = op == "xf" || op == "tf";
+  if (op == "u0" || op == "uf") {  // a control at a phase's end: objectives only
+    if (c.kind != Context::objective) refuse("reads an end's control, which only the objective may");
+    l.kind = op == "u0" ? Leaf::u0 : Leaf::uf;
+    l.index = index_arg(1);
+    l.phase = phase_arg(2, -1);
+    if (l.index >= s.nu[l.phase])
+      fail(path, "control " + std::to_string(l.index) + " is out of range (phase '" + s.phases[l.phase] +
+                     "' has " + std::to_string(s.nu[l.phase]) + ")");
+    if (n.size() > 3) fail(path, "too many arguments for '" + op + "'");
+    return l;
+  }
   if (!point && !start && !end) fail(path, "unknown operation '" + op + "'");
   if (point) {
     if (c.kind != Context::point) refuse("reads a point's value");
@@ -357,7 +368,20 @@ struct PhaseF {
   std::optional<std::array<Num, 3>> t0, tf;
   std::vector<Num> x0l, x0u, xfl, xfu;
   GraphPtr dynamics, integrand;
-  std::vector<PieceF> path, boundary;
+  std::vector<PieceF> path, boundary, integrals, end_points;
+  struct SmoothnessF {
+    std::string control;
+    bool rate = false;  // rate bounds given
+    Num rate_lower, rate_upper;
+    bool continuous = false, rate_continuous = false;
+  };
+  std::vector<SmoothnessF> smoothness;
+  struct ControlEndF {
+    std::string control;
+    bool final = false;
+    Num lower, upper;
+  };
+  std::vector<ControlEndF> control_ends;
   int segments = 0;
   std::vector<double> mesh;
   std::vector<int> degrees;  // radau: one for every segment, or one per segment
@@ -390,6 +414,11 @@ struct FileProblem {
     std::optional<std::vector<std::string>> states;  // none: every state the phases share
   };
   std::vector<ContinuityF> continuity;
+  struct ControlLinkF {
+    int from = 0, to = 0;
+    std::vector<std::string> controls;  // none: every control the phases share
+  };
+  std::vector<ControlLinkF> control_links;
   bool maximize = false;
   GraphPtr mayer;
   std::string objective_description;
@@ -451,6 +480,65 @@ void parse_phase_functions(const json& j, const std::string& path, int i, FilePr
       c.lower = num_or_null(a[k], "lower", p, s);
       c.upper = num_or_null(a[k], "upper", p, s);
       ph.path.push_back(std::move(c));
+    }
+  }
+  for (const char* key : {"integral_constraints", "end_points"}) {
+    if (!present(j, key)) continue;
+    const bool integral = std::string(key) == "integral_constraints";
+    const json& a = array(j[key], path + "." + key);
+    for (size_t k = 0; k < a.size(); ++k) {
+      const std::string p = at(path + "." + key, k);
+      PieceF c;
+      c.name = text(member(a[k], "name", p), p + ".name");
+      if (!integral) {
+        const std::string ends = text(member(a[k], "ends", p), p + ".ends");
+        if (ends != "initial" && ends != "final")
+          fail(p + ".ends", "must be initial or final, got '" + ends + "'");
+        c.ends = ends == "initial" ? Phase::Ends::initial : Phase::Ends::final;
+      }
+      c.fn = parse_graph(
+          member(a[k], "function", p), p + ".function",
+          {Context::point, i, -1, -1,
+           who + (integral ? " integral constraint '" : " end-point constraint '") + c.name + "'"},
+          s, 1);
+      c.lower = num_or_null(a[k], "lower", p, s);
+      c.upper = num_or_null(a[k], "upper", p, s);
+      (integral ? ph.integrals : ph.end_points).push_back(std::move(c));
+    }
+  }
+  if (present(j, "control_ends")) {
+    const json& a = array(j["control_ends"], path + ".control_ends");
+    for (size_t k = 0; k < a.size(); ++k) {
+      const std::string p = at(path + ".control_ends", k);
+      PhaseF::ControlEndF c;
+      c.control = text(member(a[k], "control", p), p + ".control");
+      const std::string ends = text(member(a[k], "ends", p), p + ".ends");
+      if (ends != "initial" && ends != "final")
+        fail(p + ".ends", "must be initial or final, got '" + ends + "'");
+      c.final = ends == "final";
+      c.lower = num_or_null(a[k], "lower", p, s);
+      c.upper = num_or_null(a[k], "upper", p, s);
+      ph.control_ends.push_back(std::move(c));
+    }
+  }
+  if (present(j, "control_smoothness")) {
+    const json& a = array(j["control_smoothness"], path + ".control_smoothness");
+    for (size_t k = 0; k < a.size(); ++k) {
+      const std::string p = at(path + ".control_smoothness", k);
+      PhaseF::SmoothnessF c;
+      c.control = text(member(a[k], "control", p), p + ".control");
+      const auto flag = [&](const char* name) {
+        if (!present(a[k], name)) return false;
+        if (!a[k][name].is_boolean())
+          fail(p + "." + name, "must be true or false, got " + kind_of(a[k][name]));
+        return a[k][name].get<bool>();
+      };
+      c.rate = present(a[k], "rate_lower") || present(a[k], "rate_upper");
+      c.rate_lower = num_or_null(a[k], "rate_lower", p, s);
+      c.rate_upper = num_or_null(a[k], "rate_upper", p, s);
+      c.continuous = flag("continuous");
+      c.rate_continuous = flag("rate_continuous");
+      ph.smoothness.push_back(std::move(c));
     }
   }
   if (present(j, "boundary")) {
@@ -673,6 +761,21 @@ FileProblem parse_problem(const json& doc, ProblemInfo& info) {
       f.continuity.push_back(std::move(c));
     }
   }
+  if (present(doc, "control_links")) {
+    const json& a = array(doc["control_links"], "control_links");
+    for (size_t k = 0; k < a.size(); ++k) {
+      const std::string p = at("control_links", k);
+      FileProblem::ControlLinkF c;
+      c.from = phase_by_name(member(a[k], "from", p), p + ".from", s);
+      c.to = phase_by_name(member(a[k], "to", p), p + ".to", s);
+      if (present(a[k], "controls")) {
+        const json& names = array(a[k]["controls"], p + ".controls");
+        for (size_t i = 0; i < names.size(); ++i)
+          c.controls.push_back(text(names[i], at(p + ".controls", i)));
+      }
+      f.control_links.push_back(std::move(c));
+    }
+  }
   const json& obj = member(doc, "objective", "document");
   const std::string sense = text(member(obj, "sense", "objective"), "objective.sense");
   if (sense != "minimize" && sense != "maximize")
@@ -774,6 +877,9 @@ Objective objective(const FileProblem& f, const Settings& settings) {
   o.make = [g, values](const Problem&, const EndpointLayout& layout) {
     auto position_in_layout = [&](const Leaf& l) {
       if (l.kind == Leaf::parameter) return layout.parameter_offset + l.index;
+      if (l.kind == Leaf::u0) return layout.control_offsets.at(l.phase) + l.index;
+      if (l.kind == Leaf::uf)
+        return layout.control_offsets.at(l.phase) + layout.control_sizes.at(l.phase) + l.index;
       const int off = layout.offsets.at(l.phase), nx = layout.sizes.at(l.phase);
       switch (l.kind) {
         case Leaf::x0:
@@ -871,6 +977,29 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
         phase.boundary(c.name, fn, lo, up);
     }
     if (ph.integrand) phase.integral_cost(point_function(ph.integrand, pi, s, settings));
+    for (const auto& c : ph.integrals)
+      phase.integral_constraint(c.name, point_function(c.fn, pi, s, settings), c.lower.get(settings, -kInf),
+                                c.upper.get(settings, kInf));
+    for (const auto& c : ph.end_points) {
+      const PrebuiltFunction fn = point_function(c.fn, pi, s, settings);
+      const double lo = c.lower.get(settings, -kInf), up = c.upper.get(settings, kInf);
+      if (c.ends == Phase::Ends::initial)
+        phase.initial_point(c.name, fn, lo, up);
+      else
+        phase.final_point(c.name, fn, lo, up);
+    }
+    for (const auto& c : ph.control_ends) {
+      const double lo = c.lower.get(settings, -kInf), up = c.upper.get(settings, kInf);
+      if (c.final)
+        phase.final_control(c.control, lo, up);
+      else
+        phase.initial_control(c.control, lo, up);
+    }
+    for (const auto& c : ph.smoothness) {
+      if (c.rate)
+        phase.control_rate(c.control, c.rate_lower.get(settings, -kInf), c.rate_upper.get(settings, kInf));
+      if (c.continuous || c.rate_continuous) phase.control_continuity(c.control, c.rate_continuous);
+    }
     if (!ph.mesh.empty())
       phase.mesh(ph.mesh);
     else if (ph.segments > 0)
@@ -912,6 +1041,7 @@ Problem make_problem(const FileProblem& f, const Settings& settings) {
     else
       problem.link_continuity(s.phases[c.from], s.phases[c.to]);
   }
+  for (const auto& c : f.control_links) problem.link_controls(s.phases[c.from], s.phases[c.to], c.controls);
   if (f.maximize)
     problem.maximize(objective(f, settings));
   else

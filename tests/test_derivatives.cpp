@@ -9,6 +9,7 @@
 
 #include "framework/registry.h"
 #include "framework/solve.h"
+#include "tests/derivative_check.h"
 
 using namespace lobatto;
 
@@ -50,86 +51,7 @@ std::unique_ptr<TranscribedNlp> transcribed(const Case& c, int segments) {
 TEST_P(Derivatives, MatchFiniteDifferences) {
   const Case c = GetParam();
   auto nlp = transcribed(c, 2);
-  const int n = nlp->num_variables(), m = nlp->num_constraints();
-
-  // A random point near the initial guess, inside the bounds.
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> x = nlp->initial_point();
-  for (int i = 0; i < n; ++i) {
-    const double s = nlp->variable_scale_hint[i];
-    double v = x[i] + 0.01 * s * u(rng);
-    if (nlp->variable_lower()[i] == nlp->variable_upper()[i]) v = x[i];
-    x[i] = v;
-  }
-  std::vector<double> lambda(m);
-  for (double& l : lambda) l = u(rng);
-  const double sigma = 0.7;
-
-  // Dense exact Jacobian and gradient.
-  std::vector<double> jv(nlp->jacobian_nonzeros()), grad(n);
-  nlp->jacobian(x.data(), jv.data());
-  nlp->objective_gradient(x.data(), grad.data());
-  std::vector<double> J(static_cast<size_t>(m) * n, 0.0);
-  for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-    J[nlp->jacobian_rows()[k] * n + nlp->jacobian_cols()[k]] += jv[k];
-
-  auto lagrangian_gradient = [&](const std::vector<double>& xx) {
-    std::vector<double> jj(nlp->jacobian_nonzeros()), gg(n);
-    nlp->jacobian(xx.data(), jj.data());
-    nlp->objective_gradient(xx.data(), gg.data());
-    for (int i = 0; i < n; ++i) gg[i] *= sigma;
-    for (int k = 0; k < nlp->jacobian_nonzeros(); ++k)
-      gg[nlp->jacobian_cols()[k]] += lambda[nlp->jacobian_rows()[k]] * jj[k];
-    return gg;
-  };
-  std::vector<double> hv(nlp->hessian_nonzeros());
-  nlp->hessian(x.data(), sigma, lambda.data(), hv.data());
-  std::vector<double> H(static_cast<size_t>(n) * n, 0.0);
-  for (int k = 0; k < nlp->hessian_nonzeros(); ++k) {
-    H[nlp->hessian_rows()[k] * n + nlp->hessian_cols()[k]] += hv[k];
-    if (nlp->hessian_rows()[k] != nlp->hessian_cols()[k])
-      H[nlp->hessian_cols()[k] * n + nlp->hessian_rows()[k]] += hv[k];
-  }
-
-  double jerr = 0, jscale = 0, gerr = 0, gscale = 0, herr = 0, hscale = 0;
-  std::vector<double> gp(m), gm(m);
-  for (int i = 0; i < n; ++i) {
-    // steps relative to each variable's own magnitude (Gamma is 1e-4, times are 1e3)
-    const double h = 1e-6 * std::max(nlp->variable_scale_hint[i], std::abs(x[i]));
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    nlp->constraints(xp.data(), gp.data());
-    nlp->constraints(xm.data(), gm.data());
-    for (int j = 0; j < m; ++j) {
-      const double fd = (gp[j] - gm[j]) / (2 * h);
-      jerr = std::max(jerr, std::abs(fd - J[j * n + i]));
-      jscale = std::max(jscale, std::abs(fd));
-      // Compared as derivatives with respect to the scaled variable x_i / s_i (what the solver
-      // sees): a derivative with respect to Gamma ~ 1e-4 is large, and its finite difference
-      // carries the noise of the Kepler solve divided by a tiny step.
-      const double s = nlp->variable_scale_hint[i];
-      const double roundoff = 10 * 2.2e-16 * std::max(std::abs(gp[j]), std::abs(gm[j])) / h;
-      if (s * std::abs(fd - J[j * n + i]) > 1e-6 * std::max(1.0, s * std::abs(fd)) + s * roundoff)
-        ADD_FAILURE() << "Jacobian d(" << nlp->constraint_name(j) << ")/d(" << nlp->variable_name(i)
-                      << "): exact " << J[j * n + i] << ", finite difference " << fd;
-    }
-    const double fdg = (nlp->objective(xp.data()) - nlp->objective(xm.data())) / (2 * h);
-    gerr = std::max(gerr, std::abs(fdg - grad[i]));
-    gscale = std::max(gscale, std::abs(fdg));
-    const auto lp = lagrangian_gradient(xp), lm = lagrangian_gradient(xm);
-    for (int k = 0; k < n; ++k) {
-      const double fd = (lp[k] - lm[k]) / (2 * h);
-      herr = std::max(herr, std::abs(fd - H[k * n + i]));
-      hscale = std::max(hscale, std::abs(fd));
-    }
-  }
-  std::printf("%s/%s: n=%d m=%d  |dJ|=%.1e of %.1e  |dgrad|=%.1e of %.1e  |dH|=%.1e of %.1e\n",
-              c.problem.c_str(), c.transcription.c_str(), n, m, jerr, jscale, gerr, gscale, herr, hscale);
-  EXPECT_LE(jerr, 1e-6 * std::max(1.0, jscale));
-  EXPECT_LE(gerr, 1e-6 * std::max(1.0, gscale));
-  EXPECT_LE(herr, 1e-5 * std::max(1.0, hscale));
+  test::expect_derivatives_match_finite_differences(*nlp, c.problem + "/" + c.transcription);
 }
 
 // Parallel evaluation changes who computes each point, not the arithmetic: values, Jacobian and
@@ -440,7 +362,7 @@ TEST(EndpointObjective, IsAFunctionOfTheEndpointValuesItReads) {
   req.case_name = "A";
   const Problem pr = build_problem(req);
   const EndpointLayout layout = pr.endpoint_layout();
-  ASSERT_EQ(layout.width, 2 * (2 * 7 + 2));
+  ASSERT_EQ(layout.width, 2 * (2 * 7 + 2) + 2 * (2 * 2));  // then each phase's 2 controls at both ends
   const EndpointFunction obj = pr.objective().make(pr, layout);
   // The time of flight: the departure phase's initial time and the arrival phase's final time.
   EXPECT_EQ(obj.inputs, (std::vector<int>{7, 16 + 15}));

@@ -147,7 +147,7 @@ TEST(ProblemFiles, MalformedDocumentsAreRefusedNamingTheField) {
   EXPECT_REFUSED(d, "must be minimize or maximize");
   d = small_problem();
   d["objective"]["mayer"]["nodes"][0] = json::parse(R"(["x", 0])");
-  EXPECT_REFUSED(d, "the objective may read x0, t0, xf, tf of any phase");
+  EXPECT_REFUSED(d, "the objective may read x0, t0, xf, tf, u0, uf of any phase");
   d = small_problem();
   d["phases"][0]["guess"] = json::parse(R"({"time": [0, 1], "states": [[0, 0]], "controls": [[0], [0]]})");
   EXPECT_REFUSED(d, "one entry per point");

@@ -9,6 +9,7 @@
 #include "framework/parallel_for.h"
 #include "transcriptions/internal/collocation_assembly.h"
 #include "transcriptions/internal/collocation_structure.h"
+#include "transcriptions/internal/control_rows.h"
 #include "transcriptions/internal/endpoint_blocks.h"
 #include "transcriptions/internal/evaluation_request.h"
 #include "transcriptions/internal/invariants.h"
@@ -29,7 +30,7 @@ using collocation::RowMatrix;
 struct CollocationNlp::PhaseData {
   PhaseLayout layout;
   SmoothFunctionPtr dyn, integrand;
-  std::vector<Phase::PointPiece> path;
+  std::vector<Phase::PointPiece> path, integrals;
   collocation::PointFunctions functions;
   collocation::PhaseStructure structure;
   // The last point evaluations at values only and with derivatives, kept apart so that a
@@ -41,6 +42,10 @@ struct CollocationNlp::PhaseData {
   std::vector<double> seg_obj;
   std::vector<Eigen::RowVectorXd> seg_grad;
   std::vector<std::vector<double>> seg_shared_values;
+  // Per segment: its share h sum_j w_j g_i(z_j) of each integral constraint and (first order)
+  // that share's gradient by its local variables, summed in segment order after the sweep.
+  std::vector<std::vector<double>> seg_integrals;
+  std::vector<RowMatrix> seg_integral_grad;
   // Per segment and collocation point: Zx = d x_c / d v, kept from a Jacobian's pass for the
   // Hessian's at the same x (chain_valid) instead of being formed twice.
   std::vector<std::vector<RowMatrix>> seg_Zx;
@@ -155,6 +160,8 @@ void CollocationNlp::build() {
   for (int ip = 0; ip < problem_.num_phases(); ++ip) add_phase_rows(ip);
   add_start_control_blocks();
   add_boundary_blocks();
+  add_end_point_blocks();
+  add_control_rows();
   add_link_blocks();
   add_objective_block();
   finish_structure();
@@ -182,12 +189,16 @@ void CollocationNlp::add_phase(int ip) {
   pd.dyn = ph.dynamics(np);
   pd.path = ph.path_constraints(np);
   pd.integrand = ph.integrand(np);
+  pd.integrals = ph.integral_constraints(np);
   L.npath = static_cast<int>(pd.path.size());
+  L.nint = static_cast<int>(pd.integrals.size());
   pd.functions.pieces.push_back(pd.dyn);
   for (const auto& p : pd.path) pd.functions.pieces.push_back(p.fn);
   if (pd.integrand) pd.functions.pieces.push_back(pd.integrand);
-  pd.functions.nq = L.nx + L.npath + (pd.integrand ? 1 : 0);
+  for (const auto& p : pd.integrals) pd.functions.pieces.push_back(p.fn);
   pd.functions.lrow = pd.integrand ? L.nx + L.npath : -1;
+  pd.functions.irow = L.nx + L.npath + (pd.integrand ? 1 : 0);
+  pd.functions.nq = pd.functions.irow + L.nint;
 
   // Bounds and names, in the layout's order of variables: per point [X if node][U], then t0, tf.
   const auto& xs = ph.state_specs();
@@ -318,6 +329,13 @@ void CollocationNlp::add_phase_rows(int ip) {
       con_names_.push_back(ph.name() + ": path '" + pd.path[i].name + "' at point " + std::to_string(k) +
                            " (tau " + fmt(L.tau[k]) + ")");
     }
+  L.integral_row0 = num_constraints();
+  for (int i = 0; i < L.nint; ++i) {
+    g_lower.push_back(pd.integrals[i].lower[0]);
+    g_upper.push_back(pd.integrals[i].upper[0]);
+    constraint_scale_hint.push_back(0.0);
+    con_names_.push_back(ph.name() + ": integral '" + pd.integrals[i].name + "'");
+  }
 }
 
 // A phase whose first segment does not collocate its start (Radau) has a control there that no
@@ -378,6 +396,50 @@ void CollocationNlp::add_boundary_blocks() {
   }
 }
 
+// initial_point() and final_point(): a path function's z = [x, u, p, t] at the first or last point.
+void CollocationNlp::add_end_point_blocks() {
+  const int np = static_cast<int>(problem_.parameters().size());
+  for (int ip = 0; ip < problem_.num_phases(); ++ip) {
+    const Phase& ph = problem_.phase(ip);
+    const PhaseLayout& L = phases_[ip].layout;
+    for (auto& piece : ph.end_point_constraints(np)) {
+      const bool final = piece.ends == Phase::Ends::final;
+      const int k = final ? L.npts - 1 : 0;
+      EndpointBlock b;
+      b.name = ph.name() + ": " + (final ? "final" : "initial") + " point '" + piece.name + "'";
+      b.fn = piece.fn;
+      for (int r = 0; r < L.nx; ++r) b.zmap.push_back(L.state_variable(k, r));
+      for (int r = 0; r < L.nu; ++r) b.zmap.push_back(L.control_variable(k, r));
+      for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
+      b.zmap.push_back(final ? L.tfv : L.t0v);
+      b.row0 = num_constraints();
+      g_lower.push_back(piece.lower);
+      g_upper.push_back(piece.upper);
+      constraint_scale_hint.push_back(0.0);
+      con_names_.push_back(b.name);
+      endpoint_blocks_.push_back(std::move(b));
+    }
+  }
+}
+
+// Phase::control_rate and control_continuity: linear rows on the controls (and the times).
+void CollocationNlp::add_control_rows() {
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    for (auto& row : collocation::control_rows(problem_.phase(ip), phases_[ip].layout)) {
+      EndpointBlock b;
+      b.name = row.name;
+      b.fn = std::make_shared<const collocation::LinearFunction>(row.c);
+      b.linear = true;
+      b.zmap = row.vars;
+      b.row0 = num_constraints();
+      g_lower.push_back(row.lower);
+      g_upper.push_back(row.upper);
+      constraint_scale_hint.push_back(0.0);
+      con_names_.push_back(b.name);
+      endpoint_blocks_.push_back(std::move(b));
+    }
+}
+
 void CollocationNlp::add_link_blocks() {
   const int np = static_cast<int>(problem_.parameters().size());
   for (const auto& l : problem_.linkages()) {
@@ -402,6 +464,26 @@ void CollocationNlp::add_link_blocks() {
     }
     endpoint_blocks_.push_back(std::move(b));
   }
+  // Problem::link_controls: u_to(first) - u_from(last) = 0
+  const auto difference = std::make_shared<const collocation::LinearFunction>(std::vector<double>{-1.0, 1.0});
+  for (const auto& l : problem_.control_links()) {
+    const PhaseLayout& a = phases_[problem_.phase_index(l.from)].layout;
+    const PhaseLayout& c = phases_[problem_.phase_index(l.to)].layout;
+    for (const auto& [ra, rc] : l.controls) {
+      EndpointBlock b;
+      b.name = "link " + l.from + " -> " + l.to + " control '" +
+               problem_.phase(problem_.phase_index(l.to)).control_specs()[rc].name + "'";
+      b.fn = difference;
+      b.linear = true;
+      b.zmap = {a.control_variable(a.npts - 1, ra), c.control_variable(0, rc)};
+      b.row0 = num_constraints();
+      g_lower.push_back(0.0);
+      g_upper.push_back(0.0);
+      constraint_scale_hint.push_back(0.0);
+      con_names_.push_back(b.name);
+      endpoint_blocks_.push_back(std::move(b));
+    }
+  }
 }
 
 void CollocationNlp::add_objective_block() {
@@ -418,6 +500,9 @@ void CollocationNlp::add_objective_block() {
     endpoint_vars.push_back(L.tfv);
   }
   for (int q = 0; q < np; ++q) endpoint_vars.push_back(param_var_[q]);
+  for (const PhaseData& pd : phases_)
+    for (const int k : {0, pd.layout.npts - 1})
+      for (int r = 0; r < pd.layout.nu; ++r) endpoint_vars.push_back(pd.layout.control_variable(k, r));
   EndpointBlock b;
   b.name = "objective";
   b.fn = obj.fn;
@@ -510,7 +595,14 @@ void CollocationNlp::eval_segment(PhaseData& pd, const PointEvals& evals, const 
   // Values only when asked for: the derivative passes do not need them.
   const double quadrature = collocation::segment_values(seg, x, rq.constraints, ws);
   pd.seg_obj[s] = sign * seg.h * quadrature;
-  if (rq.order == Order::values) return;
+  std::vector<double>& integrals = pd.seg_integrals[s];
+  integrals.resize(L.nint);
+  for (int i = 0; i < L.nint; ++i)
+    integrals[i] = collocation::segment_quadrature(seg, pd.functions.irow + i, ws);  // h times it below
+  if (rq.order == Order::values) {
+    for (double& v : integrals) v *= seg.h;
+    return;
+  }
   if (!chain_known) collocation::segment_chain(seg, rq.order == Order::first, pd.seg_Zx[s], ws);
   if (rq.order == Order::second) {
     collocation::segment_hessian(seg, rq.sigma * sign, rq.lambda, pd.seg_Zx[s], ws);
@@ -525,7 +617,12 @@ void CollocationNlp::eval_segment(PhaseData& pd, const PointEvals& evals, const 
     LOBATTO_INVARIANT(writer.complete(), "a segment assigns each of its defect entries once a pass");
     collocation::add_collocation_path_jacobian(L, pd.structure, s, ws.GZ, rq.row_scale, ws.vscale,
                                                rq.jacobian);
+    RowMatrix& G = pd.seg_integral_grad[s];
+    G.resize(L.nint, L.shape(s).nv);
+    for (int i = 0; i < L.nint; ++i)
+      collocation::quadrature_gradient(seg, pd.functions.irow + i, integrals[i], ws, G.row(i));
   }
+  for (double& v : integrals) v *= seg.h;
   if (rq.objective_gradient && pd.integrand)
     collocation::integrand_gradient(seg, quadrature, ws, pd.seg_grad[slot]);
 }
@@ -552,12 +649,15 @@ void CollocationNlp::eval_segments(PhaseData& pd, const PointEvals& evals, const
         rq.objective_gradient[L.seg_vars[s][a]] += sign * pd.seg_grad[slot][a];
   };
   if (rq.order != Order::values) pd.seg_Zx.resize(L.S);
+  pd.seg_integrals.resize(L.S);
+  pd.seg_integral_grad.resize(L.S);
   auto& workspaces = workspaces_->segments;
   workspaces.resize(std::max<size_t>(workspaces.size(), resolve_threads(threads)));
   parallel_for_workers(L.S, threads, [&](int s, int worker) {
     eval_segment(pd, evals, rq, s, workspaces[worker], direct, chain_known);
     if (direct) add_shared(s, 0);
   });
+  if (L.nint > 0) add_integral_rows(pd, rq);
   if (direct) return;
   for (int s = 0; s < L.S; ++s) {
     add_shared(s, s);
@@ -565,6 +665,29 @@ void CollocationNlp::eval_segments(PhaseData& pd, const PointEvals& evals, const
       for (size_t k = 0; k < pd.structure.seg_hshared[s].size(); ++k)
         rq.hessian[pd.structure.seg_hshared[s][k].entry] += pd.seg_shared_values[s][k];
   }
+}
+
+// The integral constraints' rows: the segments' shares, in segment order.
+void CollocationNlp::add_integral_rows(PhaseData& pd, const EvaluationRequest& rq) {
+  const PhaseLayout& L = pd.layout;
+  if (rq.constraints)
+    for (int i = 0; i < L.nint; ++i) {
+      double sum = 0;
+      for (int s = 0; s < L.S; ++s) sum += pd.seg_integrals[s][i];
+      rq.constraints[L.integral_row(i)] = sum;
+    }
+  if (!rq.jacobian) return;
+  for (int s = 0; s < L.S; ++s) {
+    const int nv = L.shape(s).nv;
+    const int* idx = pd.structure.integral_jidx[s].data();
+    const RowMatrix& G = pd.seg_integral_grad[s];
+    for (int i = 0; i < L.nint; ++i)
+      for (int a = 0; a < nv; ++a)
+        if (idx[i * nv + a] >= 0) rq.jacobian[idx[i * nv + a]] += G(i, a);
+  }
+  if (rq.row_scale)  // the sum scaled once, as the unscaled entry times its factors
+    for (const auto& e : pd.structure.integral_entries)
+      rq.jacobian[e.entry] *= rq.row_scale[e.row] * rq.col_scale[e.col];
 }
 
 void CollocationNlp::evaluate(const EvaluationRequest& rq) {
@@ -802,16 +925,23 @@ void CollocationNlp::add_costates(const double* x, const double* lambda, Traject
     // H = sign L + costates . f at each point
     pt.hamiltonian.assign(L.npts, 0.0);
     std::vector<double> z(L.m);
+    // H = sign L + nu^T g + costates . f, nu the integral constraints' multipliers
     for (int k = 0; k < L.npts; ++k) {
       for (int r = 0; r < L.nx; ++r) pt.hamiltonian[k] += pt.costates[k][r] * pt.derivatives[k][r];
-      if (!pd.integrand) continue;
+      if (!pd.integrand && L.nint == 0) continue;
       for (int r = 0; r < L.nx; ++r) z[r] = pt.states[k][r];
       for (int r = 0; r < L.nu; ++r) z[L.nx + r] = pt.controls[k][r];
       for (int q = 0; q < L.np; ++q) z[L.nx + L.nu + q] = x[param_var_[q]];
       z[L.m - 1] = pt.time[k];
-      double integrand = 0;
-      pd.integrand->value(z.data(), &integrand);
-      pt.hamiltonian[k] += sign * integrand;
+      double value = 0;
+      if (pd.integrand) {
+        pd.integrand->value(z.data(), &value);
+        pt.hamiltonian[k] += sign * value;
+      }
+      for (int i = 0; i < L.nint; ++i) {
+        pd.integrals[i].fn->value(z.data(), &value);
+        pt.hamiltonian[k] += lambda[L.integral_row(i)] * value;
+      }
     }
   }
 }

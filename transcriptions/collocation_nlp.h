@@ -78,6 +78,8 @@ class CollocationNlp : public TranscribedNlp {
   void add_phase_rows(int ip);
   void add_start_control_blocks();
   void add_boundary_blocks();
+  void add_end_point_blocks();
+  void add_control_rows();
   void add_link_blocks();
   void add_objective_block();
   void finish_structure();
@@ -85,6 +87,7 @@ class CollocationNlp : public TranscribedNlp {
   // Evaluation: one pass over every phase, then the endpoint blocks.
   void evaluate(const collocation::EvaluationRequest& request);
   void eval_phase(int ip, const collocation::EvaluationRequest& request);
+  void add_integral_rows(PhaseData& pd, const collocation::EvaluationRequest& request);
   void eval_segments(PhaseData& pd, const collocation::PointEvals& evals,
                      const collocation::EvaluationRequest& request, bool chain_known);
   void eval_segment(PhaseData& pd, const collocation::PointEvals& evals,

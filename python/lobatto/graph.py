@@ -21,19 +21,24 @@ def point_leaves():
     return {"c": None, "s": None, "x": None, "u": None, "t": None, "p": None}
 
 
-def endpoint_leaves(initial=(), final=()):
-    """Boundary functions, links and the objective: the named phases' initial and final values."""
+def endpoint_leaves(initial=(), final=(), controls=False):
+    """Boundary functions, links and the objective: the named phases' initial and final values
+    (with `controls`, their end controls too: the objective's)."""
     r = {"c": None, "s": None, "p": None}
     if initial:
         r["x0"] = r["t0"] = set(initial)
+        if controls:
+            r["u0"] = set(initial)
     if final:
         r["xf"] = r["tf"] = set(final)
+        if controls:
+            r["uf"] = set(final)
     return r
 
 
 def _leaf_phase(s):
     """The phase index a leaf names (x0/xf: third field, t0/tf: second), or None."""
-    if s.op in ("x0", "xf"):
+    if s.op in ("x0", "xf", "u0", "uf"):
         return s.args[1]
     if s.op in ("t0", "tf"):
         return s.args[0]
@@ -42,7 +47,7 @@ def _leaf_phase(s):
 
 def _describe(allowed):
     names = []
-    for op in ("c", "s", "x", "u", "t", "p", "x0", "t0", "xf", "tf"):
+    for op in ("c", "s", "x", "u", "t", "p", "x0", "t0", "xf", "tf", "u0", "uf"):
         if op not in allowed:
             continue
         label = {"c": "constants", "s": "settings", "x": "states x", "u": "controls u", "t": "time t",

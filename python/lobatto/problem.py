@@ -161,6 +161,10 @@ class Phase:
         self._path = []
         self._boundary = []
         self._integral = None
+        self._integral_constraints = []
+        self._end_points = []
+        self._smoothness = {}  # control name -> [rate lower, rate upper, continuous, rate continuous]
+        self._control_ends = []  # (end, control, lower, upper)
         self._segments = 10
         self._degrees = None
         self._mesh = None
@@ -269,6 +273,59 @@ class Phase:
     def integral_cost(self, f):
         """Adds the integral of f(x, u, t) (or f(x, u, p, t)) over the phase to the objective."""
         self._integral = (f, _form(f, (3, 4), self._what("integral cost"), "(x, u, t) or (x, u, p, t)"))
+        return self
+
+    def integral_constraint(self, name, f, lower, upper):
+        """lower <= the integral of f(x, u, t) (or f(x, u, p, t)) over the phase <= upper: an
+        isoperimetric constraint, by the transcription's quadrature."""
+        what = self._what("integral constraint '%s'" % name)
+        self._integral_constraints.append((name, f, _form(f, (3, 4), what, "(x, u, t) or (x, u, p, t)"), lower, upper))
+        return self
+
+    def initial_point(self, name, f, lower, upper):
+        """lower <= f(x, u, t) (or f(x, u, p, t)) <= upper at the phase's first point only: an end
+        condition that reads the controls."""
+        return self._end_point("initial", name, f, lower, upper)
+
+    def final_point(self, name, f, lower, upper):
+        """lower <= f(x, u, t) (or f(x, u, p, t)) <= upper at the phase's last point only."""
+        return self._end_point("final", name, f, lower, upper)
+
+    def _end_point(self, end, name, f, lower, upper):
+        what = self._what("%s point '%s'" % (end, name))
+        self._end_points.append((name, end, f, _form(f, (3, 4), what, "(x, u, t) or (x, u, p, t)"), lower, upper))
+        return self
+
+    def initial_control(self, control, lower, upper=Ellipsis):
+        """Bounds on a control at the phase's first point: (control, value) fixes it, (control,
+        lower, upper) bounds it, within the control's own bounds."""
+        self._control_ends.append(("initial", control, lower, lower if upper is Ellipsis else upper))
+        return self
+
+    def final_control(self, control, lower, upper=Ellipsis):
+        """Bounds on a control at the phase's last point."""
+        self._control_ends.append(("final", control, lower, lower if upper is Ellipsis else upper))
+        return self
+
+    # -- controls between points --
+    def _smooth(self, control, what):
+        if not isinstance(control, str):
+            raise InputError(self._what("%s: the control is named by a string, got %r" % (what, control)))
+        return self._smoothness.setdefault(control, [None, None, False, False])
+
+    def control_rate(self, control, lower, upper):
+        """lower <= du/dt <= upper for a control, at every point of every segment (the rate of the
+        segment's control interpolant)."""
+        entry = self._smooth(control, "control_rate()")
+        entry[0], entry[1] = lower, upper
+        return self
+
+    def control_continuity(self, control, rate=False):
+        """The control's interpolants meet between segments (radau's otherwise need not), and with
+        rate=True their rates too."""
+        entry = self._smooth(control, "control_continuity()")
+        entry[2] = True
+        entry[3] = entry[3] or bool(rate)
         return self
 
     # -- mesh and guess --
@@ -443,6 +500,46 @@ class Phase:
             j["boundary"].append({"name": name, "ends": end, "function": fn,
                                   "lower": _graph.number(lower, what + " lower bound", "lower"),
                                   "upper": _graph.number(upper, what + " upper bound", "upper")})
+        if self._integral_constraints:
+            j["integral_constraints"] = []
+        for name, f, n, lower, upper in self._integral_constraints:
+            what = self._what("integral constraint '%s'" % name)
+            value = _one(point(f, n, what), what)
+            with tracing(what):
+                fn = _graph.graph([value], _graph.point_leaves())
+            j["integral_constraints"].append({
+                "name": name, "function": fn, "lower": _graph.number(lower, what + " lower bound", "lower"),
+                "upper": _graph.number(upper, what + " upper bound", "upper")})
+        if self._end_points:
+            j["end_points"] = []
+        for name, end, f, n, lower, upper in self._end_points:
+            what = self._what("%s point '%s'" % (end, name))
+            value = _one(point(f, n, what), what)
+            with tracing(what):
+                fn = _graph.graph([value], _graph.point_leaves())
+            j["end_points"].append({
+                "name": name, "ends": end, "function": fn,
+                "lower": _graph.number(lower, what + " lower bound", "lower"),
+                "upper": _graph.number(upper, what + " upper bound", "upper")})
+        if self._control_ends:
+            j["control_ends"] = []
+        for end, control, lower, upper in self._control_ends:
+            what = self._what("%s_control('%s')" % (end, control))
+            j["control_ends"].append({"control": control, "ends": end,
+                                      "lower": _graph.number(lower, what + " lower bound", "lower"),
+                                      "upper": _graph.number(upper, what + " upper bound", "upper")})
+        if self._smoothness:
+            j["control_smoothness"] = []
+        for control, (lower, upper, continuous, rate_continuous) in self._smoothness.items():
+            if control not in self.control_names:
+                raise InputError("phase '%s': control_rate/control_continuity('%s') names no control of the phase; "
+                                 "controls are: %s" % (self.name, control, _names(self._controls) or "none"))
+            what = self._what("control '%s' rate" % control)
+            entry = {"control": control, "continuous": continuous, "rate_continuous": rate_continuous}
+            if lower is not None:
+                entry["rate_lower"] = _graph.number(lower, what + " lower bound", "lower")
+                entry["rate_upper"] = _graph.number(upper, what + " upper bound", "upper")
+            j["control_smoothness"].append(entry)
         if self._integral is None:
             j["integral_cost"] = None
         else:
@@ -497,6 +594,19 @@ class Endpoints:
 
     def parameters(self):
         return self._problem._parameter_vector()
+
+    def initial_control(self, phase):
+        """The controls at the phase's first point."""
+        return self._controls(phase, "u0")
+
+    def final_control(self, phase):
+        """The controls at the phase's last point."""
+        return self._controls(phase, "uf")
+
+    def _controls(self, phase, op):
+        k = self._phase(phase)
+        ph = self._problem.phases[k]
+        return ph._leaves(op, ph._controls, "control", k)
 
 
 class Objective:
@@ -578,6 +688,7 @@ class Problem:
         self._cases = []
         self._parameters = []  # (name, lower, upper, guess, scale)
         self._links = []
+        self._control_links = []
         self._continuity = []
         self._objective = integral_costs_only()
         self._sense = "minimize"
@@ -647,6 +758,17 @@ class Problem:
         what = "link '%s'" % name
         n = _form(f, (4, 5), what, "(xa, ta, xb, tb) or (xa, ta, xb, tb, p)")
         self._links.append((from_phase, to_phase, name, f, n, lower, upper))
+        return self
+
+    def link_controls(self, from_phase, to_phase, controls=None):
+        """Equal controls across the junction (from's last point, to's first): the controls both
+        phases have by name, or the named ones."""
+        if controls is not None:
+            names = [controls] if isinstance(controls, str) else list(controls)
+            if not names or not all(isinstance(n, str) for n in names):
+                raise InputError("link_controls(): controls are a list of control names, got %r" % (controls,))
+            controls = names
+        self._control_links.append((from_phase, to_phase, controls))
         return self
 
     def link_continuity(self, from_phase, to_phase, states=None):
@@ -746,6 +868,15 @@ class Problem:
                 "lower": [_graph.number(v, what + " lower bound", "lower") for v in lower],
                 "upper": [_graph.number(v, what + " upper bound", "upper") for v in upper],
             })
+        if self._control_links:
+            j["control_links"] = []
+        for a, b, controls in self._control_links:
+            ka = self._phase_index(a, "link_controls()")
+            kb = self._phase_index(b, "link_controls()")
+            entry = {"from": self.phases[ka].name, "to": self.phases[kb].name}
+            if controls is not None:
+                entry["controls"] = list(controls)
+            j["control_links"].append(entry)
         for a, b, states in self._continuity:
             ka = self._phase_index(a, "link_continuity()")
             kb = self._phase_index(b, "link_continuity()")
@@ -759,7 +890,7 @@ class Problem:
         else:
             every = range(len(self.phases))
             with tracing("objective"):
-                mayer = _graph.graph([value], _graph.endpoint_leaves(every, every))
+                mayer = _graph.graph([value], _graph.endpoint_leaves(every, every, controls=True))
         j["objective"] = {"sense": self._sense, "mayer": mayer, "description": description}
         if self._checks:
             j["checks"] = [{"message": m,

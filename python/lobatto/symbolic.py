@@ -21,7 +21,7 @@ from ._extension import InputError
 
 # Leaves (their JSON arguments follow the op) and operations with their argument counts, as in
 # docs/problem-format.md.
-LEAVES = ("c", "s", "x", "u", "t", "p", "x0", "t0", "xf", "tf")
+LEAVES = ("c", "s", "x", "u", "t", "p", "x0", "t0", "xf", "tf", "u0", "uf")
 BINARY = ("add", "sub", "mul", "div", "pow", "atan2", "fmin", "fmax", "hypot", "lt", "le", "gt", "ge")
 UNARY = ("neg", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "exp", "log", "sqrt", "abs")
 OPERATIONS = BINARY + UNARY + ("if_else",)

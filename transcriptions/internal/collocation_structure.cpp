@@ -1,6 +1,7 @@
 #include "transcriptions/internal/collocation_structure.h"
 
 #include <algorithm>
+#include <unordered_set>
 
 namespace lobatto::collocation {
 
@@ -202,6 +203,30 @@ void number_node_path_entries(const PhaseLayout& L, SparsityBuilder& entries, Ph
   }
 }
 
+// Integral constraints: each segment's quadrature reads its weighted points' z and, through h, the times.
+void number_integral_entries(const PhaseLayout& L, SparsityBuilder& entries, PhaseStructure& st) {
+  st.integral_jidx.assign(L.S, {});
+  if (L.nint == 0) return;
+  std::unordered_set<int> listed;
+  for (int s = 0; s < L.S; ++s) {
+    const SegmentShape& g = L.shape(s);
+    const Uses deps = point_dependencies(g);
+    std::vector<bool> used(g.nv, false);
+    for (int j = 0; j < g.P; ++j)
+      if (g.scheme->quadrature[j] != 0.0)
+        for (int a = 0; a < g.nv; ++a) used[a] = used[a] || deps[j][a];
+    for (int a = g.local_t0(); a < g.nv; ++a) used[a] = true;
+    st.integral_jidx[s].assign(L.nint * g.nv, -1);
+    for (int i = 0; i < L.nint; ++i)
+      for (int a = 0; a < g.nv; ++a) {
+        if (!used[a]) continue;
+        const int row = L.integral_row(i), col = L.seg_vars[s][a];
+        const int e = st.integral_jidx[s][i * g.nv + a] = entries.jacobian_entry(row, col);
+        if (listed.insert(e).second) st.integral_entries.push_back({e, row, col});
+      }
+  }
+}
+
 }  // namespace
 
 PhaseStructure number_phase_entries(const PhaseLayout& L, SparsityBuilder& entries) {
@@ -221,6 +246,7 @@ PhaseStructure number_phase_entries(const PhaseLayout& L, SparsityBuilder& entri
   st.seg_own_run.assign(L.S, {});
   for (int s = 0; s < L.S; ++s) number_segment_hessian(L, touched_by, used[s], s, entries, st);
   number_node_path_entries(L, entries, st);
+  number_integral_entries(L, entries, st);
   return st;
 }
 

@@ -70,6 +70,16 @@ struct PhaseStructure {
   // Node points with path constraints, over their variables [X U t0 tf p] (point_vars): the
   // Jacobian entries [path * w + a] and the Hessian entries [a * w + b], b <= a.
   std::vector<std::vector<int>> npath_jidx, point_hidx;
+  // [s][i * nv + v] -> the Jacobian entry of integral constraint i's derivative by segment s's
+  // local variable v (-1: structurally zero). Segments share entries (the points between them,
+  // the times): they are added, in segment order.
+  std::vector<std::vector<int>> integral_jidx;
+  // Each of those entries once, with its row and column: a scaled pass scales the sum of the
+  // segments' shares, as the unscaled entry times its factors.
+  struct Entry {
+    int entry, row, col;
+  };
+  std::vector<Entry> integral_entries;
 };
 
 // Numbers a phase's entries: its segments' defect and path blocks, their Hessian blocks, then its

@@ -37,6 +37,7 @@ struct PhaseLayout {
   // Segments, points of the phase, defects (state vectors) and collocation points of all segments.
   int S = 0, npts = 0, ndefects = 0, ncollocation = 0;
   int npath = 0;                         // path constraints (rows per point)
+  int nint = 0;                          // integral constraints (rows of the whole phase)
   std::vector<SegmentShape> segment;     // per segment
   std::vector<int> collocation_segment;  // per collocation point of the phase: its segment
   std::vector<double> tau;               // per point: fraction of the phase
@@ -44,7 +45,7 @@ struct PhaseLayout {
   std::vector<int> xvar, uvar;           // per point: first state / control variable (-1: none)
   int t0v = -1, tfv = -1;                // the phase's initial and final time variables
   std::vector<int> param_var;            // the problem's parameters (variables after every phase)
-  int defect_row0 = 0, path_row0 = 0;
+  int defect_row0 = 0, path_row0 = 0, integral_row0 = 0;
   std::vector<std::vector<int>> seg_vars;  // [s][local] -> global
   // Per node point with path constraints: the variables of its [X, U, t0, tf, p].
   std::vector<std::vector<int>> point_vars;
@@ -69,6 +70,7 @@ struct PhaseLayout {
     return defect_row0 + (segment[s].first_defect + defect) * nx + r;
   }
   int path_row(int k, int i) const { return path_row0 + k * npath + i; }
+  int integral_row(int i) const { return integral_row0 + i; }
   double time_at(int k, double t0, double tf) const { return t0 + tau[k] * (tf - t0); }
 
  private:

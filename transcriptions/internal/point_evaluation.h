@@ -12,11 +12,13 @@
 
 namespace lobatto::collocation {
 
-// The stacked functions of a point: dynamics, then the path constraints, then the integrand.
+// The stacked functions of a point: dynamics, then the path constraints, then the integrand, then
+// the integral constraints' integrands.
 struct PointFunctions {
   std::vector<SmoothFunctionPtr> pieces;
   int nq = 0;     // their outputs
   int lrow = -1;  // the integrand's row in q (-1: none)
+  int irow = 0;   // the first integral constraint's row in q (PhaseLayout::nint of them)
 };
 
 // q at one point, with its derivatives as the order asks.

@@ -41,10 +41,14 @@ double segment_values(const Segment& seg, const double* x, double* g, SegmentWor
   if (g)
     for (int ci = 0; ci < sh.nc; ++ci)
       for (int i = 0; i < L.npath; ++i) g[L.path_row(L.point(s, sc.colloc[ci]), i)] = seg.col[ci].q[nx + i];
+  return seg.functions.lrow >= 0 ? segment_quadrature(seg, seg.functions.lrow, ws) : 0.0;
+}
+
+double segment_quadrature(const Segment& seg, int row, const SegmentWorkspace& ws) {
   double sum = 0;
-  if (seg.functions.lrow >= 0)
-    for (int j = 0; j < sh.P; ++j)  // (a point of weight 0, Radau's start, does not enter: not even a NaN)
-      if (sc.quadrature[j] != 0.0) sum += sc.quadrature[j] * pe[j]->q[seg.functions.lrow];
+  for (int j = 0; j < seg.shape.P;
+       ++j)  // (a point of weight 0, Radau's start, does not enter: not even a NaN)
+    if (seg.scheme.quadrature[j] != 0.0) sum += seg.scheme.quadrature[j] * ws.pe[j]->q[row];
   return sum;
 }
 
@@ -182,10 +186,15 @@ RowMatrix& defect_jacobian(const Segment& seg, int jd, SegmentWorkspace& ws) {
 
 void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws,
                         Eigen::RowVectorXd& gL) {
-  gL = quadrature * ws.dh;
+  gL.resize(seg.shape.nv);
+  quadrature_gradient(seg, seg.functions.lrow, quadrature, ws, gL);
+}
+
+void quadrature_gradient(const Segment& seg, int row, double quadrature, const SegmentWorkspace& ws,
+                         Eigen::Ref<Eigen::RowVectorXd> out) {
+  out = quadrature * ws.dh;
   for (int j = 0; j < seg.shape.P; ++j)
-    if (seg.scheme.quadrature[j] != 0.0)
-      gL += (seg.h * seg.scheme.quadrature[j]) * ws.GZ[j].row(seg.functions.lrow);
+    if (seg.scheme.quadrature[j] != 0.0) out += (seg.h * seg.scheme.quadrature[j]) * ws.GZ[j].row(row);
 }
 
 namespace {
@@ -267,6 +276,8 @@ void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda
         ws.alpha[j].head(nx) +=
             sc.E(jd, j) * Eigen::Map<const Eigen::VectorXd>(lambda + L.defect_row(seg.s, jd, 0), nx);
     if (seg.functions.lrow >= 0) ws.alpha[j][seg.functions.lrow] = sigma_sign * sc.quadrature[j];
+    for (int i = 0; i < L.nint; ++i)
+      ws.alpha[j][seg.functions.irow + i] = lambda[L.integral_row(i)] * sc.quadrature[j];
   }
   ws.Hs.setZero(nv, nv);
   // T0, Tf: the rows of t0 and tf; rsum: the sum of the points' rr, whose term dh^T rr + rr^T dh

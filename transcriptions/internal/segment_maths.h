@@ -60,8 +60,15 @@ RowMatrix& defect_jacobian(const Segment& seg, int jd, SegmentWorkspace& ws);
 void integrand_gradient(const Segment& seg, double quadrature, const SegmentWorkspace& ws,
                         Eigen::RowVectorXd& out);
 
+// The quadrature sum_j w_j q_j[row] of one row of q over the segment (h times it is its integral),
+// and that integral's gradient by v given the quadrature, after segment_chain (first order).
+double segment_quadrature(const Segment& seg, int row, const SegmentWorkspace& ws);
+void quadrature_gradient(const Segment& seg, int row, double quadrature, const SegmentWorkspace& ws,
+                         Eigen::Ref<Eigen::RowVectorXd> out);
+
 // The segment's block of the Hessian of sum_j lambda_j^T d_j + lambda_path^T g_path(colloc) +
-// sigma sign integral, by v, lower triangle only, in ws.Hs; Zx from segment_chain.
+// sigma sign integral + lambda_int^T integrals, by v, lower triangle only, in ws.Hs; Zx from
+// segment_chain.
 void segment_hessian(const Segment& seg, double sigma_sign, const double* lambda,
                      const std::vector<RowMatrix>& Zx, SegmentWorkspace& ws);
 
