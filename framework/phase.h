@@ -390,13 +390,6 @@ Phase::Phase(std::string name, Dynamics dynamics) : name_(std::move(name)) {
 namespace detail {
 template <class G>
 inline constexpr bool point_callable = point_with_p<G> || point_without_p<G>;
-template <class G>
-constexpr bool point_function_ok() {
-  if constexpr (point_callable<G>)
-    return point_returns_scalar<G>();
-  else
-    return false;
-}
 // A scalar function g(x, u, t) or g(x, u, p, t) of a point's z = [x, u, p, t].
 template <class G>
 FunctionFactory point_function(G g) {
@@ -415,7 +408,7 @@ Phase& Phase::path(const std::string& name, G g, double lower, double upper) {
                 "a path constraint takes (x, u, t) or (x, u, p, t) and returns its value");
   static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
                 "a path constraint must return its value, one scalar");
-  if constexpr (detail::point_function_ok<G>())
+  if constexpr (detail::point_callable<G> && detail::point_returns_scalar<G>())
     path_.push_back({name, detail::point_function(g), lower, upper});
   return *this;
 }
@@ -426,7 +419,8 @@ Phase& Phase::integral_cost(L l) {
                 "an integral cost takes (x, u, t) or (x, u, p, t) and returns the integrand");
   static_assert(!detail::point_callable<L> || detail::point_returns_scalar<L>(),
                 "an integral cost must return the integrand, one scalar");
-  if constexpr (detail::point_function_ok<L>()) integrand_ = detail::point_function(l);
+  if constexpr (detail::point_callable<L> && detail::point_returns_scalar<L>())
+    integrand_ = detail::point_function(l);
   return *this;
 }
 
@@ -438,7 +432,7 @@ Phase& Phase::integral_constraint(const std::string& name, G g, double lower, do
       "integrand");
   static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
                 "integral_constraint(name, g, lower, upper): g must return the integrand, one scalar");
-  if constexpr (detail::point_function_ok<G>())
+  if constexpr (detail::point_callable<G> && detail::point_returns_scalar<G>())
     integrals_.push_back({name, detail::point_function(g), lower, upper});
   return *this;
 }
@@ -450,7 +444,7 @@ Phase& Phase::initial_point(const std::string& name, G g, double lower, double u
       "initial_point(name, g, lower, upper): g takes (x, u, t) or (x, u, p, t) and returns its value");
   static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
                 "initial_point(name, g, lower, upper): g must return its value, one scalar");
-  if constexpr (detail::point_function_ok<G>())
+  if constexpr (detail::point_callable<G> && detail::point_returns_scalar<G>())
     end_points_.push_back({name, detail::point_function(g), lower, upper, Ends::initial});
   return *this;
 }
@@ -462,45 +456,43 @@ Phase& Phase::final_point(const std::string& name, G g, double lower, double upp
       "final_point(name, g, lower, upper): g takes (x, u, t) or (x, u, p, t) and returns its value");
   static_assert(!detail::point_callable<G> || detail::point_returns_scalar<G>(),
                 "final_point(name, g, lower, upper): g must return its value, one scalar");
-  if constexpr (detail::point_function_ok<G>())
+  if constexpr (detail::point_callable<G> && detail::point_returns_scalar<G>())
     end_points_.push_back({name, detail::point_function(g), lower, upper, Ends::final});
   return *this;
 }
 
+namespace detail {
+template <class G>
+inline constexpr bool end_callable = end_with_p<G> || end_without_p<G>;
+// A scalar function g(x, t) or g(x, t, p) of one end's z = [x, t, p].
+template <class G>
+FunctionFactory end_function(G g) {
+  return [g](int nx, int, int np) {
+    auto f = [g, nx](const auto* z, auto* out) { out[0] = call_end(g, z, z[nx], z + nx + 1); };
+    return make_autodiff(f, nx + 1 + np, 1);
+  };
+}
+}  // namespace detail
+
 template <class G>
 Phase& Phase::initial(const std::string& name, G g, double lower, double upper) {
-  constexpr bool callable = detail::end_with_p<G> || detail::end_without_p<G>;
-  static_assert(callable,
+  static_assert(detail::end_callable<G>,
                 "initial(name, g, lower, upper): g takes (x, t) or (x, t, p) and returns its value");
-  static_assert(!callable || detail::end_returns_scalar<G>(),
+  static_assert(!detail::end_callable<G> || detail::end_returns_scalar<G>(),
                 "initial(name, g, lower, upper): g must return its value, one scalar");
-  if constexpr (callable && detail::end_returns_scalar<G>())
-    boundary_.push_back({name,
-                         [g](int nx, int, int np) {
-                           auto f = [g, nx](const auto* z, auto* out) {
-                             out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
-                           };
-                           return make_autodiff(f, nx + 1 + np, 1);
-                         },
-                         lower, upper, Ends::initial});
+  if constexpr (detail::end_callable<G> && detail::end_returns_scalar<G>())
+    boundary_.push_back({name, detail::end_function(g), lower, upper, Ends::initial});
   return *this;
 }
 
 template <class G>
 Phase& Phase::final(const std::string& name, G g, double lower, double upper) {
-  constexpr bool callable = detail::end_with_p<G> || detail::end_without_p<G>;
-  static_assert(callable, "final(name, g, lower, upper): g takes (x, t) or (x, t, p) and returns its value");
-  static_assert(!callable || detail::end_returns_scalar<G>(),
+  static_assert(detail::end_callable<G>,
+                "final(name, g, lower, upper): g takes (x, t) or (x, t, p) and returns its value");
+  static_assert(!detail::end_callable<G> || detail::end_returns_scalar<G>(),
                 "final(name, g, lower, upper): g must return its value, one scalar");
-  if constexpr (callable && detail::end_returns_scalar<G>())
-    boundary_.push_back({name,
-                         [g](int nx, int, int np) {
-                           auto f = [g, nx](const auto* z, auto* out) {
-                             out[0] = detail::call_end(g, z, z[nx], z + nx + 1);
-                           };
-                           return make_autodiff(f, nx + 1 + np, 1);
-                         },
-                         lower, upper, Ends::final});
+  if constexpr (detail::end_callable<G> && detail::end_returns_scalar<G>())
+    boundary_.push_back({name, detail::end_function(g), lower, upper, Ends::final});
   return *this;
 }
 
