@@ -126,6 +126,13 @@ void print_summary(std::FILE* f, const SolveOutcome& o) {
   }
   std::fprintf(f, "\nsolver         %s: %s\n", o.request.solver.c_str(), o.result.message.c_str());
   std::fprintf(f, "status         %s\n", to_string(o.result.status).c_str());
+  if (o.refinement) {
+    double largest = 0;
+    for (double e : o.refinement->passes.back().max_error) largest = std::max(largest, e);
+    std::fprintf(f, "refinement     tolerance %.3g %s after %zu passes, largest segment error %.2e\n",
+                 o.refinement->tolerance, o.refinement->met ? "met" : "NOT met", o.refinement->passes.size(),
+                 largest);
+  }
   std::fprintf(f, "objective      %.10g", o.objective);
   if (auto p = o.problem.published_value())
     std::fprintf(f, "   (published %.8g, relative error %.2e)", *p,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "framework/errors.h"
 #include "transcriptions/collocation_scheme.h"
@@ -122,6 +123,19 @@ RefineResult solve_refined(const SolveRequest& request, const RefineOptions& opt
   }
   for (int ip = 0; ip < problem.num_phases(); ++ip) result.mesh.push_back(problem.phase(ip).mesh_fractions());
   if (by_degree) result.degrees = result.passes.back().degrees;
+  SolveOutcome::Refinement record{options.tolerance, options.max_passes, result.met, {}};
+  for (const RefinePass& p : result.passes) record.passes.push_back(p);
+  result.outcome.refinement = std::move(record);
+  if (!result.met && result.outcome.converged()) {
+    const auto& errors = result.passes.back().max_error;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "refinement: tolerance %.3g not met after %zu passes (largest segment error %.3g)",
+                  options.tolerance, result.passes.size(), *std::max_element(errors.begin(), errors.end()));
+    result.outcome.result.status = SolveStatus::refinement_not_met;
+    result.outcome.result.message =
+        std::string(text).append("; the last pass: ").append(result.outcome.result.message);
+  }
   return result;
 }
 

@@ -21,18 +21,16 @@ struct RefineOptions {
   int min_degree = 3, max_degree = 14;
 };
 
-struct RefinePass {
-  int pass = 0;
-  std::vector<int> segments;              // per phase
+// A pass as solution.json records it (SolveOutcome::RefinementPass), with its mesh.
+struct RefinePass : SolveOutcome::RefinementPass {
   std::vector<std::vector<double>> mesh;  // per phase: segment fractions
   std::vector<std::vector<int>> degrees;  // per phase and segment (a transcription of a degree per segment)
   int variables = 0;
-  std::vector<double> max_error;  // per phase
-  double objective = 0, seconds = 0;
-  int iterations = 0;
-  SolveStatus status = SolveStatus::failed;
 };
 
+// The outcome of the last pass, with outcome.refinement the record of every pass. A last pass
+// that solved to optimality with some segment still above the tolerance has the status
+// refinement_not_met: not converged (exit 1), and not written over a converged solution.
 struct RefineResult {
   SolveOutcome outcome;  // of the last pass
   std::vector<RefinePass> passes;

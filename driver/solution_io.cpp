@@ -139,6 +139,21 @@ nlohmann::json solution_json(const SolveOutcome& o) {
     bounds.push_back({{"name", b.name}, {"lower", b.lower}, {"upper", b.upper}});
   j["multipliers"] = {{"constraints", multipliers}, {"bounds", bounds}};
   j["summary"] = o.summary;
+  if (o.refinement) {
+    json passes = json::array();
+    for (const auto& p : o.refinement->passes)
+      passes.push_back({{"pass", p.pass},
+                        {"segments", p.segments},
+                        {"max_error", p.max_error},  // (a diverged re-integration: null)
+                        {"objective", p.objective},
+                        {"iterations", p.iterations},
+                        {"status", to_string(p.status)},
+                        {"seconds", p.seconds}});
+    j["refinement"] = {{"tolerance", o.refinement->tolerance},
+                       {"max_passes", o.refinement->max_passes},
+                       {"met", o.refinement->met},
+                       {"passes", passes}};
+  }
   return j;
 }
 

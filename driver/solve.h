@@ -71,6 +71,22 @@ struct SolveOutcome {
   };
   std::vector<BoundMultiplier> bound_multipliers;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
+  // A refined solve's record (driver/refine.h): every pass, and whether the last met the tolerance.
+  struct RefinementPass {
+    int pass = 0;
+    std::vector<int> segments;      // per phase
+    std::vector<double> max_error;  // per phase
+    double objective = 0, seconds = 0;
+    int iterations = 0;
+    SolveStatus status = SolveStatus::failed;
+  };
+  struct Refinement {
+    double tolerance = 0;
+    int max_passes = 0;
+    bool met = false;
+    std::vector<RefinementPass> passes;
+  };
+  std::optional<Refinement> refinement;
   nlohmann::json summary = nlohmann::json::object();
   bool converged() const { return result.status == SolveStatus::optimal; }
 };

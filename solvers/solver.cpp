@@ -18,6 +18,8 @@ std::string to_string(SolveStatus s) {
       return "interrupted";
     case SolveStatus::failed:
       return "failed";
+    case SolveStatus::refinement_not_met:
+      return "refinement_not_met";
   }
   return "failed";
 }

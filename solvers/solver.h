@@ -9,7 +9,18 @@
 
 namespace lobatto {
 
-enum class SolveStatus { optimal, acceptable, infeasible, iteration_limit, time_limit, interrupted, failed };
+// refinement_not_met is the driver's (driver/refine.h), never a back end's: the last pass solved
+// to optimality and some segment's error was still above the refinement's tolerance.
+enum class SolveStatus {
+  optimal,
+  acceptable,
+  infeasible,
+  iteration_limit,
+  time_limit,
+  interrupted,
+  failed,
+  refinement_not_met
+};
 std::string to_string(SolveStatus s);
 
 struct SolverOptions {

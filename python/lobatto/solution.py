@@ -138,6 +138,8 @@ class Solution:
         self.parameters = np.array([_float(v) for v in j.get("parameters", [])], dtype=float)
         self.verification = dict(j.get("verification", {}))
         self.link_verification = list(j.get("link_verification", []))
+        # a refined solve's record (tolerance, max_passes, met, passes), None without refine=
+        self.refinement = j.get("refinement")
         self.summary = dict(j.get("summary", {}))
         self.phases = SolutionPhases([SolutionPhase(p) for p in j.get("phases", [])])
 

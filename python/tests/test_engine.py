@@ -315,3 +315,14 @@ def test_a_solution_has_units_dense_output_simulation_and_costates(engine, tmp_p
         lo.Var("x", 0, 1, unit=3)
     cl = s.json["provenance"]["command_line"]
     assert cl[0] == sys.executable and cl[1:] == sys.argv
+
+
+def test_a_refinement_that_misses_its_tolerance_is_not_converged(engine):
+    met = lo.solve("orbit-raising", transcription="gauss-lobatto-7", segments=6, refine=1e-7, quiet=True)
+    assert met.converged and met.refinement["met"] and met.refinement["passes"][-1]["max_error"][0] <= 1e-7
+    missed = lo.solve("orbit-raising", transcription="trapezoid", segments=10, refine=1e-12, refine_passes=1,
+                      quiet=True)
+    assert missed.status == "refinement_not_met" and not missed.converged
+    assert not missed.refinement["met"] and len(missed.refinement["passes"]) == 2
+    assert all(p["status"] == "optimal" for p in missed.refinement["passes"])
+    assert lo.solve("orbit-raising", quiet=True).refinement is None

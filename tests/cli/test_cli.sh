@@ -143,6 +143,25 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert a["phases"][0]["mesh"] == b["phases"][0]["mesh"], "meshes differ"
 assert abs(a["objective"] - b["objective"]) < 1e-9, (a["objective"], b["objective"])
+r = a["refinement"]
+assert r["met"] and r["tolerance"] == 1e-7 and a["status"] == "optimal", r
+assert [p["pass"] for p in r["passes"]] == list(range(len(r["passes"]))) and r["passes"][-1]["max_error"][0] <= 1e-7, r
+assert "refinement" not in b, "a solve without --refine records a refinement"
+PY
+# A tolerance that the pass limit cannot reach: every pass optimal, the outcome not converged (exit
+# 1, status refinement_not_met, the passes recorded), and not written over the converged solution.
+check refine-not-met 1 "refine: tolerance NOT met after 2 passes" -- "$LOBATTO" solve orbit-raising \
+  --transcription trapezoid --segments 10 --refine 1e-12 --refine-passes 1 --out "$ref" --quiet
+grep -q "^refinement     tolerance 1e-12 NOT met after 2 passes" "$work/out" && passes=$((passes + 1)) ||
+  { echo "FAIL refine-not-met: no refinement line"; cat "$work/out"; failures=$((failures + 1)); }
+python3 - "$ref/solution.json" "$ref/failed/solution.json" <<'PY' && passes=$((passes + 1)) || { echo "FAIL refine-not-met: files"; failures=$((failures + 1)); }
+import json, sys
+kept, failed = (json.load(open(p)) for p in sys.argv[1:])
+assert kept["status"] == "optimal" and kept["transcription"] == "gauss-lobatto-7", "the converged solution was overwritten"
+r = failed["refinement"]
+assert failed["status"] == "refinement_not_met" and not r["met"] and len(r["passes"]) == 2, (failed["status"], r)
+assert all(p["status"] == "optimal" for p in r["passes"]) and r["passes"][-1]["max_error"][0] > 1e-12, r
+assert "tolerance 1e-12 not met after 2 passes" in failed["message"], failed["message"]
 PY
 check bad-refine 2 "--refine takes a positive number" -- "$LOBATTO" solve orbit-raising --refine -1 --out "$work/x"
 

@@ -17,7 +17,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from check_manifest import mismatches  # noqa: E402
 
-STATUSES = {"optimal", "acceptable", "infeasible", "iteration_limit", "time_limit", "interrupted", "failed"}
+STATUSES = {"optimal", "acceptable", "infeasible", "iteration_limit", "time_limit", "interrupted", "failed",
+            "refinement_not_met"}
 TOP = {"format": str, "problem": str, "case": str, "settings": dict, "transcription": str, "solver": str,
        "status": str, "message": str, "objective": (int, float, type(None)), "iterations": int,
        "solve_seconds": (int, float), "max_violation": (int, float, type(None)), "nlp": dict,
@@ -54,6 +55,24 @@ def check_provenance(p):
         bad.append("a provenance.solver_options value is not a string")
     if isinstance(p.get("command_line"), list) and any(not isinstance(a, str) for a in p["command_line"]):
         bad.append("a provenance.command_line argument is not a string")
+    return bad
+
+
+def check_refinement(r, phases):
+    """The record of a refined solve: its tolerance, whether it was met, and each pass."""
+    if not (isinstance(r, dict) and is_number(r.get("tolerance")) and isinstance(r.get("met"), bool)
+            and isinstance(r.get("max_passes"), int) and isinstance(r.get("passes"), list) and r["passes"]):
+        return ["refinement is not {tolerance, max_passes, met, passes (at least one)}"]
+    bad = []
+    for k, p in enumerate(r["passes"]):
+        ok = (isinstance(p, dict) and p.get("pass") == k and p.get("status") in STATUSES
+              and isinstance(p.get("iterations"), int) and is_number(p.get("seconds"))
+              and isinstance(p.get("segments"), list) and len(p["segments"]) == phases
+              and isinstance(p.get("max_error"), list) and len(p["max_error"]) == phases
+              and all(e is None or is_number(e) for e in p["max_error"]))
+        if not ok:
+            bad.append("refinement.passes[%d] is not {pass = %d, segments and max_error per phase, objective, "
+                       "iterations, status, seconds}" % (k, k))
     return bad
 
 
@@ -133,6 +152,8 @@ def check(s, problem=None):
         bad += check_multipliers(s.get("multipliers"))
     if s.get("status") not in STATUSES:
         bad.append("status %r is none of %s" % (s.get("status"), ", ".join(sorted(STATUSES))))
+    if "refinement" in s:
+        bad += check_refinement(s["refinement"], len(s.get("phases", [])))
     if problem is not None and s.get("problem") != problem:
         bad.append("problem is %r, expected %r" % (s.get("problem"), problem))
     if any(not isinstance(v, str) for v in s.get("settings", {}).values()):
