@@ -358,14 +358,19 @@ void CollocationNlp::add_start_control_blocks() {
       b.fn = fn;
       b.linear = true;
       for (int j = 0; j < sc.points(); ++j) b.zmap.push_back(L.control_variable(L.point(0, j), r));
-      b.row0 = num_constraints();
-      g_lower.push_back(0.0);
-      g_upper.push_back(0.0);
-      constraint_scale_hint.push_back(variable_scale_hint[L.control_variable(0, r)]);
-      con_names_.push_back(b.name);
-      endpoint_blocks_.push_back(std::move(b));
+      add_row_block(std::move(b), 0.0, 0.0, variable_scale_hint[L.control_variable(0, r)]);
     }
   }
+}
+
+// A one-row endpoint block: its row, bounds, scale hint (0: automatic) and name.
+void CollocationNlp::add_row_block(EndpointBlock b, double lower, double upper, double scale_hint) {
+  b.row0 = num_constraints();
+  g_lower.push_back(lower);
+  g_upper.push_back(upper);
+  constraint_scale_hint.push_back(scale_hint);
+  con_names_.push_back(b.name);
+  endpoint_blocks_.push_back(std::move(b));
 }
 
 void CollocationNlp::add_boundary_blocks() {
@@ -386,12 +391,7 @@ void CollocationNlp::add_boundary_blocks() {
         b.zmap.push_back(L.tfv);
       }
       for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
-      b.row0 = num_constraints();
-      g_lower.push_back(piece.lower);
-      g_upper.push_back(piece.upper);
-      constraint_scale_hint.push_back(0.0);
-      con_names_.push_back(b.name);
-      endpoint_blocks_.push_back(std::move(b));
+      add_row_block(std::move(b), piece.lower, piece.upper);
     }
   }
 }
@@ -412,12 +412,7 @@ void CollocationNlp::add_end_point_blocks() {
       for (int r = 0; r < L.nu; ++r) b.zmap.push_back(L.control_variable(k, r));
       for (int q = 0; q < np; ++q) b.zmap.push_back(param_var_[q]);
       b.zmap.push_back(final ? L.tfv : L.t0v);
-      b.row0 = num_constraints();
-      g_lower.push_back(piece.lower);
-      g_upper.push_back(piece.upper);
-      constraint_scale_hint.push_back(0.0);
-      con_names_.push_back(b.name);
-      endpoint_blocks_.push_back(std::move(b));
+      add_row_block(std::move(b), piece.lower, piece.upper);
     }
   }
 }
@@ -431,12 +426,7 @@ void CollocationNlp::add_control_rows() {
       b.fn = std::make_shared<const collocation::LinearFunction>(row.c);
       b.linear = true;
       b.zmap = row.vars;
-      b.row0 = num_constraints();
-      g_lower.push_back(row.lower);
-      g_upper.push_back(row.upper);
-      constraint_scale_hint.push_back(0.0);
-      con_names_.push_back(b.name);
-      endpoint_blocks_.push_back(std::move(b));
+      add_row_block(std::move(b), row.lower, row.upper);
     }
 }
 
@@ -476,12 +466,7 @@ void CollocationNlp::add_link_blocks() {
       b.fn = difference;
       b.linear = true;
       b.zmap = {a.control_variable(a.npts - 1, ra), c.control_variable(0, rc)};
-      b.row0 = num_constraints();
-      g_lower.push_back(0.0);
-      g_upper.push_back(0.0);
-      constraint_scale_hint.push_back(0.0);
-      con_names_.push_back(b.name);
-      endpoint_blocks_.push_back(std::move(b));
+      add_row_block(std::move(b), 0.0, 0.0);
     }
   }
 }

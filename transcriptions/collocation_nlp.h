@@ -76,6 +76,7 @@ class CollocationNlp : public TranscribedNlp {
   void set_phase_from_guess(int ip, const PhaseTrajectory& guess);
   void set_phase_scale_hints(int ip);
   void add_phase_rows(int ip);
+  void add_row_block(collocation::EndpointBlock b, double lower, double upper, double scale_hint = 0.0);
   void add_start_control_blocks();
   void add_boundary_blocks();
   void add_end_point_blocks();
