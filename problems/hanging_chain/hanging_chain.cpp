@@ -44,12 +44,11 @@ Problem make_chain(const Settings&) {
 
 ProblemInfo info() {
   ProblemInfo i;
-  i.description = "COPS hanging chain: min potential energy at fixed length (COPS 5.06891)";
+  i.description = "COPS hanging chain: min potential energy at fixed length (the catenary, 5.0684801)";
   i.make = make_chain;
-  // Hermite-Simpson and gauss-lobatto-7 free the control at their interior collocation points,
-  // where the state is interpolated: on coarse meshes the control zigzags there and the discrete
-  // length exceeds the curve's, so their optima lie below the catenary (HS: -5e-3 on 40
-  // segments, -3.5e-4 on 160, -3.4e-8 on 320; GL7: -6.7e-5 on 80, 2e-11 on 120).
+  // On coarse meshes every scheme but the trapezoid lands below the catenary (its quadrature of
+  // the length exceeds the traced curve's): the meshes are where that has gone; the convergence
+  // is in docs/library/hanging-chain.md.
   i.default_segments = {
       {"trapezoid", {800}}, {"hermite-simpson", {320}}, {"gauss-lobatto-7", {120}}, {"radau", {20}}};
   i.library = LibraryEntry{.relative = 1e-8,
