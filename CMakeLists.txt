@@ -64,6 +64,7 @@ lobatto_layer(lobatto_model
   framework/expression_tape.cpp
   framework/interrupt.cpp
   framework/named_registry.cpp
+  framework/multipliers.cpp
   framework/nlp.cpp
   framework/parallel_for.cpp
   framework/phase.cpp
@@ -82,6 +83,7 @@ lobatto_layer(lobatto_transcriptions
   transcriptions/internal/collocation_assembly.cpp
   transcriptions/internal/collocation_structure.cpp
   transcriptions/internal/control_rows.cpp
+  transcriptions/internal/multiplier_places.cpp
   transcriptions/internal/endpoint_blocks.cpp
   transcriptions/internal/phase_layout.cpp
   transcriptions/internal/point_evaluation.cpp
@@ -149,6 +151,7 @@ lobatto_layer(lobatto_commands
   apps/sweep_ledger.cpp
   apps/sweep_local.cpp
   apps/sweep_plan.cpp
+  apps/sweep_continuation.cpp
   apps/sweep_point.cpp
   apps/sweep_progress.cpp
   apps/sweep_record.cpp

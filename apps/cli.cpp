@@ -65,7 +65,9 @@ solve options:
   --solver-option KEY=VALUE    passed to the back end, checked first (repeatable)
   --scaling auto|none          automatic variable/constraint scaling (default: auto)
   --no-verify                  skip re-integration of the solution
-  --guess FILE                 start from a previous solution.json
+  --guess FILE                 start from a previous solution.json (its states and controls)
+  --warm-start FILE            the same and its multipliers, with the back end's warm-start options
+                               (Ipopt, Ceres; docs/warm-starts.md)
   --presolve NAME              before the solve: ceres-feasibility (least-squares constraint violation
                                within the bounds, from the guess; works with any --solver)
   --out DIR                    where solution.json and the per-phase CSVs go (default: .)
@@ -73,6 +75,10 @@ solve options:
   --quiet                      no per-iteration progress on stderr
   --refine TOL                 refine the mesh until every segment's re-integration error <= TOL
   --refine-passes N            at most N re-solves when refining (default 6)
+  --refine-objective TOL       also refine until the objective changes by <= TOL (relative to 1 + |J|)
+                               from one pass to the next
+  --no-warm-start              refinement passes start from the pass before's states and controls
+                               only, not its multipliers (docs/warm-starts.md)
   --refine-degrees MIN:MAX     radau: a split segment's pieces get MIN, degrees rise to MAX (3:14)
   --mesh FILE                  the segment fractions of every phase from a solution.json
   --threads N                  threads for the derivative evaluations (default 1; 0: all)
@@ -211,7 +217,15 @@ int cmd_solve(const std::vector<std::string>& args) {
       req.verify = true;
     else if (a == "--guess")
       req.guess = read_trajectory(value());
-    else if (a == "--out")
+    else if (a == "--warm-start") {
+      const std::string file = value();
+      req.guess = read_trajectory(file);
+      req.start_multipliers = read_multipliers(file);
+      if (req.start_multipliers->empty())
+        throw InputError("--warm-start: '" + file +
+                         "' has no multipliers of every row (a solution.json written before they were, "
+                         "or by a back end without them); --guess starts from its states and controls");
+    } else if (a == "--out")
       out = value();
     else if (a == "--force")
       force = true;

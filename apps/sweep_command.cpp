@@ -33,6 +33,9 @@ const char* kSweepUsage =
   --no-verify              skip re-integration of the solutions
   --refine TOL             refine each point's mesh until every segment's re-integration error <= TOL
   --refine-passes N        at most N re-solves per point when refining (default 6)
+  --refine-objective TOL   also refine until the objective changes by <= TOL from pass to pass
+  --no-warm-start          neighbours (and refinement passes) give their states and controls only,
+                           not their multipliers; no bisection steps (docs/sweeps.md)
   --threads N              threads for each solve's derivative evaluations (default 1)
   --dense N                dense output samples a segment in each point's solution (default 10,
                            not the phases' own, so that a sweep's files stay small)

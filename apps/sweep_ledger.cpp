@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -92,6 +94,31 @@ std::vector<size_t> SweepLedger::todo() const {
 
 std::optional<size_t> SweepLedger::neighbour_for(size_t i) const {
   return nearest_point(plan_.points, i, [&](size_t j) { return records_[j] && records_[j]->converged(); });
+}
+
+size_t SweepLedger::pick(const std::vector<size_t>& waiting, const std::vector<size_t>& running) const {
+  auto distance = [&](size_t a, size_t b) {
+    double d = 0;
+    for (size_t k = 0; k < plan_.points[a].index.size(); ++k) {
+      const double delta = double(plan_.points[a].index[k]) - double(plan_.points[b].index[k]);
+      d += delta * delta;
+    }
+    return d;
+  };
+  // (distance, grid position): the order in which neighbour_for chooses, ties to the earlier point
+  using Rank = std::pair<double, size_t>;
+  size_t nearest = 0;  // none qualifying: the one of the nearest converged neighbour
+  double nearest_distance = INFINITY;
+  for (size_t k = 0; k < waiting.size() && k < kPickWindow; ++k) {
+    const size_t i = waiting[k];
+    const auto n = neighbour_for(i);
+    const Rank converged = n ? Rank{distance(i, *n), *n} : Rank{INFINITY, 0};
+    Rank busy{INFINITY, 0};
+    for (size_t r : running) busy = std::min(busy, Rank{distance(i, r), r});
+    if (converged < busy || !std::isfinite(busy.first)) return k;
+    if (converged.first < nearest_distance) nearest = k, nearest_distance = converged.first;
+  }
+  return nearest;
 }
 
 void SweepLedger::record(size_t i, PointRecord r) {

@@ -27,6 +27,13 @@ class SweepLedger {
   std::vector<size_t> todo() const;
   // The nearest point (in grid-index space) that has converged, if any.
   std::optional<size_t> neighbour_for(size_t i) const;
+  // Which of the points waiting to be handed out goes next (an index into `waiting`): the first
+  // in grid order whose nearest converged point is nearer than every running one (ties as
+  // neighbour_for breaks them: to the earlier point), so that a point does not start from afar
+  // while the neighbour it would choose is still being solved (among the first kPickWindow
+  // waiting; none qualifying, the one with the nearest converged point, else the first).
+  size_t pick(const std::vector<size_t>& waiting, const std::vector<size_t>& running) const;
+  static constexpr size_t kPickWindow = 64;
   // Stores point i's record; sweep.csv is rewritten at most once a second (and by flush()).
   void record(size_t i, PointRecord r);
   void flush();

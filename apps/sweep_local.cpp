@@ -46,9 +46,8 @@ int run_sweep_local(const SweepPlan& plan, int jobs) {
   report_skipped(plan, ledger);
   SweepSignals signals;
   SweepProgress progress(ledger.total(), ledger.done());
-  const std::vector<size_t> todo = ledger.todo();
+  std::vector<size_t> waiting = ledger.todo();
   std::vector<Running> running;
-  size_t next = 0;
   int interrupts_handled = 0;
   bool changed = true;  // the progress line is due
   while (true) {
@@ -57,8 +56,12 @@ int run_sweep_local(const SweepPlan& plan, int jobs) {
       for (const auto& r : running) kill(r.pid, interrupts_handled == 0 ? SIGINT : SIGKILL);
       interrupts_handled = interrupts;
     }
-    while (interrupts == 0 && running.size() < static_cast<size_t>(jobs) && next < todo.size()) {
-      const size_t i = todo[next++];
+    while (interrupts == 0 && running.size() < static_cast<size_t>(jobs) && !waiting.empty()) {
+      std::vector<size_t> busy;
+      for (const auto& r : running) busy.push_back(r.index);
+      const size_t k = ledger.pick(waiting, busy);
+      const size_t i = waiting[k];
+      waiting.erase(waiting.begin() + static_cast<std::ptrdiff_t>(k));
       const auto neighbour = ledger.neighbour_for(i);
       running.push_back({start_point(plan, i, neighbour), i, neighbour, Clock::now()});
     }

@@ -94,10 +94,9 @@ int coordinate(const SweepPlan& plan, int workers) {
     SweepSignals
         signals;  // Ctrl-C reaching rank 0: no new points (mpirun itself ends the job on its own Ctrl-C)
     SweepProgress progress(ledger->total(), ledger->done());
-    const std::vector<size_t> todo = ledger->todo();
-    const size_t first_wave = std::min(todo.size(), static_cast<size_t>(workers));
+    std::vector<size_t> waiting = ledger->todo();
+    const size_t first_wave = std::min(waiting.size(), static_cast<size_t>(workers));
     std::map<int, size_t> assigned;  // worker rank -> point
-    size_t next = 0;
     int active = workers;
     bool shown = false;
     while (active > 0) {
@@ -125,8 +124,12 @@ int coordinate(const SweepPlan& plan, int workers) {
         }
         ledger->record(i, *record);
       }
-      if (signals.interrupts() == 0 && next < todo.size()) {
-        const size_t i = todo[next++];
+      if (signals.interrupts() == 0 && !waiting.empty()) {
+        std::vector<size_t> busy;
+        for (const auto& [rank, point] : assigned) busy.push_back(point);
+        const size_t k = ledger->pick(waiting, busy);
+        const size_t i = waiting[k];
+        waiting.erase(waiting.begin() + static_cast<std::ptrdiff_t>(k));
         const auto neighbour = ledger->neighbour_for(i);
         const nlohmann::json a = {{"index", i},
                                   {"id", plan.points[i].id},

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "apps/sweep_continuation.h"
 #include "driver/solution_io.h"
 #include "framework/interrupt.h"
 
@@ -78,9 +79,21 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
     req.solver_options.quiet = true;
     // With --refine, each solve is a refinement run from the default mesh; its final pass is
     // the point's outcome (and its mesh goes into solution.json).
-    auto solve = [&plan](const SolveRequest& r) {
-      if (plan.refine.tolerance <= 0) return lobatto::solve(r);
-      RefineResult rr = solve_refined(r, plan.refine, [](const RefinePass& p) {
+    // A warm start's iteration limit (apps/sweep_continuation.h) is Ipopt's max_iter for the first
+    // pass, unless the sweep sets max_iter itself.
+    auto solve = [&plan](const SolveRequest& request, int iteration_limit) {
+      SolveRequest r = request;
+      RefineOptions refine = plan.refine;
+      bool own_limit = false;
+      for (const auto& [k, v] : r.solver_options.values) own_limit = own_limit || k == "max_iter";
+      if (iteration_limit > 0 && r.solver == "ipopt" && !own_limit) {
+        if (refine.tolerance > 0)
+          refine.first_pass_max_iter = iteration_limit;
+        else
+          r.solver_options.values.push_back({"max_iter", std::to_string(iteration_limit)});
+      }
+      if (refine.tolerance <= 0) return lobatto::solve(r);
+      RefineResult rr = solve_refined(r, refine, [](const RefinePass& p) {
         std::fprintf(stderr, "refine pass %d: segments", p.pass);
         for (int n : p.segments) std::fprintf(stderr, " %d", n);
         std::fprintf(stderr, ", max segment error");
@@ -96,32 +109,39 @@ void fill_from(PointRecord& r, const SolveOutcome& o) {
     std::string warm_note;
     if (neighbour) {
       const std::string from = plan.points[*neighbour].id;
+      bool interrupted = interrupt_requested();
       try {
-        req.guess = read_trajectory(plan.solution_path(*neighbour));
-        outcome = solve(req);
-        rec.start = "neighbour:" + from;
-        if (!outcome->converged())
-          warm_note = "from neighbour " + from + ": " + to_string(outcome->result.status);
+        ContinuationOutcome c = continue_from(plan, i, *neighbour, solve);
+        rec.cold_iterations = c.cold_iterations;
+        interrupted = interrupted || c.interrupted;
+        if (c.outcome) {
+          outcome = std::move(c.outcome);
+          rec.start = c.start;
+          if (c.solves > 1)
+            warm_note = std::to_string(c.solves) + " solves, " + std::to_string(c.iterations) +
+                        " iterations in all (" + c.note + ")";
+        } else {
+          warm_note = "from neighbour " + from + ": " + c.note;
+        }
       } catch (const std::exception& e) {
         warm_note = "from neighbour " + from + ": " + e.what();
       }
-      // Retried unless Ctrl-C ended the warm start; with no outcome at all (the neighbour's file
-      // was unreadable) always, so that the point has a solution to write.
-      const bool interrupted =
-          interrupt_requested() || (outcome && outcome->result.status == SolveStatus::interrupted);
-      if (!outcome || (!warm_note.empty() && !interrupted)) {
+      // Solved from the default guess unless Ctrl-C ended the warm start; with no outcome at all
+      // always, so that the point has a solution to write.
+      if (!outcome) {
         req.guess.reset();
-        outcome = solve(req);
-        rec.start = "default-after-neighbour";
+        outcome = solve(req, 0);
+        rec.start = interrupted ? "neighbour:" + from : "default-after-neighbour";
+        if (!interrupted) rec.cold_iterations = first_pass_iterations(*outcome);
       }
     } else {
-      outcome = solve(req);
+      outcome = solve(req, 0);
+      rec.cold_iterations = first_pass_iterations(*outcome);
     }
     write_solution(*outcome, dir);
     rec.solution = file_checksum(dir + "/solution.json");
     fill_from(rec, *outcome);
-    if (!warm_note.empty() && rec.start == "default-after-neighbour")
-      rec.message = warm_note + "; then " + rec.message;
+    if (!warm_note.empty()) rec.message = warm_note + "; then " + rec.message;
   } catch (const std::bad_alloc& e) {  // out of memory: perhaps only now (other jobs), so tried again
     rec.status = "error";
     rec.message = std::string("out of memory (") + e.what() + ")";

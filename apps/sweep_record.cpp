@@ -44,6 +44,7 @@ nlohmann::json record_json(const PointRecord& r) {
           {"settings", settings},
           {"status", r.status},
           {"start", r.start},
+          {"cold_iterations", r.cold_iterations},
           {"objective", number_or_null(r.objective)},
           {"iterations", r.iterations},
           {"wall_seconds", r.wall_seconds},
@@ -88,6 +89,7 @@ std::optional<PointRecord> parse_record(const std::string& text) {
     r.solution = j.value("solution", std::string());
     r.transient = j.value("transient", false);
     r.attempts = j.value("attempts", 1);
+    r.cold_iterations = j.value("cold_iterations", 0);
     if (r.id.empty() || r.status.empty()) return std::nullopt;
     return r;
   } catch (const std::exception&) {  // not JSON, a missing field, a field of another type

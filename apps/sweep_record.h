@@ -17,7 +17,9 @@ struct PointRecord {
   std::string id;
   std::vector<std::pair<std::string, std::string>> settings;  // the grid's, in axis order
   std::string status;  // a SolveStatus name, "error" (the solve threw) or "crashed" (the process died)
-  std::string start;   // "default", "neighbour:<id>" or "default-after-neighbour"
+  // "default", "neighbour:<id>", "bisection:<id>:<n>" (n intermediate solves between the
+  // neighbour and the point) or "default-after-neighbour"
+  std::string start;
   double objective = std::numeric_limits<double>::quiet_NaN();
   int iterations = 0;
   double wall_seconds = 0;  // the point's process, start to record
@@ -28,6 +30,10 @@ struct PointRecord {
   std::string solution;                   // FNV-1a of the point's solution.json as written, "" without one
   bool transient = false;                 // the point ran out of memory: worth one more attempt
   int attempts = 1;
+  // The iterations of a cold solve along this point's chain of warm starts: its own (first pass)
+  // when it started from the default guess, else its neighbour's; 0 when unknown. A warm start
+  // that needs more is a step too large (apps/sweep_continuation.h).
+  int cold_iterations = 0;
 
   bool converged() const { return status == "optimal"; }
   // Crashed and interrupted points are redone by a rerun, a transient failure once more; every

@@ -32,7 +32,7 @@ install(TARGETS lobatto_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # can change without changing the API. The install test compiles every installed header alone.
 set(LOBATTO_PUBLIC_HEADERS
   framework/autodiff.h framework/dense_output.h framework/errors.h framework/input_subset.h
-  framework/interrupt.h framework/library_entry.h
+  framework/interrupt.h framework/library_entry.h framework/multipliers.h
   framework/named_registry.h framework/nlp.h framework/phase.h framework/problem.h
   framework/problem_file.h framework/problem_registry.h framework/propagate.h
   framework/second_order_jet.h framework/setting_domain.h framework/settings.h

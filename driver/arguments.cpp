@@ -149,6 +149,10 @@ bool apply_request_flag(const std::string& a, const std::function<std::string()>
     refine.tolerance = positive_number(a, value());
   else if (a == "--refine-passes")
     refine.max_passes = positive_integer(a, value());
+  else if (a == "--refine-objective")
+    refine.objective_tolerance = positive_number(a, value());
+  else if (a == "--no-warm-start")
+    refine.warm_start = false;
   else if (a == "--refine-degrees") {
     // MIN:MAX, the degrees of a radau refinement
     const std::string v = value();

@@ -19,6 +19,16 @@ struct RefineOptions {
   // Degrees for a transcription of a degree per segment: a split segment's pieces keep its degree
   // (at least min_degree); a degree is raised up to max_degree.
   int min_degree = 3, max_degree = 14;
+  // Each pass after the first starts from the one before's multipliers (with the back end's
+  // warm-start options), not from its states and controls alone.
+  bool warm_start = true;
+  // Also required, when positive: the objective changed by at most this much (relative to
+  // 1 + |J|) from the pass before. While it has not, a pass whose segments all meet the
+  // tolerance still refines: the segments above a tenth of it, or all of them.
+  double objective_tolerance = 0;
+  // When positive, the first pass stops after this many Ipopt iterations (max_iter), as a sweep's
+  // warm start does that is not worth more than a cold solve (apps/sweep_continuation.h).
+  int first_pass_max_iter = 0;
 };
 
 // A pass as solution.json records it (SolveOutcome::RefinementPass), with its mesh.

@@ -43,6 +43,54 @@ nlohmann::json outputs_json(const Phase& spec, const PhaseTrajectory& dense, con
 }
 }  // namespace
 
+namespace {
+
+void add_place(nlohmann::json& entry, const MultiplierPlace& p) {
+  if (p.family.empty()) return;
+  entry["phase"] = p.phase;
+  entry["family"] = p.family;
+  if (std::isfinite(p.tau)) entry["tau"] = p.tau;
+  if (p.density) entry["density"] = true;
+  if (std::isfinite(p.weight)) entry["weight"] = p.weight;
+}
+
+// multipliers: the rows other than the defects, the defects, the bounds; each with its place
+// when it has one (framework/multipliers.h), for a warm start on another mesh.
+nlohmann::json multipliers_json(const SolveOutcome& o) {
+  using nlohmann::json;
+  json constraints = json::array(), defects = json::array(), bounds = json::array();
+  if (o.solution_multipliers.empty()) {
+    for (const auto& m : o.multipliers) constraints.push_back({{"name", m.name}, {"value", m.value}});
+    for (const auto& b : o.bound_multipliers)
+      bounds.push_back({{"name", b.name}, {"lower", b.lower}, {"upper", b.upper}});
+    return {{"constraints", constraints}, {"defects", defects}, {"bounds", bounds}};
+  }
+  for (const auto& m : o.solution_multipliers.constraints) {
+    json e = {{"name", m.name}, {"value", m.value}};
+    add_place(e, m.place);
+    (m.defect ? defects : constraints).push_back(std::move(e));
+  }
+  for (const auto& b : o.solution_multipliers.bounds) {
+    json e = {{"name", b.name}, {"lower", b.lower}, {"upper", b.upper}};
+    add_place(e, b.place);
+    bounds.push_back(std::move(e));
+  }
+  return {{"constraints", constraints}, {"defects", defects}, {"bounds", bounds}};
+}
+
+MultiplierPlace place_of(const nlohmann::json& e) {
+  MultiplierPlace p;
+  if (!e.contains("family")) return p;
+  p.phase = e.at("phase").get<std::string>();
+  p.family = e.at("family").get<std::string>();
+  if (e.contains("tau") && e["tau"].is_number()) p.tau = e["tau"].get<double>();
+  p.density = e.value("density", false);
+  if (e.contains("weight") && e["weight"].is_number()) p.weight = e["weight"].get<double>();
+  return p;
+}
+
+}  // namespace
+
 nlohmann::json solution_json(const SolveOutcome& o) {
   using nlohmann::json;
   json j;
@@ -132,12 +180,8 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   for (const auto& l : o.link_verification)
     links.push_back({{"name", l.name}, {"from", l.from}, {"to", l.to}, {"violation", l.violation}});
   j["link_verification"] = links;
-  json multipliers = json::array();
-  for (const auto& m : o.multipliers) multipliers.push_back({{"name", m.name}, {"value", m.value}});
-  json bounds = json::array();
-  for (const auto& b : o.bound_multipliers)
-    bounds.push_back({{"name", b.name}, {"lower", b.lower}, {"upper", b.upper}});
-  j["multipliers"] = {{"constraints", multipliers}, {"bounds", bounds}};
+  j["multipliers"] = multipliers_json(o);
+  if (!o.warm_start.empty()) j["warm_start"] = {{"multipliers", o.warm_start}};
   j["summary"] = o.summary;
   if (o.refinement) {
     json passes = json::array();
@@ -447,6 +491,40 @@ Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& orig
                          std::to_string(p.control_names.size()) + " controls");
   }
   return t;
+}
+
+SolutionMultipliers multipliers_from_json(const nlohmann::json& j, const std::string& origin) {
+  SolutionMultipliers m;
+  if (!j.is_object() || !j.contains("multipliers") || !j["multipliers"].contains("defects")) return m;
+  try {
+    const auto& all = j["multipliers"];
+    // In the NLP's order: the defects of every phase come before its other rows, but the order
+    // matters only to recognise the same NLP, which compares the names in order.
+    for (const char* kind : {"defects", "constraints"})
+      for (const auto& e : all.at(kind))
+        m.constraints.push_back({e.at("name").get<std::string>(), number_of(e.at("value")), place_of(e),
+                                 std::string(kind) == "defects"});
+    for (const auto& e : all.at("bounds"))
+      m.bounds.push_back(
+          {e.at("name").get<std::string>(), number_of(e.at("lower")), number_of(e.at("upper")), place_of(e)});
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(origin + ": its multipliers are not complete: " + e.what());
+  }
+  for (const auto& c : m.constraints)
+    if (!std::isfinite(c.value)) return {};  // (a failed solve's): no warm start from them
+  return m;
+}
+
+SolutionMultipliers read_multipliers(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError("cannot read '" + path + "'");
+  nlohmann::json j;
+  try {
+    f >> j;
+  } catch (const std::exception& e) {
+    throw InputError("'" + path + "' is not valid JSON: " + e.what());
+  }
+  return multipliers_from_json(j, "'" + path + "'");
 }
 
 }  // namespace lobatto

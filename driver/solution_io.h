@@ -29,5 +29,9 @@ std::vector<std::vector<int>> read_mesh_degrees(const std::string& path);
 Trajectory read_trajectory(const std::string& path);
 // The same from a solution.json's content; `origin` names it in messages.
 Trajectory trajectory_from_json(const nlohmann::json& solution, const std::string& origin);
+// The multipliers of a solution.json, with their places, for a warm start (start_multipliers);
+// empty for a file without the defects' (written before they were) or with a non-finite one.
+SolutionMultipliers read_multipliers(const std::string& path);
+SolutionMultipliers multipliers_from_json(const nlohmann::json& solution, const std::string& origin);
 
 }  // namespace lobatto

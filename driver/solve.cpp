@@ -360,6 +360,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
       if (!moved.empty()) std::fprintf(stderr, "lobatto: periodic time: %s; re-solving\n", moved.c_str());
     }
     req.guess = start;
+    if (req.start_multipliers) req.start_multipliers = out.solution_multipliers;
     SolveOutcome again = solve_once(std::move(next), req);
     iterations += again.result.iterations;
     if (out.converged() && !again.converged()) {
@@ -383,6 +384,50 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
 }
 
 namespace {
+
+// The multipliers of a solution for the rows and variables of nlp.
+CarriedMultipliers carry_to(const TranscribedNlp& nlp, const SolutionMultipliers& from) {
+  std::vector<std::string> row_names, variable_names;
+  std::vector<MultiplierPlace> row_places, variable_places;
+  for (int j = 0; j < nlp.num_constraints(); ++j)
+    row_names.push_back(nlp.constraint_name(j)), row_places.push_back(nlp.constraint_place(j));
+  for (int i = 0; i < nlp.num_variables(); ++i)
+    variable_names.push_back(nlp.variable_name(i)), variable_places.push_back(nlp.variable_place(i));
+  return carry_multipliers(from, row_names, row_places, variable_names, variable_places);
+}
+
+// Every multiplier of a result with its place; none from a back end without them (NLopt's zeros).
+SolutionMultipliers record_multipliers(const TranscribedNlp& nlp, const NlpResult& r) {
+  SolutionMultipliers m;
+  if (static_cast<int>(r.lambda.size()) != nlp.num_constraints() ||
+      std::all_of(r.lambda.begin(), r.lambda.end(), [](double l) { return l == 0.0; }))
+    return m;
+  for (int j = 0; j < nlp.num_constraints(); ++j)
+    m.constraints.push_back({nlp.constraint_name(j), r.lambda[j], nlp.constraint_place(j), nlp.is_defect(j)});
+  if (static_cast<int>(r.bound_lower.size()) == nlp.num_variables() &&
+      r.bound_upper.size() == r.bound_lower.size())
+    for (int i = 0; i < nlp.num_variables(); ++i)
+      if (std::isfinite(nlp.variable_lower()[i]) || std::isfinite(nlp.variable_upper()[i]))
+        m.bounds.push_back({nlp.variable_name(i), r.bound_lower[i], r.bound_upper[i], nlp.variable_place(i)});
+  return m;
+}
+
+// The back end from y0 (scaled), warm-started from the request's multipliers when it has them
+// and the back end takes them; `warm_start` says how they were carried.
+NlpResult run_back_end(Solver& solver, const TranscribedNlp& nlp, ScaledNlp& scaled,
+                       const std::vector<double>& y0, const SolveRequest& request, std::string& warm_start) {
+  if (!request.start_multipliers || request.start_multipliers->empty() || !solver.takes_multipliers())
+    return solver.solve(scaled, y0, request.solver_options);
+  const CarriedMultipliers carried = carry_to(nlp, *request.start_multipliers);
+  warm_start = carried.same_nlp
+                   ? "the same NLP"
+                   : "by place " + std::to_string(carried.by_place) + ", by name " +
+                         std::to_string(carried.by_name) + ", not carried " + std::to_string(carried.missing);
+  const NlpStart start{y0, scaled.multipliers_to_scaled(carried.lambda),
+                       scaled.bound_multipliers_to_scaled(carried.bound_lower),
+                       scaled.bound_multipliers_to_scaled(carried.bound_upper)};
+  return solver.solve_warm(scaled, start, request.solver_options);
+}
 
 SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   SolveOutcome out;
@@ -413,7 +458,7 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   if (!request.presolve.empty())
     y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet,
                                          &out.presolve_violation_before, &out.presolve_violation_after);
-  out.result = solver->solve(scaled, y0, request.solver_options);
+  out.result = run_back_end(*solver, *nlp, scaled, y0, request, out.warm_start);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
   out.result.bound_lower = scaled.bound_multipliers_from_scaled(out.result.bound_lower);
@@ -434,6 +479,7 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   if (static_cast<int>(out.result.lambda.size()) == nlp->num_constraints())
     for (int j = 0; j < nlp->num_constraints(); ++j)
       if (!nlp->is_defect(j)) out.multipliers.push_back({nlp->constraint_name(j), out.result.lambda[j]});
+  out.solution_multipliers = record_multipliers(*nlp, out.result);
   if (static_cast<int>(out.result.bound_lower.size()) == nlp->num_variables() &&
       out.result.bound_upper.size() == out.result.bound_lower.size())
     for (int i = 0; i < nlp->num_variables(); ++i)

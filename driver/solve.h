@@ -31,6 +31,10 @@ struct SolveRequest {
   bool scaling = true;
   bool verify = true;
   std::optional<Trajectory> guess;
+  // A warm start's multipliers (of a solution of the same problem, on any mesh): with a back end
+  // that takes them (Solver::takes_multipliers), the solve starts from them, carried to this NLP
+  // (framework/multipliers.h), with the back end's warm-start options. Used with a guess.
+  std::optional<SolutionMultipliers> start_multipliers;
   std::string presolve;  // "" (none) or "ceres-feasibility": applied to the scaled starting point
   int threads = 1;       // for the per-point evaluations (0: all hardware threads); see TranscribedNlp
   int dense = 0;         // dense output's samples per segment (framework/dense_output.h); 0: each phase's own
@@ -70,6 +74,11 @@ struct SolveOutcome {
     double lower = 0, upper = 0;
   };
   std::vector<BoundMultiplier> bound_multipliers;
+  // Every multiplier with its place (the defects' too), for a warm start of another solve.
+  SolutionMultipliers solution_multipliers;
+  // How the multipliers of request.start_multipliers reached this NLP ("" without them), e.g.
+  // "the same NLP" or "by place 812, by name 6, not carried 0".
+  std::string warm_start;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
   // A refined solve's record (driver/refine.h): every pass, and whether the last met the tolerance.
   struct RefinementPass {

@@ -115,6 +115,18 @@ std::vector<double> ScaledNlp::multipliers_from_scaled(const std::vector<double>
   return l;
 }
 
+std::vector<double> ScaledNlp::multipliers_to_scaled(const std::vector<double>& lambda) const {
+  std::vector<double> l(lambda.size());
+  for (size_t j = 0; j < lambda.size(); ++j) l[j] = lambda[j] * s_.f / s_.g[j];
+  return l;
+}
+
+std::vector<double> ScaledNlp::bound_multipliers_to_scaled(const std::vector<double>& z) const {
+  std::vector<double> r(z.size());
+  for (size_t i = 0; i < z.size(); ++i) r[i] = z[i] * s_.f * s_.x[i];
+  return r;
+}
+
 std::vector<double> ScaledNlp::bound_multipliers_from_scaled(const std::vector<double>& z) const {
   std::vector<double> r(z.size());
   for (size_t i = 0; i < z.size(); ++i) r[i] = z[i] / (s_.f * s_.x[i]);

@@ -37,6 +37,9 @@ class ScaledNlp : public Nlp {
   std::vector<double> multipliers_from_scaled(const std::vector<double>& lambda) const;
   // The same for the multipliers of the variables' bounds (z / (objective scale * variable scale)).
   std::vector<double> bound_multipliers_from_scaled(const std::vector<double>& z) const;
+  // The inverses, for a warm start's multipliers.
+  std::vector<double> multipliers_to_scaled(const std::vector<double>& lambda) const;
+  std::vector<double> bound_multipliers_to_scaled(const std::vector<double>& z) const;
   const Scaling& scaling() const { return s_; }
 
  private:

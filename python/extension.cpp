@@ -105,11 +105,25 @@ ParsedRequest parse_request(const py::dict& d) {
       r.request.solver_options.quiet = value.cast<bool>();
     } else if (key == "guess") {
       r.request.guess = trajectory_from_json(nlohmann::json::parse(text_of(value)), "the guess");
+    } else if (key == "warm_start") {
+      const nlohmann::json j = nlohmann::json::parse(text_of(value));
+      r.request.guess = trajectory_from_json(j, "the warm start");
+      r.request.start_multipliers = multipliers_from_json(j, "the warm start");
+      if (r.request.start_multipliers->empty())
+        throw InputError(
+            "warm_start: the solution has no multipliers of every row (written before they were, "
+            "or by a back end without them); guess= starts from its states and controls");
+    } else if (key == "refine_objective") {
+      flag("--refine-objective", text_of(value));
+    } else if (key == "refine_warm_start") {
+      if (!value.cast<bool>()) flags.push_back("--no-warm-start");
     } else {
       throw InputError(
           "unknown solve option '" + key +
-          "'; valid: problem, case, settings, transcription, segments, solver, options, guess, refine, "
-          "refine_passes, refine_degrees, threads, dense, verify, scaling, presolve, quiet");
+          "'; valid: problem, case, settings, transcription, segments, solver, options, guess, warm_start, "
+          "refine, refine_passes, refine_degrees, refine_objective, refine_warm_start, threads, dense, "
+          "verify, "
+          "scaling, presolve, quiet");
     }
   }
   for (size_t i = 0; i < flags.size(); ++i) {

@@ -368,8 +368,9 @@ const char* outcome(SolveStatus status) {
 // lambda + alpha (lambda+ - lambda).
 class Sqp {
  public:
+  // lambda0: the multipliers to start from (a warm start); null: the least-squares estimate.
   Sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg,
-      NlpResult& result)
+      NlpResult& result, const std::vector<double>* lambda0)
       : nlp_(nlp),
         options_(options),
         cfg_(cfg),
@@ -381,7 +382,8 @@ class Sqp {
         lo_(nz_),
         hi_(nz_) {
     ls_.bounds(lo_, hi_);
-    lambda_ = estimate_multipliers(ls_.state());
+    lambda_ =
+        lambda0 && static_cast<int>(lambda0->size()) == m_ ? *lambda0 : estimate_multipliers(ls_.state());
     if (lambda_.empty()) lambda_.assign(m_, 0.0);
   }
 
@@ -687,12 +689,12 @@ class Sqp {
   int it_ = 0, restorations_ = 0;
 };
 
-NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
-                    const Config& cfg) {
+NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg,
+                    const std::vector<double>* lambda0) {
   NlpResult result;
   const auto start = Clock::now();
   InterruptScope interrupt;
-  Sqp sqp(nlp, x0, options, cfg, result);
+  Sqp sqp(nlp, x0, options, cfg, result, lambda0);
   sqp.run();
   sqp.finish(start);
   return result;
@@ -703,7 +705,7 @@ NlpResult solve_sqp(Nlp& nlp, const std::vector<double>& x0, const SolverOptions
 class AugmentedLagrangian {
  public:
   AugmentedLagrangian(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options,
-                      const Config& cfg, NlpResult& result)
+                      const Config& cfg, NlpResult& result, const std::vector<double>* lambda0)
       : nlp_(nlp),
         options_(options),
         cfg_(cfg),
@@ -713,7 +715,9 @@ class AugmentedLagrangian {
         builder_(nlp, ls_.slack_index(), static_cast<int>(ls_.state().size())) {
     ls_.rho = cfg.penalty0;
     ls_.lambda.assign(m_, 0.0);
-    {
+    if (lambda0 && static_cast<int>(lambda0->size()) == m_) {
+      for (int j = 0; j < m_; ++j) ls_.lambda[j] = std::clamp((*lambda0)[j], -1e12, 1e12);
+    } else {
       std::vector<double> lo(ls_.state().size()), hi(lo.size());
       ls_.bounds(lo, hi);
       const std::vector<double> estimate = builder_.least_squares_multipliers(ls_.state(), lo, hi, result_);
@@ -915,11 +919,12 @@ class AugmentedLagrangian {
   int outer_ = 0, solved_ = 0;  // solved: subproblems finished (to omega)
 };
 
-NlpResult solve_al(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg) {
+NlpResult solve_al(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options, const Config& cfg,
+                   const std::vector<double>* lambda0) {
   NlpResult result;
   const auto start = Clock::now();
   InterruptScope interrupt;
-  AugmentedLagrangian al(nlp, x0, options, cfg, result);
+  AugmentedLagrangian al(nlp, x0, options, cfg, result, lambda0);
   al.run();
   al.finish(start);
   return result;
@@ -931,7 +936,18 @@ void CeresSolver::check_options(const SolverOptions& options) const { parse(opti
 
 NlpResult CeresSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
   const Config cfg = parse(options);
-  NlpResult result = cfg.sqp ? solve_sqp(nlp, x0, options, cfg) : solve_al(nlp, x0, options, cfg);
+  NlpResult result =
+      cfg.sqp ? solve_sqp(nlp, x0, options, cfg, nullptr) : solve_al(nlp, x0, options, cfg, nullptr);
+  result.options_in_force = options_in_force(cfg);
+  return result;
+}
+
+// method=al keeps its least-squares estimate: started from a coarser mesh's carried multipliers
+// it took more iterations than from it (docs/warm-starts.md).
+NlpResult CeresSolver::solve_warm(Nlp& nlp, const NlpStart& start, const SolverOptions& options) {
+  const Config cfg = parse(options);
+  NlpResult result = cfg.sqp ? solve_sqp(nlp, start.x, options, cfg, &start.lambda)
+                             : solve_al(nlp, start.x, options, cfg, nullptr);
   result.options_in_force = options_in_force(cfg);
   return result;
 }

@@ -23,6 +23,10 @@ class CeresSolver : public Solver {
  public:
   void check_options(const SolverOptions& options) const override;
   NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) override;
+  // method=sqp: from the given multipliers rather than the least-squares estimate at x0 (the
+  // bounds' are not used); method=al: as solve.
+  bool takes_multipliers() const override { return true; }
+  NlpResult solve_warm(Nlp& nlp, const NlpStart& start, const SolverOptions& options) override;
   std::string version() const override;
 };
 

@@ -92,8 +92,8 @@ const char* status_name(Ipopt::SolverReturn status) {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Nlp& nlp, const std::vector<double>& x0, bool quiet, NlpResult& result)
-      : nlp_(nlp), x0_(x0), quiet_(quiet), r_(result) {}
+  Adapter(Nlp& nlp, const NlpStart& start, bool quiet, NlpResult& result)
+      : nlp_(nlp), start_(start), quiet_(quiet), r_(result) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -112,9 +112,21 @@ class Adapter : public Ipopt::TNLP {
       gl[j] = big(nlp_.constraint_lower()[j]), gu[j] = big(nlp_.constraint_upper()[j]);
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool, double*, double*, Ipopt::Index, bool,
-                          double*) override {
-    if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
+  // Ipopt asks for the multipliers with warm_start_init_point=yes only.
+  bool get_starting_point(Ipopt::Index n, bool init_x, double* x, bool init_z, double* z_L, double* z_U,
+                          Ipopt::Index m, bool init_lambda, double* lambda) override {
+    if (init_x) std::copy(start_.x.begin(), start_.x.begin() + n, x);
+    if (init_z) {
+      if (start_.bound_lower.size() != static_cast<size_t>(n) ||
+          start_.bound_upper.size() != static_cast<size_t>(n))
+        return false;
+      std::copy(start_.bound_lower.begin(), start_.bound_lower.end(), z_L);
+      std::copy(start_.bound_upper.begin(), start_.bound_upper.end(), z_U);
+    }
+    if (init_lambda) {
+      if (start_.lambda.size() != static_cast<size_t>(m)) return false;
+      std::copy(start_.lambda.begin(), start_.lambda.end(), lambda);
+    }
     return true;
   }
   template <class F>
@@ -211,7 +223,7 @@ class Adapter : public Ipopt::TNLP {
     return true;
   }
   Nlp& nlp_;
-  const std::vector<double>& x0_;
+  const NlpStart& start_;
   bool quiet_;
   NlpResult& r_;
 };
@@ -262,13 +274,15 @@ bool apply_option(Ipopt::IpoptApplication& app, const std::string& key, const st
   }
 }
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_app(const SolverOptions& options) {
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_app(const SolverOptions& options, bool warm = false) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->RethrowNonIpoptException(false);
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetNumericValue("tol", 1e-8);
   app->Options()->SetIntegerValue("max_iter", 3000);
+  if (warm)
+    for (const auto& [k, v] : kWarmStartOptions) apply_option(*app, k, v);
   for (const auto& [k, v] : options.values) {
     if (k == "hessian") {
       if (v != "exact" && v != "limited-memory")
@@ -315,8 +329,17 @@ std::string IpoptSolver::version() const { return IPOPT_VERSION; }
 void IpoptSolver::check_options(const SolverOptions& options) const { make_app(options); }
 
 NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) {
+  return solve_from(nlp, NlpStart{x0, {}, {}, {}}, options, false);
+}
+
+NlpResult IpoptSolver::solve_warm(Nlp& nlp, const NlpStart& start, const SolverOptions& options) {
+  return solve_from(nlp, start, options, true);
+}
+
+NlpResult IpoptSolver::solve_from(Nlp& nlp, const NlpStart& from, const SolverOptions& options, bool warm) {
+  const std::vector<double>& x0 = from.x;
   NlpResult result;
-  auto app = make_app(options);
+  auto app = make_app(options, warm);
   const auto start = Clock::now();
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.message = "Ipopt failed to initialise";
@@ -333,7 +356,7 @@ NlpResult IpoptSolver::solve(Nlp& nlp, const std::vector<double>& x0, const Solv
     ~HessianHint() { nlp.expect_hessian_with_jacobian(false); }
   } hint{nlp};
   nlp.expect_hessian_with_jacobian(exact);
-  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, x0, options.quiet, result);
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, from, options.quiet, result);
   const auto status = app->OptimizeTNLP(tnlp);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (result.x.empty()) {

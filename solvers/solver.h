@@ -57,12 +57,24 @@ inline void clear_upper_vector_state() {
 #endif
 }
 
+// A starting point with multipliers, for a warm start (framework/multipliers.h carries them
+// from a solution): the rows' (Ipopt's sign, L = f + lambda^T g) and the bounds' (both >= 0).
+struct NlpStart {
+  std::vector<double> x, lambda, bound_lower, bound_upper;
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;
   // Throws InputError for an unknown option or a bad value, naming the valid ones.
   virtual void check_options(const SolverOptions& options) const = 0;
   virtual NlpResult solve(Nlp& nlp, const std::vector<double>& x0, const SolverOptions& options) = 0;
+  // A warm start: a back end that can start from multipliers overrides both (Ipopt, Ceres); the
+  // default solves from the point alone.
+  virtual bool takes_multipliers() const { return false; }
+  virtual NlpResult solve_warm(Nlp& nlp, const NlpStart& start, const SolverOptions& options) {
+    return solve(nlp, start.x, options);
+  }
   // The version of the library behind the back end (e.g. "3.11.9"); "" when it has none.
   virtual std::string version() const { return ""; }
 };

@@ -31,6 +31,7 @@ add_executable(lobatto_tests
   test_control_smoothness.cpp
   test_algebraic_variables.cpp
   test_integral_constraints.cpp
+  test_warm_starts.cpp
   # The tutorial's problem, which the Python example restates (test_problem_files.cpp).
   ${PROJECT_SOURCE_DIR}/docs/examples/double_integrator/double_integrator.cpp
   # docs/multi-phase.md's worked example, solved by test_multi_phase_example.cpp.

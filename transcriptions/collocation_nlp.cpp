@@ -14,6 +14,7 @@
 #include "transcriptions/internal/evaluation_request.h"
 #include "transcriptions/internal/invariants.h"
 #include "transcriptions/internal/linear_function.h"
+#include "transcriptions/internal/multiplier_places.h"
 #include "transcriptions/internal/phase_layout.h"
 #include "transcriptions/internal/point_evaluation.h"
 #include "transcriptions/internal/segment_maths.h"
@@ -165,6 +166,16 @@ void CollocationNlp::build() {
   add_link_blocks();
   add_objective_block();
   finish_structure();
+  place_rows_and_variables();
+}
+
+void CollocationNlp::place_rows_and_variables() {
+  con_places_.assign(num_constraints(), {});
+  var_places_.assign(num_variables(), {});
+  for (int ip = 0; ip < problem_.num_phases(); ++ip)
+    collocation::place_phase_rows_and_variables(problem_.phase(ip), phases_[ip].layout, con_places_,
+                                                var_places_);
+  for (int j : control_rows_) con_places_[j].family = "control rows";
 }
 
 CollocationNlp::~CollocationNlp() = default;
@@ -426,6 +437,7 @@ void CollocationNlp::add_control_rows() {
       b.fn = std::make_shared<const collocation::LinearFunction>(row.c);
       b.linear = true;
       b.zmap = row.vars;
+      control_rows_.push_back(num_constraints());
       add_row_block(std::move(b), row.lower, row.upper);
     }
 }

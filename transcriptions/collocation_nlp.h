@@ -63,6 +63,8 @@ class CollocationNlp : public TranscribedNlp {
   // -lambda of its defects, at the phase's start sum_j D(j, 0) lambda_j; other schemes: none.
   void add_costates(const double* x, const double* lambda, Trajectory& trajectory) const override;
   bool is_defect(int j) const override;
+  MultiplierPlace constraint_place(int j) const override { return con_places_[j]; }
+  MultiplierPlace variable_place(int i) const override { return var_places_[i]; }
 
  private:
   struct PhaseData;   // a phase's layout, functions, structure and kept evaluations
@@ -84,6 +86,7 @@ class CollocationNlp : public TranscribedNlp {
   void add_link_blocks();
   void add_objective_block();
   void finish_structure();
+  void place_rows_and_variables();
 
   // Evaluation: one pass over every phase, then the endpoint blocks.
   void evaluate(const collocation::EvaluationRequest& request);
@@ -109,6 +112,8 @@ class CollocationNlp : public TranscribedNlp {
   std::vector<int> param_var_;
   std::vector<double> x0_;
   std::vector<std::string> var_names_, con_names_;
+  std::vector<MultiplierPlace> var_places_, con_places_;
+  std::vector<int> control_rows_;  // the rows of add_control_rows (of one mesh's own: no tau)
   bool hessian_with_jacobian_ = false;
   // The entries zeroed before a pass, as ranges [first, end) of the values: the others (the
   // segments' defect blocks in the Jacobian, their own runs in the Hessian) a segment assigns,

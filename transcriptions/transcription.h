@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/multipliers.h"
 #include "framework/nlp.h"
 #include "framework/problem.h"
 #include "framework/trajectory.h"
@@ -25,6 +26,10 @@ class TranscribedNlp : public Nlp {
   // Whether constraint row j is a defect (a discretised x' = f), whose multipliers become the
   // costates, rather than a boundary, path or link row.
   virtual bool is_defect(int /*j*/) const { return false; }
+  // Where row j and variable i sit, so that multipliers can be carried to another mesh
+  // (framework/multipliers.h); the default: rows and variables of the whole problem, by name.
+  virtual MultiplierPlace constraint_place(int /*j*/) const { return {}; }
+  virtual MultiplierPlace variable_place(int /*i*/) const { return {}; }
 
   // Typical magnitude of each variable; for each constraint the magnitude of the state it
   // measures (defects) or 0. The automatic scaling starts from these.

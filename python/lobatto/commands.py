@@ -75,11 +75,17 @@ def _guess_text(guess):
 
 def solve(problem, case=None, settings=None, transcription=None, segments=None, solver="ipopt", options=None,
           guess=None, refine=None, refine_passes=None, threads=1, verify=True, scaling=True, presolve=None,
-          quiet=False, refine_degrees=None, dense=None):
+          quiet=False, refine_degrees=None, dense=None, warm_start=None, refine_objective=None,
+          refine_warm_start=True):
     """Solves a problem (a registered name, a Problem, a problem file or its path) and returns
     the Solution; as `lobatto solve`, a solve that does not converge returns its last iterate
     with its status (bad input raises lobatto.InputError). Ctrl-C stops the solve at the next
-    iteration, with status "interrupted"."""
+    iteration, with status "interrupted".
+
+    guess= starts from a solution's states and controls; warm_start= (a Solution, a solution
+    dict or a path, as guess) from its multipliers too, with the back end's warm-start options
+    (--warm-start). refine_objective= and refine_warm_start=False are --refine-objective and
+    --no-warm-start."""
     request = {"problem": _problem_name(problem), "solver": solver, "threads": int(threads),
                "verify": bool(verify), "scaling": bool(scaling), "quiet": bool(quiet)}
     if case:
@@ -92,8 +98,16 @@ def solve(problem, case=None, settings=None, transcription=None, segments=None, 
         request["segments"] = _segments(segments)
     if options:
         request["options"] = {str(k): setting_text(v) for k, v in options.items()}
+    if guess is not None and warm_start is not None:
+        raise InputError("give guess= or warm_start= (which is the guess with its multipliers), not both")
     if guess is not None:
         request["guess"] = _guess_text(guess)
+    if warm_start is not None:
+        request["warm_start"] = _guess_text(warm_start)
+    if refine_objective:
+        request["refine_objective"] = float(refine_objective)
+    if not refine_warm_start:
+        request["refine_warm_start"] = False
     if refine:
         request["refine"] = float(refine)
     if refine_passes is not None:

@@ -326,3 +326,41 @@ def test_a_refinement_that_misses_its_tolerance_is_not_converged(engine):
     assert not missed.refinement["met"] and len(missed.refinement["passes"]) == 2
     assert all(p["status"] == "optimal" for p in missed.refinement["passes"])
     assert lo.solve("orbit-raising", quiet=True).refinement is None
+
+
+def test_warm_start_with_multipliers(engine, tmp_path):
+    # A Python-built problem from its own solution: the multipliers make it a few iterations, the
+    # states and controls alone more; on another mesh they are carried by place.
+    s = lo.solve(orbit_raising.problem(), transcription="hermite-simpson", quiet=True)
+    assert s.converged and s.json["multipliers"]["defects"]
+    primal = lo.solve(orbit_raising.problem(), transcription="hermite-simpson", guess=s, quiet=True)
+    warm = [lo.solve(orbit_raising.problem(), transcription="hermite-simpson", warm_start=w, quiet=True)
+            for w in (s, s.json, s.save(tmp_path / "a"))]
+    assert all(w.converged and w.json["warm_start"] == {"multipliers": "the same NLP"} for w in warm)
+    assert all(w.iterations <= 3 < primal.iterations for w in warm), ([w.iterations for w in warm], primal.iterations)
+    assert all(relative(w.objective, s.objective) < 1e-9 for w in warm)
+    finer = lo.solve(orbit_raising.problem(), transcription="hermite-simpson", segments=80, warm_start=s, quiet=True)
+    assert finer.converged and finer.json["warm_start"]["multipliers"].startswith("by place")
+    with pytest.raises(lo.InputError, match="not both"):
+        lo.solve(orbit_raising.problem(), guess=s, warm_start=s, quiet=True)
+    old = dict(s.json, multipliers={k: v for k, v in s.json["multipliers"].items() if k != "defects"})
+    with pytest.raises(lo.InputError, match="no multipliers of every row"):
+        lo.solve(orbit_raising.problem(), warm_start=old, quiet=True)
+
+
+def test_refinement_passes_with_and_without_multipliers_and_the_objective_criterion(engine):
+    warm = lo.solve("orbit-raising", transcription="trapezoid", segments=20, refine=1e-7, quiet=True)
+    primal = lo.solve("orbit-raising", transcription="trapezoid", segments=20, refine=1e-7, refine_warm_start=False,
+                      quiet=True)
+    assert warm.converged and primal.converged
+    later = lambda s: sum(p["iterations"] for p in s.refinement["passes"][1:])
+    assert len(warm.refinement["passes"]) > 1 and later(warm) < later(primal), (later(warm), later(primal))
+    # the trapezoid's objective settles as h^2: to 1e-6 a few passes after the segments meet 1e-7
+    settled = lo.solve("orbit-raising", transcription="trapezoid", segments=20, refine=1e-7, refine_objective=1e-6,
+                       quiet=True)
+    passes = settled.refinement["passes"]
+    assert settled.converged and len(passes) > len(warm.refinement["passes"]), (len(passes), len(warm.refinement["passes"]))
+    assert abs(passes[-1]["objective"] - passes[-2]["objective"]) <= 1e-6 * (1 + passes[-1]["objective"])
+    unsettled = lo.solve("orbit-raising", transcription="trapezoid", segments=20, refine=1e-7, refine_objective=1e-12,
+                         refine_passes=3, quiet=True)
+    assert unsettled.status == "refinement_not_met" and "the objective still changed" in unsettled.message

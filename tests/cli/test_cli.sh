@@ -231,6 +231,33 @@ check guess-phase-name 2 "the guess has phases 'elsewhere', the problem 'transfe
   "$LOBATTO" solve orbit-raising --guess "$work/renamed.json" --out "$work/renamed"
 nothing_written "$work/renamed" "guess of another phase"
 
+# --warm-start: the solution's multipliers too, so the same problem is done in a few iterations
+# (a guess alone takes more) and says it came from the same NLP; another mesh is carried by
+# place. A file without the defects' multipliers is refused with exit 2, before any work.
+check warm-start 0 "" -- "$LOBATTO" solve orbit-raising --transcription hermite-simpson \
+  --warm-start "$ok/solution.json" --out "$work/warm" --quiet
+check warm-start-mesh 0 "" -- "$LOBATTO" solve orbit-raising --transcription hermite-simpson --segments 60 \
+  --warm-start "$ok/solution.json" --out "$work/warm-mesh" --quiet
+python3 - "$ok/solution.json" "$work/warm/solution.json" "$work/warm-mesh/solution.json" <<'PY' && passes=$((passes + 1)) || { echo "FAIL warm-start: files"; failures=$((failures + 1)); }
+import json, sys
+cold, warm, mesh = (json.load(open(p)) for p in sys.argv[1:])
+assert warm["warm_start"] == {"multipliers": "the same NLP"}, warm.get("warm_start")
+assert warm["iterations"] <= 3 < cold["iterations"], (warm["iterations"], cold["iterations"])
+assert abs(warm["objective"] - cold["objective"]) < 1e-9, (warm["objective"], cold["objective"])
+assert mesh["warm_start"]["multipliers"].startswith("by place "), mesh["warm_start"]
+assert "warm_start" not in cold and cold["multipliers"]["defects"], "a cold solve's defects' multipliers"
+PY
+python3 - "$ok/solution.json" "$work/no-defects.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+del j["multipliers"]["defects"]
+json.dump(j, open(sys.argv[2], "w"))
+PY
+check warm-start-old-file 2 "has no multipliers of every row" -- \
+  "$LOBATTO" solve orbit-raising --warm-start "$work/no-defects.json" --out "$work/old-warm"
+nothing_written "$work/old-warm" "warm start from a file without the defects' multipliers"
+check warm-start-missing 2 "cannot read" -- "$LOBATTO" solve orbit-raising --warm-start "$work/nope.json" --out "$work/x"
+
 # Two solves into one folder at once: each leaves its own complete set (the manifest in
 # solution.json matches the CSVs), no temporary file, no abort (issue 26, items 1-2).
 pair=$work/pair

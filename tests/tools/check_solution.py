@@ -126,13 +126,36 @@ def check_phase_v2(p, where, nx, nu):
 def check_multipliers(m):
     if not isinstance(m, dict) or not isinstance(m.get("constraints"), list):
         return ["multipliers.constraints is missing or not a list"]
-    for i, e in enumerate(m["constraints"]):
-        if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("value"))):
-            return ["multipliers.constraints[%d] is not {name, value}" % i]
+    for kind in ("constraints", "defects"):
+        for i, e in enumerate(m.get(kind, [])):
+            if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("value"))):
+                return ["multipliers.%s[%d] is not {name, value}" % (kind, i)]
+            bad = check_place(e, "multipliers.%s[%d]" % (kind, i))
+            if bad:
+                return bad
+    # A solve with multipliers has those of the defects too (a file written before 2026-12-25 has no list).
+    if m["constraints"] and "defects" in m and not m["defects"]:
+        return ["multipliers.defects is empty while multipliers.constraints is not"]
     for i, e in enumerate(m.get("bounds", [])):
         if not (isinstance(e, dict) and isinstance(e.get("name"), str) and is_number(e.get("lower")) and
                 is_number(e.get("upper")) and e["lower"] >= 0 and e["upper"] >= 0):
             return ["multipliers.bounds[%d] is not {name, lower >= 0, upper >= 0}" % i]
+        bad = check_place(e, "multipliers.bounds[%d]" % i)
+        if bad:
+            return bad
+    return []
+
+
+def check_place(e, where):
+    """A multiplier's place (docs/solution-format.md): phase and family together, tau in [0, 1]."""
+    if "family" not in e:
+        return [] if "tau" not in e else ["%s has a tau but no family" % where]
+    if not (isinstance(e.get("phase"), str) and isinstance(e["family"], str)):
+        return ["%s: its place is not {phase, family[, tau, density, weight]}" % where]
+    if "tau" in e and not (is_number(e["tau"]) and 0 <= e["tau"] <= 1):
+        return ["%s: tau %r is not in [0, 1]" % (where, e["tau"])]
+    if "weight" in e and not (is_number(e["weight"]) and e["weight"] >= 0):
+        return ["%s: weight %r is not >= 0" % (where, e["weight"])]
     return []
 
 
