@@ -219,8 +219,9 @@ int cmd_solve(const std::vector<std::string>& args) {
       req.guess = read_trajectory(value());
     else if (a == "--warm-start") {
       const std::string file = value();
-      req.guess = read_trajectory(file);
-      req.start_multipliers = read_multipliers(file);
+      const nlohmann::json solution = read_solution_file(file);
+      req.guess = trajectory_from_json(solution, "'" + file + "'");
+      req.start_multipliers = multipliers_from_json(solution, "'" + file + "'");
       if (req.start_multipliers->empty())
         throw InputError("--warm-start: '" + file +
                          "' has no multipliers of every row (a solution.json written before they were, "

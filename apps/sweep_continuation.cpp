@@ -111,9 +111,10 @@ ContinuationOutcome continue_from(const SweepPlan& plan, size_t i, size_t neighb
                                   const PointSolve& solve) {
   ContinuationOutcome c;
   const std::string path = plan.solution_path(neighbour);
-  Start from{read_trajectory(path), std::nullopt, plan.points[neighbour].settings};
+  const nlohmann::json solution = read_solution_file(path);
+  Start from{trajectory_from_json(solution, "'" + path + "'"), std::nullopt, plan.points[neighbour].settings};
   if (plan.refine.warm_start) {
-    SolutionMultipliers m = read_multipliers(path);
+    SolutionMultipliers m = multipliers_from_json(solution, "'" + path + "'");
     if (!m.empty()) from.multipliers = std::move(m);
   }
   if (const auto record = read_record(plan.record_path(neighbour)))

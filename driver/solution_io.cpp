@@ -395,15 +395,8 @@ void write_solution_files(const nlohmann::json& solution, const std::string& dir
 }  // namespace
 
 std::vector<std::vector<double>> read_mesh(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError("cannot read '" + path + "'");
+  const nlohmann::json j = read_solution_file(path);
   std::vector<std::vector<double>> mesh;
-  nlohmann::json j;
-  try {
-    f >> j;  // a read error (a directory opens) is a std::ios_base::failure, not a json exception
-  } catch (const std::exception& e) {
-    throw InputError("'" + path + "' is not valid JSON: " + e.what());
-  }
   try {
     for (const auto& ph : j.at("phases")) mesh.push_back(ph.at("mesh").get<std::vector<double>>());
   } catch (const nlohmann::json::exception& e) {
@@ -416,13 +409,7 @@ std::vector<std::vector<double>> read_mesh(const std::string& path) {
 }
 
 std::vector<std::vector<int>> read_mesh_degrees(const std::string& path) {
-  std::ifstream f(path);
-  nlohmann::json j;
-  try {
-    f >> j;
-  } catch (const std::exception& e) {
-    throw InputError("'" + path + "' is not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = read_solution_file(path);
   std::vector<std::vector<int>> degrees;
   bool any = false;
   try {
@@ -440,16 +427,20 @@ std::vector<std::vector<int>> read_mesh_degrees(const std::string& path) {
   return any ? degrees : std::vector<std::vector<int>>{};
 }
 
-Trajectory read_trajectory(const std::string& path) {
+nlohmann::json read_solution_file(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw InputError("cannot read '" + path + "'");
   nlohmann::json j;
   try {
-    f >> j;
+    f >> j;  // a read error (a directory opens) is a std::ios_base::failure, not a json exception
   } catch (const std::exception& e) {
     throw InputError("'" + path + "' is not valid JSON: " + e.what());
   }
-  return trajectory_from_json(j, "'" + path + "'");
+  return j;
+}
+
+Trajectory read_trajectory(const std::string& path) {
+  return trajectory_from_json(read_solution_file(path), "'" + path + "'");
 }
 
 Trajectory trajectory_from_json(const nlohmann::json& j, const std::string& origin) {
@@ -516,15 +507,7 @@ SolutionMultipliers multipliers_from_json(const nlohmann::json& j, const std::st
 }
 
 SolutionMultipliers read_multipliers(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError("cannot read '" + path + "'");
-  nlohmann::json j;
-  try {
-    f >> j;
-  } catch (const std::exception& e) {
-    throw InputError("'" + path + "' is not valid JSON: " + e.what());
-  }
-  return multipliers_from_json(j, "'" + path + "'");
+  return multipliers_from_json(read_solution_file(path), "'" + path + "'");
 }
 
 }  // namespace lobatto
