@@ -95,6 +95,7 @@ target_link_libraries(lobatto_transcriptions PUBLIC lobatto_model)
 lobatto_layer(lobatto_solvers
   solvers/ceres_feasibility.cpp
   solvers/ceres_solver.cpp
+  solvers/internal/heap_reuse.cpp
   solvers/ipopt_solver.cpp
   solvers/nlopt_solver.cpp
   solvers/presolve_registry.cpp

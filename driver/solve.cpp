@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <tuple>
 
@@ -351,7 +352,9 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
     Problem next = out.problem;
     Trajectory start = out.trajectory;
     const std::string what = widen_periodic_bounds(next, start, true);
-    const std::string moved = shift_periodic_times(next, start);
+    std::string moved = shift_periodic_times(next, start);
+    if (!moved.empty() && out.result.message.find("stopped early") != std::string::npos)
+      moved += " (stalled there, stopped at iteration " + std::to_string(out.result.iterations) + ")";
     if (what.empty() && moved.empty()) break;
     if (!request.solver_options.quiet) {
       if (!what.empty())
@@ -412,6 +415,49 @@ SolutionMultipliers record_multipliers(const TranscribedNlp& nlp, const NlpResul
   return m;
 }
 
+// A solve pushing a time-periodic phase's time into its window's edge stalls there: the bound's
+// multiplier grows without limit (dual infeasibility 1e15 and beyond, seconds an iteration) until
+// an iteration or time limit stops it, and solve() then shifts the times a period and re-solves.
+// This watch stops it as soon as it is stalled there, with the same test for the edge as the
+// shift (within a thousandth of the period) and the dual infeasibility at or above 1e12 for 5
+// iterations in a row (lunar case D on Radau reaches 2e10 there and recovers, to the better
+// optimum). Empty when some phase is not time-periodic.
+std::function<std::string(const double*, double)> periodic_edge_watch(const Problem& problem,
+                                                                      const TranscribedNlp& nlp,
+                                                                      const Scaling& scaling) {
+  struct Edge {
+    int variable;
+    double lower, upper, tol;
+  };
+  std::vector<Edge> edges;
+  for (int ip = 0; ip < problem.num_phases(); ++ip)
+    if (!(problem.phase(ip).time_period() > 0)) return {};
+  for (int i = 0; i < nlp.num_variables(); ++i) {
+    const double lo = nlp.variable_lower()[i], hi = nlp.variable_upper()[i];
+    if (!(lo < hi)) continue;
+    for (int ip = 0; ip < problem.num_phases(); ++ip) {
+      const Phase& phase = problem.phase(ip);
+      const std::string name = nlp.variable_name(i);
+      if (name == phase.name() + ": initial time" || name == phase.name() + ": final time")
+        edges.push_back({i, lo, hi, 1e-3 * phase.time_period()});
+    }
+  }
+  if (edges.empty()) return {};
+  constexpr int kStalledIterations = 5;
+  constexpr double kStalledDual = 1e12;
+  return [edges, scale = scaling.x, in_a_row = 0](const double* y, double dual) mutable -> std::string {
+    std::string on_edge;
+    for (const Edge& e : edges) {
+      const double t = scale[e.variable] * y[e.variable];
+      if (t <= e.lower + e.tol || t >= e.upper - e.tol) on_edge = "a phase time on its window's edge";
+    }
+    in_a_row = (!on_edge.empty() && dual >= kStalledDual) ? in_a_row + 1 : 0;
+    if (in_a_row < kStalledIterations) return "";
+    return on_edge + " with the dual infeasibility above 1e12 for " + std::to_string(kStalledIterations) +
+           " iterations in a row (stalled there)";
+  };
+}
+
 // The back end from y0 (scaled), warm-started from the request's multipliers when it has them
 // and the back end takes them; `warm_start` says how they were carried.
 NlpResult run_back_end(Solver& solver, const TranscribedNlp& nlp, ScaledNlp& scaled,
@@ -458,7 +504,10 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
   if (!request.presolve.empty())
     y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet,
                                          &out.presolve_violation_before, &out.presolve_violation_after);
-  out.result = run_back_end(*solver, *nlp, scaled, y0, request, out.warm_start);
+  SolveRequest watched = request;
+  if (!watched.solver_options.stop_early)
+    watched.solver_options.stop_early = periodic_edge_watch(out.problem, *nlp, scaling);
+  out.result = run_back_end(*solver, *nlp, scaled, y0, watched, out.warm_start);
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
   out.result.bound_lower = scaled.bound_multipliers_from_scaled(out.result.bound_lower);

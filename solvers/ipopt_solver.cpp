@@ -13,6 +13,7 @@
 
 #include "framework/errors.h"
 #include "framework/interrupt.h"
+#include "solvers/internal/heap_reuse.h"
 #include "solvers/option_text.h"
 #include "solvers/solver_registry.h"
 #include "solvers/upper_vector_state.h"
@@ -92,8 +93,8 @@ const char* status_name(Ipopt::SolverReturn status) {
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Nlp& nlp, const NlpStart& start, bool quiet, NlpResult& result)
-      : nlp_(nlp), start_(start), quiet_(quiet), r_(result) {}
+  Adapter(Nlp& nlp, const NlpStart& start, const SolverOptions& options, NlpResult& result)
+      : nlp_(nlp), start_(start), quiet_(options.quiet), stop_early_(options.stop_early), r_(result) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -154,6 +155,7 @@ class Adapter : public Ipopt::TNLP {
   bool eval_g(Ipopt::Index, const double* x, bool, Ipopt::Index m, double* g) override {
     const UpperVectorStateGuard guard;
     ++r_.function_evaluations;
+    if (stop_early_) last_x_.assign(x, x + nlp_.num_variables());  // the trial point, accepted or not
     return timed(false, [&] { nlp_.constraints(x, g); }) && all_finite(g, m);
   }
   bool eval_jac_g(Ipopt::Index, const double* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* rows,
@@ -181,6 +183,10 @@ class Adapter : public Ipopt::TNLP {
     if (!quiet_)
       std::fprintf(stderr, "  iter %4d  objective % .8e  infeasibility %.2e  dual %.2e  mu %.1e  step %.2e\n",
                    static_cast<int>(iter), obj, inf_pr, inf_du, mu, alpha_pr);
+    if (stop_early_ && !last_x_.empty()) {
+      stopped_early_ = stop_early_(last_x_.data(), inf_du);
+      if (!stopped_early_.empty()) return false;
+    }
     return !interrupt_requested();  // false: Ipopt stops with USER_REQUESTED_STOP
   }
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double* z_L,
@@ -208,12 +214,13 @@ class Adapter : public Ipopt::TNLP {
         r_.status = SolveStatus::time_limit;
         break;
       case Ipopt::USER_REQUESTED_STOP:
-        r_.status = SolveStatus::interrupted;
+        r_.status = stopped_early_.empty() ? SolveStatus::interrupted : SolveStatus::failed;
         break;
       default:
         r_.status = SolveStatus::failed;
     }
-    r_.message = std::string("Ipopt: ") + status_name(status);
+    r_.message = stopped_early_.empty() ? std::string("Ipopt: ") + status_name(status)
+                                        : "Ipopt: stopped early: " + stopped_early_;
   }
 
  private:
@@ -225,6 +232,9 @@ class Adapter : public Ipopt::TNLP {
   Nlp& nlp_;
   const NlpStart& start_;
   bool quiet_;
+  std::function<std::string(const double*, double)> stop_early_;
+  std::vector<double> last_x_;
+  std::string stopped_early_;
   NlpResult& r_;
 };
 
@@ -339,6 +349,7 @@ NlpResult IpoptSolver::solve_warm(Nlp& nlp, const NlpStart& start, const SolverO
 NlpResult IpoptSolver::solve_from(Nlp& nlp, const NlpStart& from, const SolverOptions& options, bool warm) {
   const std::vector<double>& x0 = from.x;
   NlpResult result;
+  internal::keep_freed_memory_for_reuse();
   auto app = make_app(options, warm);
   const auto start = Clock::now();
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
@@ -356,7 +367,7 @@ NlpResult IpoptSolver::solve_from(Nlp& nlp, const NlpStart& from, const SolverOp
     ~HessianHint() { nlp.expect_hessian_with_jacobian(false); }
   } hint{nlp};
   nlp.expect_hessian_with_jacobian(exact);
-  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, from, options.quiet, result);
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new Adapter(nlp, from, options, result);
   const auto status = app->OptimizeTNLP(tnlp);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (result.x.empty()) {

@@ -1,6 +1,7 @@
 // The back-end interface: solve an Nlp from a starting point with options.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@ std::string to_string(SolveStatus s);
 struct SolverOptions {
   std::vector<std::pair<std::string, std::string>> values;  // key=value, in the order given
   bool quiet = false;
+  // Called by the back end once an iteration with its iterate (the NLP's variables) and its
+  // dual infeasibility: a non-empty answer stops the solve there, with status failed and the
+  // answer in the message (the driver's watch for a solve stalled against a periodic time
+  // window, driver/solve.h). Ipopt calls it; the other back ends do not.
+  std::function<std::string(const double* x, double dual_infeasibility)> stop_early = nullptr;
 };
 
 struct NlpResult {

@@ -178,4 +178,29 @@ TEST(LunarTransfer, DefaultMeshScalesWithTheRevolutions) {
   EXPECT_EQ(segments({{"gamma0", "5e-5"}}, {10, 5}), (std::vector<int>{10, 5}));
 }
 
+// From the default guess at Isp 2000 s, 1.5 R_M, Gamma0 = 5e-5 the descent runs the departure into
+// its window's lower bound 0, where Ipopt stalls (its dual infeasibility 1e15 and beyond, seconds
+// an iteration). The driver's watch stops that solve a few iterations into the stall, and the
+// shift a period later converges (TOF 68.36 days). Without the watch the first solve would run
+// until max_cpu_time, and the message would not say where it was stopped.
+TEST(LunarTransfer, AStallAgainstTheDepartureWindowIsStoppedAndShifted) {
+  SolveRequest r;
+  r.problem = "lunar-transfer";
+  r.case_name = "A";
+  r.settings = {{"isp", "2000"}, {"final_radius", "1.5"}, {"initial_inclination", "0"}, {"gamma0", "5e-5"}};
+  r.verify = false;
+  r.solver_options.quiet = true;
+  r.solver_options.values = {{"max_cpu_time", "60"}};
+  const SolveOutcome o = solve(r);
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  EXPECT_NE(o.result.message.find(
+                "the initial time of earth-departure on its lower bound 0: shifted a period later"),
+            std::string::npos)
+      << o.result.message;
+  EXPECT_NE(o.result.message.find("(stalled there, stopped at iteration "), std::string::npos)
+      << o.result.message;
+  EXPECT_LT(o.result.iterations, 400);
+  EXPECT_NEAR(tof(o), 68.36, 0.01);
+}
+
 }  // namespace

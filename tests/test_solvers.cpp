@@ -171,6 +171,31 @@ TEST(SolverStatus, AnNloptRunCutShortIsNotOptimal) {
   EXPECT_LE(o.result.iterations, 3);
 }
 
+// SolverOptions::stop_early: Ipopt asks it once an iteration with its iterate; the first
+// non-empty answer ends the solve there as a failure that says why.
+TEST(SolverStatus, AnIpoptRunStoppedEarlyFailsWithTheReason) {
+  SolveRequest r;
+  r.problem = "orbit-raising";
+  r.transcription = "hermite-simpson";
+  r.segments = {10};
+  r.verify = false;
+  r.solver_options.quiet = true;
+  int calls = 0;
+  size_t finite = 0;
+  r.solver_options.stop_early = [&](const double* x, double dual) -> std::string {
+    ++calls;
+    finite += std::isfinite(x[0]) && std::isfinite(dual);
+    return calls == 3 ? "three are enough" : "";
+  };
+  const auto o = solve(r);
+  EXPECT_EQ(o.result.status, SolveStatus::failed) << o.result.message;
+  EXPECT_EQ(o.result.message, "Ipopt: stopped early: three are enough");
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(finite, 3u);
+  EXPECT_LE(o.result.iterations, 3);
+  EXPECT_EQ(o.result.x.size(), static_cast<size_t>(o.variables));
+}
+
 TEST(SolverStatus, ACeresAugmentedLagrangianRunCutShortIsNotOptimal) {
   const auto o = run("ceres", "orbit-raising", "hermite-simpson", 10, {{"method", "al"}, {"max_outer", "1"}});
   EXPECT_EQ(o.result.status, SolveStatus::iteration_limit) << o.result.message;

@@ -190,7 +190,7 @@ check resumed 0 "sweep: skipped $done_at_kill of 4 points" -- "$LOBATTO" sweep "
 
 # --- a point process killed by a signal is a crashed row; the sweep goes on -----------------
 # One slow point (a fine mesh) and one quick one; the slow point's process is killed.
-slow=(lunar-transfer --grid final_radius=2 --grid isp=5000 --segments 80,60 --no-verify)
+slow=(lunar-transfer --grid final_radius=2 --grid isp=5000 --segments 240,180 --no-verify)  # about 4 s a point
 c=$work/crashed
 "$LOBATTO" sweep "${slow[@]}" --out "$c" >"$work/c.out" 2>"$work/c.err" &
 bg=$!
