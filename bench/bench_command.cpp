@@ -202,12 +202,13 @@ int run_bench(const std::vector<std::string>& args) {
   csv << "problem,case,transcription,solver,algorithm,segments,variables,constraints,jacobian_nonzeros,"
          "jacobian_us_per_segment,hessian_us_per_segment,status,objective,relative_error,iterations,"
          "function_evaluations,median_s,min_s,max_s,eval_share,derivative_share,peak_rss_mb,threads,"
-         "within_library_tolerance\n";
+         "within_library_tolerance,factorization_share,backsolve_share\n";
   md << "| problem | transcription | solver (algorithm) | segments | NLP vars / cons / jac nnz | Jacobian "
         "µs/seg | "
         "Hessian µs/seg | status | objective | rel. error | iterations | evaluations | median s (min–max) | "
-        "eval share | derivative share | peak RSS MB | within library tolerance "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "eval share | derivative share | factorisation share | back-solve share | peak RSS MB | within "
+        "library "
+        "tolerance |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream points_csv, points_md;
   points_csv << "problem,case,phase,inputs,outputs,value_us,jacobian_us,hessians_us\n";
   points_md
@@ -271,7 +272,8 @@ int run_bench(const std::vector<std::string>& args) {
             algorithm = v == "al" ? "augmented Lagrangian" : "SQP with filter line search";
           else if (k == "algorithm" || k == "hessian" || k == "objective")
             algorithm = k + "=" + v;
-        std::vector<double> wall, eval_share, derivative_share;  // per run: the shares are medians too
+        // Per run: the shares are medians too (of the wall time; the back end's own are CPU seconds).
+        std::vector<double> wall, eval_share, derivative_share, factorization_share, backsolve_share;
         SolveOutcome last;
         std::string failure;
         try {  // one failing row does not stop the others; its status says why
@@ -281,6 +283,8 @@ int run_bench(const std::vector<std::string>& args) {
             wall.push_back(w);
             eval_share.push_back(w > 0 ? last.result.eval_seconds / w : 0);
             derivative_share.push_back(w > 0 ? last.result.derivative_seconds / w : 0);
+            factorization_share.push_back(w > 0 ? last.result.factorization_seconds / w : 0);
+            backsolve_share.push_back(w > 0 ? last.result.backsolve_seconds / w : 0);
           }
         } catch (const std::exception& e) {
           failure = e.what();
@@ -289,13 +293,13 @@ int run_bench(const std::vector<std::string>& args) {
         if (!failure.empty()) {
           for (char& c : failure)
             if (c == '|' || c == '\n') c = ' ';
-          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,%s,,,,,,,,,,%.0f,%d,\n",
+          std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,,,,%.2f,%.2f,%s,,,,,,,,,,%.0f,%d,,,\n",
                         csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
                         csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), jus,
                         hus, csv_field("error: " + failure).c_str(), peak_rss_mb(), resolve_threads(threads));
           csv << line;
           std::snprintf(line, sizeof line,
-                        "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | %.0f | |\n",
+                        "| %s | %s | %s (%s) | %s | | %.1f | %.1f | error: %s | | | | | | | | | | %.0f | |\n",
                         problem.c_str(), tname.c_str(), sname.c_str(), algorithm.c_str(), mesh.c_str(), jus,
                         hus, failure.c_str(), peak_rss_mb());
           md << line;
@@ -310,27 +314,28 @@ int run_bench(const std::vector<std::string>& args) {
         const double ref = pub && entry ? entry->reference(tname, *pub) : pub ? *pub : NAN;
         const double rel = pub ? std::abs(last.objective - ref) / std::abs(ref) : NAN;
         const double es = median(eval_share), ds = median(derivative_share);
+        const double fs = median(factorization_share), bs = median(backsolve_share);
         const std::string within = library_verdict(problem, tname, last);
         const auto [mn, mx] = std::minmax_element(wall.begin(), wall.end());
-        std::snprintf(
-            line, sizeof line,
-            "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.0f,%d,%s\n",
-            csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
-            csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(), last.variables,
-            last.constraints, last.jacobian_nonzeros, jus, hus,
-            csv_field(to_string(last.result.status)).c_str(), last.objective, rel, last.result.iterations,
-            last.result.function_evaluations, med, *mn, *mx, es, ds, peak_rss_mb(), resolve_threads(threads),
-            within.c_str());
+        std::snprintf(line, sizeof line,
+                      "%s,%s,%s,%s,%s,%s,%d,%d,%d,%.2f,%.2f,%s,%.10g,%.3e,%d,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%."
+                      "0f,%d,%s,%.3f,%.3f\n",
+                      csv_field(problem).c_str(), csv_field(case_name).c_str(), csv_field(tname).c_str(),
+                      csv_field(sname).c_str(), csv_field(algorithm).c_str(), csv_field(mesh).c_str(),
+                      last.variables, last.constraints, last.jacobian_nonzeros, jus, hus,
+                      csv_field(to_string(last.result.status)).c_str(), last.objective, rel,
+                      last.result.iterations, last.result.function_evaluations, med, *mn, *mx, es, ds,
+                      peak_rss_mb(), resolve_threads(threads), within.c_str(), fs, bs);
         csv << line;
         std::snprintf(
             line, sizeof line,
             "| %s%s | %s | %s (%s) | %s | %d / %d / %d | %.1f | %.1f | %s | %.8g | %.1e | %d | %d | "
-            "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f | %s |\n",
+            "%.3f (%.3f–%.3f) | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f | %s |\n",
             problem.c_str(), case_name.empty() ? "" : (" " + case_name).c_str(), tname.c_str(), sname.c_str(),
             algorithm.c_str(), mesh.c_str(), last.variables, last.constraints, last.jacobian_nonzeros, jus,
             hus, to_string(last.result.status).c_str(), last.objective, rel, last.result.iterations,
-            last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds, peak_rss_mb(),
-            within.c_str());
+            last.result.function_evaluations, med, *mn, *mx, 100 * es, 100 * ds, 100 * fs, 100 * bs,
+            peak_rss_mb(), within.c_str());
         md << line;
         std::fprintf(stderr, "bench: %s %s %s done (median %.3f s)\n", problem.c_str(), tname.c_str(),
                      sname.c_str(), med);

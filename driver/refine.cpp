@@ -1,6 +1,7 @@
 #include "driver/refine.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -77,12 +78,14 @@ RefineResult solve_refined(const SolveRequest& request, const RefineOptions& opt
     SolveRequest this_pass = r;
     if (pass == 0 && options.first_pass_max_iter > 0)
       this_pass.solver_options.values.push_back({"max_iter", std::to_string(options.first_pass_max_iter)});
+    const auto started = std::chrono::steady_clock::now();
     result.outcome = solve(problem, this_pass);
     result.outcome.settings = settings;
     RefinePass rp;
     rp.pass = pass;
     rp.objective = result.outcome.objective;
-    rp.seconds = result.outcome.result.wall_seconds;
+    // The whole pass: with periodic re-solves the outcome's own wall time is the last solve's.
+    rp.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     rp.iterations = result.outcome.result.iterations;
     rp.status = result.outcome.result.status;
     rp.segments = result.outcome.segments;

@@ -4,7 +4,9 @@
 #include <dlfcn.h>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
+#include <IpTimingStatistics.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -191,7 +193,13 @@ class Adapter : public Ipopt::TNLP {
   }
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const double* x, const double* z_L,
                          const double* z_U, Ipopt::Index m, const double*, const double* lambda, double obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                         const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities*) override {
+    if (data != nullptr) {  // TimingStats() is not const in Ipopt 3.11; it is only read here
+      Ipopt::TimingStatistics& t = const_cast<Ipopt::IpoptData*>(data)->TimingStats();
+      r_.factorization_seconds =
+          t.LinearSystemFactorization().TotalCpuTime() + t.LinearSystemSymbolicFactorization().TotalCpuTime();
+      r_.backsolve_seconds = t.LinearSystemBackSolve().TotalCpuTime();
+    }
     r_.x.assign(x, x + n);
     r_.bound_lower.assign(z_L, z_L + n);
     r_.bound_upper.assign(z_U, z_U + n);

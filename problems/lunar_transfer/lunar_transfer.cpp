@@ -98,6 +98,11 @@ Problem make_lunar_transfer(const Settings& s) {
   const double q2_0 = std::tan(inc0 * pi / 360.0), q2_f = std::tan(incf * pi / 360.0);  // Eq. (4)
   const double days_e = kDay / kTuEarth, days_m = kDay / kTuMoon;
 
+  // Each phase runs forward in time: collocation is satisfied by a phase run backwards as well,
+  // and a minimum-time solve from a poor start can end there, with a negative time of flight.
+  const auto forward_in_time = [](const auto*, const auto& t0, const auto*, const auto& tf, const auto*) {
+    return tf - t0;
+  };
   // Departure: from the initial circular orbit (l free), within 40 days of lunar perigee.
   Phase earth("earth-departure", EarthDeparture{model});
   earth.states(states(1.0, 120.0, 1e-2, "R_E", "TU_E"))
@@ -107,6 +112,7 @@ Problem make_lunar_transfer(const Settings& s) {
       .initial({r0, kFree, 0.0, 0.0, 0.0, q2_0, gamma0})
       .initial_time(0.0, 40.0 * days_e)
       .final_time(0.0, 120.0 * days_e)
+      .boundary("forward in time", forward_in_time, 0.0, kInf)
       .segments(40)
       .mesh_grading(spiral_grading(r0, 40.0, s.number("mesh_grading")))
       .dense_output(250);  // a segment spans a revolution or more (docs/solution-format.md)
@@ -126,6 +132,7 @@ Problem make_lunar_transfer(const Settings& s) {
           switch_radius, switch_radius)
       .initial_time(0.0, 120.0 * days_m)
       .final_time(0.0, 150.0 * days_m)
+      .boundary("forward in time", forward_in_time, 0.0, kInf)
       .segments(30)
       .mesh_grading([g = spiral_grading(rf, switch_radius, s.number("mesh_grading"))](double t) {
         return 1.0 - g(1.0 - t);  // the arrival spirals inwards: fine segments at the end

@@ -370,6 +370,8 @@ for path in sys.argv[1:]:
     assert len(rows) >= 2 and all(len(r) == len(rows[0]) for r in rows), (path, rows)
 row = dict(zip(*list(csv.reader(open(sys.argv[1], newline="")))[:2]))
 assert row["algorithm"] == "interior point, exact Hessian" and row["threads"] == "1", row
+# Ipopt's own split: its factorisations and back solves take some of the time, never more than all.
+assert 0 < float(row["factorization_share"]) < 1 and 0 < float(row["backsolve_share"]) < 1, row
 PY
 then passes=$((passes + 1)); else echo "FAIL bench.csv columns:"; cat "$bench/bench.csv"; failures=$((failures + 1)); fi
 manifest=$(dirname "$0")/../tools/check_manifest.py

@@ -100,8 +100,9 @@ for id in "isp=5000,final_radius=2" "isp=5000,final_radius=2.1" "isp=5200,final_
     fail "validate $id:"; cat "$work/v"; fi
 done
 [ "$n" -eq 4 ] && pass
-# The two points handed out last had a converged point to start from.
-starts=$(column "$s/sweep.csv" start | tail -2 | grep -c "neighbour")
+# The two points handed out last had a converged point to start from (directly or by bisection
+# towards it when the step was too large).
+starts=$(column "$s/sweep.csv" start | tail -2 | grep -cE "^(neighbour|bisection):")
 [ "$starts" -eq 2 ] && pass || { fail "the later points were not warm-started:"; column "$s/sweep.csv" start; }
 
 # --- --refine: every point is a refinement run; its tolerance is part of the sweep -----------

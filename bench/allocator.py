@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""The allocator's effect on solve time (docs/solvers.md, "The allocator"): each case solved with
+the allocator as lobatto sets it (freed memory kept for reuse) and with glibc's defaults
+(LOBATTO_KEEP_MALLOC_DEFAULTS=1), the two alternating in a rotated order --repeat times. The
+table gives the medians of the whole command's wall, user and system seconds and of the solve's
+own seconds (solution.json solve_seconds), and the ratio of the wall medians.
+
+    python3 bench/allocator.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/allocator.md]"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+CASES = [
+    ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
+    ("orbit raising (GL7, 100 segments)", ["orbit-raising", "--transcription", "gauss-lobatto-7", "--segments", "100"]),
+    ("lunar Isp 2000 s, 1.5 R_M, Gamma0 5e-5, refined to 1e-6 (2 passes)",
+     ["lunar-transfer", "--case", "A", "--set", "isp=2000", "--set", "final_radius=1.5", "--set", "gamma0=5e-5",
+      "--refine", "1e-6", "--refine-passes", "2"]),
+]
+VARIANTS = [("kept for reuse", {}), ("glibc defaults", {"LOBATTO_KEEP_MALLOC_DEFAULTS": "1"})]
+
+
+def run(lobatto, args, env_extra, out):
+    env = dict(os.environ)
+    env.pop("LOBATTO_KEEP_MALLOC_DEFAULTS", None)
+    env.update(env_extra)
+    cmd = [lobatto, "solve"] + args + ["--quiet", "--force", "--no-verify", "--out", out]
+    start = time.perf_counter()
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+    _, status, usage = os.wait4(p.pid, 0)
+    wall = time.perf_counter() - start
+    code = os.waitstatus_to_exitcode(status)
+    if code not in (0, 1):
+        sys.exit("failed (%d): %s\n%s" % (code, " ".join(cmd), p.stderr.read()[-2000:]))
+    with open(os.path.join(out, "solution.json")) as f:
+        s = json.load(f)
+    return {"wall": wall, "user": usage.ru_utime, "sys": usage.ru_stime, "solve": s["solve_seconds"],
+            "iterations": s["iterations"], "objective": s["objective"], "status": s["status"]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lobatto", default="build/lobatto")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--out", help="also write the table as Markdown to this file")
+    a = ap.parse_args()
+    work = tempfile.mkdtemp(prefix="lobatto-alloc-")
+    lines = ["Median of %d alternating runs of each (`python3 bench/allocator.py`):" % a.repeat, "",
+             "| case | allocator | wall s | user s | system s | solve s | iterations | objective | wall / glibc defaults |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for label, args in CASES:
+        results = {v: [] for v, _ in VARIANTS}
+        for r in range(a.repeat):
+            for v, env in VARIANTS[r % 2:] + VARIANTS[:r % 2]:
+                results[v].append(run(a.lobatto, args, env, os.path.join(work, "p")))
+        base = statistics.median(x["wall"] for x in results["glibc defaults"])
+        for v, _ in VARIANTS:
+            m = {k: statistics.median(x[k] for x in results[v]) for k in ("wall", "user", "sys", "solve")}
+            its = sorted({x["iterations"] for x in results[v]})
+            obj = sorted({"%.8f" % x["objective"] for x in results[v]})
+            lines.append("| %s | %s | %.2f | %.2f | %.2f | %.2f | %s | %s | %.2f |" % (
+                label, v, m["wall"], m["user"], m["sys"], m["solve"], "/".join(map(str, its)), "/".join(obj),
+                m["wall"] / base))
+        print("\n".join(lines[-2:]), flush=True)
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write("<!-- written by bench/allocator.py; do not edit -->\n" + text)
+
+
+if __name__ == "__main__":
+    main()
