@@ -48,7 +48,7 @@ bench: build
 	./$(BUILD)/lobatto bench --out $(OUT)/bench
 
 # The lunar robustness sweep of docs/sweeps.md: 180 points, each refined until verified, about
-# 75 minutes with 2 jobs; resumable (rerun to finish an interrupted one). Then its report and
+# 5.5 minutes with 2 jobs; resumable (rerun to finish an interrupted one). Then its report and
 # figures (scripts/robustness-report.py). "-": the report is written whatever the sweep's exit code.
 # gamma0 last: ties between equally near warm starts go to the earlier point in grid order, so
 # a point continues from a neighbour of the same thrust level (a small change) when it can.

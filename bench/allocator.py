@@ -71,7 +71,7 @@ def main():
     print(text)
     if a.out:
         with open(a.out, "w") as f:
-            f.write("<!-- written by bench/allocator.py; do not edit -->\n" + text)
+            f.write(text)
 
 
 if __name__ == "__main__":

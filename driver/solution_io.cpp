@@ -105,6 +105,10 @@ nlohmann::json solution_json(const SolveOutcome& o) {
   j["objective"] = o.objective;
   j["iterations"] = o.result.iterations;
   j["solve_seconds"] = o.result.wall_seconds;
+  j["solve_time"] = {{"evaluation_seconds", o.result.eval_seconds},
+                     {"derivative_seconds", o.result.derivative_seconds},
+                     {"factorization_seconds", o.result.factorization_seconds},
+                     {"backsolve_seconds", o.result.backsolve_seconds}};
   j["max_violation"] = o.result.max_violation;
   j["provenance"] = solve_provenance(o.request.solver, o.result.options_in_force);
   if (!o.request.presolve.empty())

@@ -203,4 +203,19 @@ TEST(LunarTransfer, AStallAgainstTheDepartureWindowIsStoppedAndShifted) {
   EXPECT_NEAR(tof(o), 68.36, 0.01);
 }
 
+// Each phase's "forward in time" row (tf - t0 >= 0) is in the NLP and inactive at case A's optimum:
+// a phase run backwards satisfies collocation too, and a minimum-time solve could end there.
+TEST(LunarTransfer, EachPhaseRunsForwardInTime) {
+  const SolveOutcome o = lunar("A");
+  ASSERT_TRUE(o.converged()) << o.result.message;
+  int rows = 0;
+  for (const auto& m : o.multipliers)
+    if (m.name.find("forward in time") != std::string::npos) {
+      ++rows;
+      EXPECT_NEAR(m.value, 0.0, 1e-6) << m.name;  // inactive
+    }
+  EXPECT_EQ(rows, 2);
+  for (const auto& p : o.trajectory.phases) EXPECT_GT(p.time.back() - p.time.front(), 1.0) << p.name;
+}
+
 }  // namespace

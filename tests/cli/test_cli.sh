@@ -83,6 +83,15 @@ assert re.fullmatch(r"[0-9a-f]{40}|unknown", p["git_commit"]) and isinstance(p["
 assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", p["date"]), p["date"]
 PY
 then passes=$((passes + 1)); else echo "FAIL solution.json provenance:"; cat "$work/p"; failures=$((failures + 1)); fi
+# Where the solve's time went: Ipopt's own factorisations and back solves are part of it.
+if python3 - "$ok/solution.json" >"$work/p" 2>&1 <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+t = s["solve_time"]
+assert 0 < t["factorization_seconds"] and 0 < t["backsolve_seconds"], t
+assert 0 < t["derivative_seconds"] <= t["evaluation_seconds"] <= s["solve_seconds"], (t, s["solve_seconds"])
+PY
+then passes=$((passes + 1)); else echo "FAIL solution.json solve_time:"; cat "$work/p"; failures=$((failures + 1)); fi
 
 check progress 0 "iter" -- "$LOBATTO" solve brachistochrone --out "$work/progress"
 

@@ -229,6 +229,11 @@ def check(s, problem=None):
                 for p in s.get("phases", []) if isinstance(p, dict) and p.get("state_names") != LUNAR_STATES]
     if "provenance" in s:
         bad += check_provenance(s["provenance"])
+    if "solve_time" in s:  # optional: files written before 2026-12-25 lack it
+        t = s["solve_time"]
+        keys = ("evaluation_seconds", "derivative_seconds", "factorization_seconds", "backsolve_seconds")
+        if not isinstance(t, dict) or any(not isinstance(t.get(k), (int, float)) or t[k] < 0 for k in keys):
+            bad.append("solve_time is not {%s} of non-negative numbers" % ", ".join(keys))
     ver = s.get("verification", {})
     for phase, v in ver.items() if isinstance(ver, dict) else []:
         if phase not in names:

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Ipopt's options on the problems where its own time is the floor (docs/solvers.md, "Ipopt's
+options"): each variant of options is solved --repeat times, the variants alternating in a
+rotated order so that the machine's drift falls on all of them alike. The table gives, per case
+and variant, the median iterations, solve seconds (solution.json solve_seconds), Ipopt's
+factorisation and back-solve CPU seconds (solve_time), the objective and the ratio of the solve
+seconds to the default's.
+
+    python3 bench/ipopt_options.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/ipopt-options.md]"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+CASES = [
+    ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
+    ("orbit raising (GL7, 100 segments)", ["orbit-raising", "--transcription", "gauss-lobatto-7", "--segments", "100"]),
+]
+VARIANTS = [
+    ("default", []),
+    ("mu_strategy=adaptive", ["mu_strategy=adaptive"]),
+    ("nlp_scaling_method=none", ["nlp_scaling_method=none"]),
+    ("mumps_pivot_order=0 (AMD)", ["mumps_pivot_order=0"]),
+    ("mumps_pivot_order=5 (METIS)", ["mumps_pivot_order=5"]),
+    ("mumps_pivot_order=6 (QAMD)", ["mumps_pivot_order=6"]),
+    ("mumps_pivtol=1e-8", ["mumps_pivtol=1e-8"]),
+    ("mumps_scaling=0", ["mumps_scaling=0"]),
+    ("bound_push=bound_frac=1e-4", ["bound_push=1e-4", "bound_frac=1e-4"]),
+    ("fixed_variable_treatment=relax_bounds", ["fixed_variable_treatment=relax_bounds"]),
+]
+
+
+def run(lobatto, args, options, out):
+    cmd = [lobatto, "solve"] + args + ["--quiet", "--force", "--no-verify", "--out", out]
+    for o in options:
+        cmd += ["--solver-option", o]
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if p.returncode not in (0, 1):
+        sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stderr[-2000:]))
+    with open(os.path.join(out, "solution.json")) as f:
+        s = json.load(f)
+    t = s["solve_time"]
+    return {"iterations": s["iterations"], "seconds": s["solve_seconds"], "factorization": t["factorization_seconds"],
+            "backsolve": t["backsolve_seconds"], "evaluation": t["evaluation_seconds"], "objective": s["objective"],
+            "status": s["status"]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lobatto", default="build/lobatto")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--out", help="also write the table as Markdown to this file")
+    a = ap.parse_args()
+    work = tempfile.mkdtemp(prefix="lobatto-ipopt-")
+    lines = ["Median of %d alternating runs of each variant (`python3 bench/ipopt_options.py`); "
+             "factorisation and back solves are Ipopt's CPU seconds:" % a.repeat, "",
+             "| case | options | status | iterations | solve s | factorisation s | back solves s | evaluations s | "
+             "objective | solve s / default |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for label, args in CASES:
+        results = {v: [] for v, _ in VARIANTS}
+        n = len(VARIANTS)
+        for r in range(a.repeat):
+            order = VARIANTS[r % n:] + VARIANTS[:r % n]
+            for v, options in order:
+                results[v].append(run(a.lobatto, args, options, os.path.join(work, "p")))
+        base = statistics.median(x["seconds"] for x in results["default"])
+        for v, _ in VARIANTS:
+            m = {k: statistics.median(x[k] for x in results[v])
+                 for k in ("seconds", "factorization", "backsolve", "evaluation")}
+            its = sorted({x["iterations"] for x in results[v]})
+            obj = sorted({"%.8f" % x["objective"] for x in results[v]})
+            status = "/".join(sorted({x["status"] for x in results[v]}))
+            lines.append("| %s | %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %s | %.2f |" % (
+                label, v, status, "/".join(map(str, its)), m["seconds"], m["factorization"], m["backsolve"],
+                m["evaluation"], "/".join(obj), m["seconds"] / base))
+            print(lines[-1], flush=True)
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.out:
+        with open(a.out, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()
