@@ -4,7 +4,8 @@ options"): each variant of options is solved --repeat times, the variants altern
 rotated order so that the machine's drift falls on all of them alike. The table gives, per case
 and variant, the median iterations, solve seconds (solution.json solve_seconds), Ipopt's
 factorisation and back-solve CPU seconds (solve_time), the objective and the ratio of the solve
-seconds to the default's.
+seconds to the default's. "default" is what `lobatto solve` runs: lobatto's options and the
+problem's own (orbit raising: mumps_scaling=0).
 
     python3 bench/ipopt_options.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/ipopt-options.md]"""
 import argparse
@@ -28,6 +29,8 @@ VARIANTS = [
     ("mumps_pivot_order=6 (QAMD)", ["mumps_pivot_order=6"]),
     ("mumps_pivtol=1e-8", ["mumps_pivtol=1e-8"]),
     ("mumps_scaling=0", ["mumps_scaling=0"]),
+    ("mumps_scaling=77 (MUMPS's default)", ["mumps_scaling=77"]),
+    ("constr_mult_init_max=0", ["constr_mult_init_max=0"]),
     ("bound_push=bound_frac=1e-4", ["bound_push=1e-4", "bound_frac=1e-4"]),
     ("fixed_variable_treatment=relax_bounds", ["fixed_variable_treatment=relax_bounds"]),
 ]
@@ -53,10 +56,16 @@ def main():
     ap.add_argument("--lobatto", default="build/lobatto")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--out", help="also write the table as Markdown to this file")
+    ap.add_argument("--variant", action="append", default=[],
+                    help="LABEL=KEY=VALUE[,KEY=VALUE...]: run these variants (and the default) instead")
     a = ap.parse_args()
+    if a.variant:
+        VARIANTS[:] = [VARIANTS[0]] + [(v.split("=", 1)[0], v.split("=", 1)[1].split(",")) for v in a.variant]
     work = tempfile.mkdtemp(prefix="lobatto-ipopt-")
     lines = ["Median of %d alternating runs of each variant (`python3 bench/ipopt_options.py`); "
-             "factorisation and back solves are Ipopt's CPU seconds:" % a.repeat, "",
+             "factorisation (everything of Ipopt's linear solves but the back solves) and back solves are "
+             "Ipopt's CPU seconds; \"default\" includes the problem's own options (orbit raising: "
+             "mumps_scaling=0):" % a.repeat, "",
              "| case | options | status | iterations | solve s | factorisation s | back solves s | evaluations s | "
              "objective | solve s / default |", "|---|---|---|---|---|---|---|---|---|---|"]
     for label, args in CASES:

@@ -196,9 +196,11 @@ class Adapter : public Ipopt::TNLP {
                          const Ipopt::IpoptData* data, Ipopt::IpoptCalculatedQuantities*) override {
     if (data != nullptr) {  // TimingStats() is not const in Ipopt 3.11; it is only read here
       Ipopt::TimingStatistics& t = const_cast<Ipopt::IpoptData*>(data)->TimingStats();
-      r_.factorization_seconds =
-          t.LinearSystemFactorization().TotalCpuTime() + t.LinearSystemSymbolicFactorization().TotalCpuTime();
+      // Ipopt 3.11 does not time MUMPS's numeric factorisation on its own: everything of the
+      // linear solves but the back solves (forming, ordering and factorising the KKT matrix).
       r_.backsolve_seconds = t.LinearSystemBackSolve().TotalCpuTime();
+      r_.factorization_seconds =
+          std::max(0.0, t.StdAugSystemSolverMultiSolve().TotalCpuTime() - r_.backsolve_seconds);
     }
     r_.x.assign(x, x + n);
     r_.bound_lower.assign(z_L, z_L + n);

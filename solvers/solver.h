@@ -48,9 +48,9 @@ struct NlpResult {
   double wall_seconds = 0.0;
   double eval_seconds = 0.0;        // inside NLP function and derivative evaluations
   double derivative_seconds = 0.0;  // of which Jacobian and Hessian evaluations
-  // The back end's own linear algebra, CPU seconds from its timing statistics (Ipopt's): the
-  // factorisations of the KKT matrix (numeric and symbolic) and the back solves with them; 0
-  // from a back end that does not report them.
+  // The back end's own linear algebra, CPU seconds from its timing statistics (Ipopt's): its
+  // linear solves with the KKT matrix but the back solves (forming, ordering and factorising
+  // it), and the back solves; 0 from a back end that does not report them.
   double factorization_seconds = 0.0;
   double backsolve_seconds = 0.0;
   // Every option of the back end in force for this solve, defaults included, as text (recorded in

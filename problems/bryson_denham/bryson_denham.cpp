@@ -35,6 +35,9 @@ ProblemInfo info() {
                      .shown_as("(0, 1/6]")
                      .because("the constrained-arc regime")}};
   i.make = make_bryson_denham;
+  // MUMPS without its own scaling factorises this problem's KKT matrices faster, on every
+  // transcription, in as many iterations (docs/solvers.md, Ipopt's options).
+  i.solver_options = {{"ipopt", {{"mumps_scaling", "0"}}}};
   // The constrained arc's corners cost the trapezoid most: 200 segments for 1e-3.
   i.default_segments = {
       {"trapezoid", {200}}, {"hermite-simpson", {30}}, {"gauss-lobatto-7", {30}}, {"radau", {30}}};

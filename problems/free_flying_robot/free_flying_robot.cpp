@@ -56,6 +56,9 @@ ProblemInfo info() {
   ProblemInfo i;
   i.description = "Sakawa's free-flying robot, minimum fuel in tf = 12 (Betts 8.45; literature 7.910)";
   i.make = make_free_flying_robot;
+  // MUMPS without its own scaling factorises this problem's KKT matrices faster, on every
+  // transcription, in as many iterations (docs/solvers.md, Ipopt's options).
+  i.solver_options = {{"ipopt", {{"mumps_scaling", "0"}}}};
   // Bang-bang thrusts: the switches, not the arcs, limit the accuracy (about 3e-5 on these meshes).
   i.default_segments = {
       {"trapezoid", {400}}, {"hermite-simpson", {200}}, {"gauss-lobatto-7", {60}}, {"radau", {60}}};

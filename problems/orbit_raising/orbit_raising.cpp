@@ -53,6 +53,9 @@ ProblemInfo info() {
                  SettingDomain::interval(0, 1.0 / OrbitRaising{}.mass_rate, SettingDomain::Ends::open)
                      .because("the mass is spent at t = 1 / mass rate")}};
   i.make = make_orbit_raising;
+  // MUMPS without its own scaling factorises this problem's KKT matrices faster, on every
+  // transcription, in as many iterations (docs/solvers.md, Ipopt's options).
+  i.solver_options = {{"ipopt", {{"mumps_scaling", "0"}}}};
   // r_f's published 6 digits: the trapezoid needs 100 segments for 2e-4.
   i.default_segments = {
       {"trapezoid", {100}}, {"hermite-simpson", {40}}, {"gauss-lobatto-7", {40}}, {"radau", {40}}};

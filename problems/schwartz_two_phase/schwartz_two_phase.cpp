@@ -62,6 +62,9 @@ ProblemInfo info() {
   ProblemInfo i;
   i.description = "Schwartz two-phase problem: drive x to the origin around an ellipse (J* = 0)";
   i.make = make_schwartz;
+  // MUMPS without its own scaling factorises this problem's KKT matrices faster, on every
+  // transcription, in as many iterations (docs/solvers.md, Ipopt's options).
+  i.solver_options = {{"ipopt", {{"mumps_scaling", "0"}}}};
   i.default_segments = {{"trapezoid", {20, 20}},
                         {"hermite-simpson", {20, 20}},
                         {"gauss-lobatto-7", {20, 20}},
