@@ -13,6 +13,8 @@ import statistics
 import subprocess
 import sys
 import tempfile
+
+from bench_tables import emit, rotated
 import time
 
 CASES = [
@@ -56,7 +58,7 @@ def main():
     for label, args in CASES:
         results = {v: [] for v, _ in VARIANTS}
         for r in range(a.repeat):
-            for v, env in VARIANTS[r % 2:] + VARIANTS[:r % 2]:
+            for v, env in rotated(VARIANTS, r):
                 results[v].append(run(a.lobatto, args, env, os.path.join(work, "p")))
         base = statistics.median(x["wall"] for x in results["glibc defaults"])
         for v, _ in VARIANTS:
@@ -67,11 +69,7 @@ def main():
                 label, v, m["wall"], m["user"], m["sys"], m["solve"], "/".join(map(str, its)), "/".join(obj),
                 m["wall"] / base))
         print("\n".join(lines[-2:]), flush=True)
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
+    emit(lines, a.out)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ import subprocess
 import sys
 import tempfile
 
+from bench_tables import emit, rotated
+
 CASES = [
     ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
     ("orbit raising (GL7, 100 segments)", ["orbit-raising", "--transcription", "gauss-lobatto-7", "--segments", "100"]),
@@ -70,9 +72,8 @@ def main():
              "objective | solve s / default |", "|---|---|---|---|---|---|---|---|---|---|"]
     for label, args in CASES:
         results = {v: [] for v, _ in VARIANTS}
-        n = len(VARIANTS)
         for r in range(a.repeat):
-            order = VARIANTS[r % n:] + VARIANTS[:r % n]
+            order = rotated(VARIANTS, r)
             for v, options in order:
                 results[v].append(run(a.lobatto, args, options, os.path.join(work, "p")))
         base = statistics.median(x["seconds"] for x in results["default"])
@@ -86,11 +87,7 @@ def main():
                 label, v, status, "/".join(map(str, its)), m["seconds"], m["factorization"], m["backsolve"],
                 m["evaluation"], "/".join(obj), m["seconds"] / base))
             print(lines[-1], flush=True)
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
+    emit(lines, a.out)
 
 
 if __name__ == "__main__":

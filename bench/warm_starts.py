@@ -17,6 +17,8 @@ import subprocess
 import sys
 import tempfile
 
+from bench_tables import emit, rotated
+
 
 def run(lobatto, args, out):
     cmd = [lobatto, "solve"] + args + ["--quiet", "--force", "--out", out]
@@ -51,7 +53,7 @@ def main():
         variants = [("cold", []), ("--guess", ["--guess", start]), ("--warm-start", ["--warm-start", start])]
         results = {v: [] for v, _ in variants}
         for r in range(a.repeat):
-            for v, extra in variants[r % 3:] + variants[:r % 3]:
+            for v, extra in rotated(variants, r):
                 results[v].append(run(a.lobatto, lunar + ["--set", setting] + extra, os.path.join(work, "p")))
         cold_it = statistics.median(s["iterations"] for s in results["cold"])
         cold_t = statistics.median(s["solve_seconds"] for s in results["cold"])
@@ -73,7 +75,7 @@ def main():
         variants = [("multipliers", []), ("states only", ["--no-warm-start"])]
         results = {v: [] for v, _ in variants}
         for r in range(a.repeat):
-            for v, extra in variants[r % 2:] + variants[:r % 2]:
+            for v, extra in rotated(variants, r):
                 results[v].append(run(a.lobatto, args + extra, os.path.join(work, "r")))
         for v, _ in variants:
             s = results[v][0]  # the iterations are the same in every run; the times are not
@@ -95,11 +97,7 @@ def main():
                 problem, mesh or "default", tol, s["status"], len(passes),
                 " ".join(str(sum(p["segments"])) for p in passes), " ".join(str(p["iterations"]) for p in passes),
                 s["objective"]))
-    text = "\n".join(lines) + "\n"
-    print(text)
-    if a.out:
-        with open(a.out, "w") as f:
-            f.write(text)
+    emit(lines, a.out)
 
 
 if __name__ == "__main__":
