@@ -435,9 +435,9 @@ std::function<std::string(const double*, double)> periodic_edge_watch(const Prob
   for (int i = 0; i < nlp.num_variables(); ++i) {
     const double lo = nlp.variable_lower()[i], hi = nlp.variable_upper()[i];
     if (!(lo < hi)) continue;
+    const std::string name = nlp.variable_name(i);
     for (int ip = 0; ip < problem.num_phases(); ++ip) {
       const Phase& phase = problem.phase(ip);
-      const std::string name = nlp.variable_name(i);
       if (name == phase.name() + ": initial time" || name == phase.name() + ": final time")
         edges.push_back({i, lo, hi, 1e-3 * phase.time_period()});
     }
