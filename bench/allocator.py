@@ -6,16 +6,15 @@ table gives the medians of the whole command's wall, user and system seconds and
 own seconds (solution.json solve_seconds), and the ratio of the wall medians.
 
     python3 bench/allocator.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/allocator.md]"""
-import argparse
 import json
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
-
-from bench_tables import emit, rotated
 import time
+
+from bench_tables import arguments, emit, rotated
 
 CASES = [
     ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
@@ -46,10 +45,7 @@ def run(lobatto, args, env_extra, out):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--lobatto", default="build/lobatto")
-    ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--out", help="also write the table as Markdown to this file")
+    ap = arguments(__doc__)
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="lobatto-alloc-")
     lines = ["Median of %d alternating runs of each (`python3 bench/allocator.py`):" % a.repeat, "",

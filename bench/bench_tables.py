@@ -15,3 +15,13 @@ def emit(lines, out=None):
     if out:
         with open(out, "w") as f:
             f.write(text)
+
+
+def arguments(doc):
+    """The options every bench script takes (--lobatto, --repeat, --out); a script adds its own."""
+    import argparse
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lobatto", default="build/lobatto")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--out", help="also write the tables as Markdown to this file")
+    return ap

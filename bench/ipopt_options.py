@@ -8,7 +8,6 @@ seconds to the default's. "default" is what `lobatto solve` runs: lobatto's opti
 problem's own (orbit raising: mumps_scaling=0).
 
     python3 bench/ipopt_options.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/ipopt-options.md]"""
-import argparse
 import json
 import os
 import statistics
@@ -16,7 +15,7 @@ import subprocess
 import sys
 import tempfile
 
-from bench_tables import emit, rotated
+from bench_tables import arguments, emit, rotated
 
 CASES = [
     ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
@@ -54,10 +53,7 @@ def run(lobatto, args, options, out):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--lobatto", default="build/lobatto")
-    ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--out", help="also write the table as Markdown to this file")
+    ap = arguments(__doc__)
     ap.add_argument("--variant", action="append", default=[],
                     help="LABEL=KEY=VALUE[,KEY=VALUE...]: run these variants (and the default) instead")
     a = ap.parse_args()

@@ -9,7 +9,6 @@ gives the median iterations and wall seconds (the solve's own, solution.json sol
 the ratios to the cold solve.
 
     python3 bench/warm_starts.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/warm-starts.md]"""
-import argparse
 import json
 import os
 import statistics
@@ -17,7 +16,7 @@ import subprocess
 import sys
 import tempfile
 
-from bench_tables import emit, rotated
+from bench_tables import arguments, emit, rotated
 
 
 def run(lobatto, args, out):
@@ -34,10 +33,7 @@ def refine_seconds(s):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--lobatto", default="build/lobatto")
-    ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--out", help="also write the tables as Markdown to this file")
+    ap = arguments(__doc__)
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="lobatto-warm-")
     base = os.path.join(work, "base")
