@@ -196,6 +196,11 @@ endif()
 add_executable(lobatto_cli apps/main.cpp)
 set_target_properties(lobatto_cli PROPERTIES OUTPUT_NAME lobatto)
 target_link_libraries(lobatto_cli PRIVATE lobatto)
+# The KKT structure study (docs/solvers.md): the lobatto command with the study's transcription
+# variants (other Hessian patterns, separated forms, renumbered NLPs) registered too.
+add_executable(lobatto_kkt_study apps/main.cpp bench/kkt_study.cpp)
+set_target_properties(lobatto_kkt_study PROPERTIES OUTPUT_NAME lobatto-kkt-study)
+target_link_libraries(lobatto_kkt_study PRIVATE lobatto)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Compares two builds of lobatto on one bench measurement, alternating them round by round so
-that the machine's slow and fast phases fall on both alike, and reports each build's median time,
-its per-segment Jacobian and Hessian times, and the ratio of the medians (B over A).
+that the machine's slow and fast phases fall on both alike, and reports for every row of the bench
+table (problem, case, transcription, back end) each build's median time, its per-segment Jacobian
+and Hessian times, and the ratio of the medians (B over A); with several rows, also how many are
+faster or slower than 5% and the median of the ratios.
 
 usage: bench/alternate_builds.py BUILD_A BUILD_B [--rounds N] [-- BENCH_ARGS...]
   BUILD_A, BUILD_B   build folders holding a lobatto executable (e.g. a worktree's build/)
@@ -21,12 +23,17 @@ DEFAULT = ["--problems", "lunar-transfer", "--case", "A", "--transcriptions", "g
 
 
 def run(build, bench_args, out):
+    """One `lobatto bench` of the build: its rows by (problem, case, transcription, solver)."""
     exe = os.path.join(build, "lobatto")
     subprocess.run([exe, "bench", *bench_args, "--repeat", "3", "--out", out], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "bench.csv")) as f:
-        row = next(csv.DictReader(f))
-    return float(row["median_s"]), float(row["jacobian_us_per_segment"]), float(row["hessian_us_per_segment"]), row
+        return {(r["problem"], r["case"], r["transcription"], r["solver"]): r for r in csv.DictReader(f)}
+
+
+def median_of(rows, key):
+    values = [float(r[key]) for r in rows if r[key] != ""]
+    return statistics.median(values) if values else float("nan")
 
 
 def main():
@@ -51,18 +58,31 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(a.rounds):
             for b in (a.build_a, a.build_b):
-                median, jac, hess, row = run(b, bench_args, os.path.join(tmp, str(r) + os.path.basename(b)))
-                results[b].append((median, jac, hess, row["status"], row["iterations"], row["objective"]))
+                results[b].append(run(b, bench_args, os.path.join(tmp, str(r) + os.path.basename(b))))
     print(f"{a.rounds} alternating rounds of `lobatto bench {' '.join(bench_args)} --repeat 3`")
-    print("| build | median s | min s | max s | Jacobian us/seg | Hessian us/seg | status | iterations | objective |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    med = {}
-    for b, rs in results.items():
-        t = [x[0] for x in rs]
-        med[b] = statistics.median(t)
-        print(f"| {b} | {med[b]:.4f} | {min(t):.4f} | {max(t):.4f} | {statistics.median(x[1] for x in rs):.2f} | "
-              f"{statistics.median(x[2] for x in rs):.2f} | {rs[0][3]} | {rs[0][4]} | {rs[0][5]} |")
-    print(f"ratio of medians (B / A): {med[a.build_b] / med[a.build_a]:.3f}")
+    print("| problem | transcription | build | median s | min s | max s | Jacobian us/seg | Hessian us/seg | "
+          "status | iterations | objective | B / A |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    ratios = []
+    for key in results[a.build_a][0]:
+        med = {}
+        for b in (a.build_a, a.build_b):
+            rows = [round_rows[key] for round_rows in results[b] if key in round_rows]
+            t = [float(x["median_s"]) for x in rows if x["median_s"] != ""]
+            med[b] = statistics.median(t) if t else float("nan")
+            ratio = med[b] / med[a.build_a] if b == a.build_b and med[a.build_a] > 0 else float("nan")
+            name = key[0] + (" " + key[1] if key[1] else "")
+            print(f"| {name} | {key[2]} | {b} | {med[b]:.4f} | {min(t, default=float('nan')):.4f} | "
+                  f"{max(t, default=float('nan')):.4f} | {median_of(rows, 'jacobian_us_per_segment'):.2f} | "
+                  f"{median_of(rows, 'hessian_us_per_segment'):.2f} | {rows[0]['status']} | {rows[0]['iterations']} | "
+                  f"{rows[0]['objective']} | {'' if b == a.build_a else f'{ratio:.3f}'} |")
+        ratios.append(med[a.build_b] / med[a.build_a])
+    if len(ratios) == 1:
+        print(f"ratio of medians (B / A): {ratios[0]:.3f}")
+    else:
+        print(f"{len(ratios)} rows: B faster by more than 5% on {sum(r < 0.95 for r in ratios)}, slower by more "
+              f"than 5% on {sum(r > 1.05 for r in ratios)}; median ratio {statistics.median(ratios):.3f}, "
+              f"largest {max(ratios):.3f}")
     return 0
 
 

@@ -1,4 +1,10 @@
-"""What the bench scripts share: the rotated order of alternating runs and the table's output."""
+"""What the bench scripts share: the rotated order of alternating runs, one solve's record and the
+table's output."""
+import json
+import os
+import subprocess
+import sys
+import time
 
 
 def rotated(variants, r):
@@ -25,3 +31,25 @@ def arguments(doc):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--out", help="also write the tables as Markdown to this file")
     return ap
+
+
+def solve_record(lobatto, args, options, out, env=None):
+    """Runs `lobatto solve ARGS` (no verification) with the solver options (and these environment
+    variables added), and returns what its solution.json says of the solve: status, iterations,
+    seconds (of the last solve; "wall": the whole command's) and Ipopt's own split, objective,
+    the unscaled problem's largest violation and the NLP's sizes. Exits naming the command if it did not end with a solution (exit 0 or 1)."""
+    cmd = [lobatto, "solve"] + args + ["--quiet", "--force", "--no-verify", "--out", out]
+    for o in options:
+        cmd += ["--solver-option", o]
+    start = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                       env=dict(os.environ, **(env or {})))
+    wall = time.perf_counter() - start
+    if p.returncode not in (0, 1):
+        sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stderr[-2000:]))
+    with open(os.path.join(out, "solution.json")) as f:
+        s = json.load(f)
+    t = s["solve_time"]
+    return {"iterations": s["iterations"], "seconds": s["solve_seconds"], "factorization": t["factorization_seconds"],
+            "backsolve": t["backsolve_seconds"], "evaluation": t["evaluation_seconds"], "objective": s["objective"],
+            "status": s["status"], "nlp": s["nlp"], "max_violation": s["max_violation"], "wall": wall}

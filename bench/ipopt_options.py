@@ -8,14 +8,11 @@ seconds to the default's. "default" is what `lobatto solve` runs: lobatto's opti
 problem's own (orbit raising: mumps_scaling=0).
 
     python3 bench/ipopt_options.py [--lobatto build/lobatto] [--repeat 5] [--out docs/bench/ipopt-options.md]"""
-import json
 import os
 import statistics
-import subprocess
-import sys
 import tempfile
 
-from bench_tables import arguments, emit, rotated
+from bench_tables import arguments, emit, rotated, solve_record
 
 CASES = [
     ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
@@ -37,21 +34,6 @@ VARIANTS = [
 ]
 
 
-def run(lobatto, args, options, out):
-    cmd = [lobatto, "solve"] + args + ["--quiet", "--force", "--no-verify", "--out", out]
-    for o in options:
-        cmd += ["--solver-option", o]
-    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode not in (0, 1):
-        sys.exit("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stderr[-2000:]))
-    with open(os.path.join(out, "solution.json")) as f:
-        s = json.load(f)
-    t = s["solve_time"]
-    return {"iterations": s["iterations"], "seconds": s["solve_seconds"], "factorization": t["factorization_seconds"],
-            "backsolve": t["backsolve_seconds"], "evaluation": t["evaluation_seconds"], "objective": s["objective"],
-            "status": s["status"]}
-
-
 def main():
     ap = arguments(__doc__)
     ap.add_argument("--variant", action="append", default=[],
@@ -71,7 +53,7 @@ def main():
         for r in range(a.repeat):
             order = rotated(VARIANTS, r)
             for v, options in order:
-                results[v].append(run(a.lobatto, args, options, os.path.join(work, "p")))
+                results[v].append(solve_record(a.lobatto, args, options, os.path.join(work, "p")))
         base = statistics.median(x["seconds"] for x in results["default"])
         for v, _ in VARIANTS:
             m = {k: statistics.median(x[k] for x in results[v])

@@ -9,7 +9,16 @@ macro(lobatto_require package debian)
 endmacro()
 
 lobatto_require(Eigen3 libeigen3-dev 3.3 CONFIG)
+# The system's BLAS and LAPACK (libblas.so.3, liblapack.so.3: whichever Debian's alternatives
+# choose), not ATLAS's own libf77blas and libatlas. Those, as direct dependencies of liblobatto
+# (through Ceres and SuiteSparse), came before libblas.so.3 in the symbol lookup, so MUMPS ran on
+# ATLAS whatever BLAS the system had (docs/solvers.md, "The BLAS"). Ceres's code needs only the
+# LAPACK and BLAS routines that liblapack.so and libblas.so provide.
+set(BLA_VENDOR Generic)
 lobatto_require(Ceres libceres-dev CONFIG)
+get_target_property(LOBATTO_CERES_LIBS Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER LOBATTO_CERES_LIBS EXCLUDE REGEX "libf77blas|libatlas")
+set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${LOBATTO_CERES_LIBS}")
 lobatto_require(nlohmann_json nlohmann-json3-dev CONFIG)
 lobatto_require(Boost libboost-dev 1.74 CONFIG)
 lobatto_require(NLopt libnlopt-cxx-dev CONFIG)

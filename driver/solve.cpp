@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <tuple>
 
 #include "framework/errors.h"
@@ -353,7 +354,7 @@ SolveOutcome solve(Problem problem, const SolveRequest& request) {
     Trajectory start = out.trajectory;
     const std::string what = widen_periodic_bounds(next, start, true);
     std::string moved = shift_periodic_times(next, start);
-    if (!moved.empty() && out.result.message.find("stopped early") != std::string::npos)
+    if (!moved.empty() && out.stalled_on_window_edge)
       moved += " (stalled there, stopped at iteration " + std::to_string(out.result.iterations) + ")";
     if (what.empty() && moved.empty()) break;
     if (!request.solver_options.quiet) {
@@ -505,9 +506,16 @@ SolveOutcome solve_once(Problem problem, const SolveRequest& request) {
     y0 = find_presolve(request.presolve)(scaled, y0, request.solver_options.quiet,
                                          &out.presolve_violation_before, &out.presolve_violation_after);
   SolveRequest watched = request;
+  auto stalled = std::make_shared<bool>(false);
   if (!watched.solver_options.stop_early)
-    watched.solver_options.stop_early = periodic_edge_watch(out.problem, *nlp, scaling);
+    if (auto watch = periodic_edge_watch(out.problem, *nlp, scaling))
+      watched.solver_options.stop_early = [watch, stalled](const double* y, double dual) mutable {
+        std::string why = watch(y, dual);
+        *stalled = *stalled || !why.empty();
+        return why;
+      };
   out.result = run_back_end(*solver, *nlp, scaled, y0, watched, out.warm_start);
+  out.stalled_on_window_edge = *stalled && out.result.status != SolveStatus::optimal;
   out.result.x = scaled.from_scaled(out.result.x);
   out.result.lambda = scaled.multipliers_from_scaled(out.result.lambda);
   out.result.bound_lower = scaled.bound_multipliers_from_scaled(out.result.bound_lower);

@@ -80,6 +80,9 @@ struct SolveOutcome {
   // "the same NLP" or "by place 812, by name 6, not carried 0".
   std::string warm_start;
   double presolve_violation_before = -1, presolve_violation_after = -1;  // scaled; -1: no presolve
+  // Whether the driver's watch stopped the solve, stalled with a phase time on its window's edge
+  // (periodic_edge_watch in solve.cpp); solve() then shifts the times a period and re-solves.
+  bool stalled_on_window_edge = false;
   // A refined solve's record (driver/refine.h): every pass, and whether the last met the tolerance.
   struct RefinementPass {
     int pass = 0;

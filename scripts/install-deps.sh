@@ -2,13 +2,16 @@
 # Installs the Debian packages lobatto needs to build, test and plot (and MPI, for `mpirun lobatto sweep`;
 # optional to CMake, which builds without it when it is missing; and Chromium, which the ctest
 # `report` opens the HTML reports in, checking the screenshots with python3-pil). Idempotent: it checks
-# each package first and runs apt-get only when something is missing.
+# each package first and runs apt-get only when something is missing. libopenblas0-serial becomes the
+# system's BLAS and LAPACK (Debian's alternatives), which MUMPS factorises with (docs/solvers.md,
+# "The BLAS").
 set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ccache clang-format clang-tidy
   libeigen3-dev
   coinor-libipopt-dev
+  libopenblas0-serial
   libnlopt-cxx-dev
   libceres-dev
   libboost-dev

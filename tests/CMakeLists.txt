@@ -72,6 +72,7 @@ if(LOBATTO_WITH_MPI)
   set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 180)
 endif()
 # plot, compare and solve --plot (gnuplot), end to end.
+add_test(NAME blas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_blas.sh $<TARGET_FILE:lobatto_cli> $<TARGET_FILE:lobatto>)
 add_test(NAME plot_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot_compare.sh $<TARGET_FILE:lobatto_cli>)
 set_tests_properties(plot_compare PROPERTIES TIMEOUT 120)
 # The HTML reports of solve --report, report, compare and sweep, opened in headless Chromium

@@ -2,8 +2,11 @@
 // polynomials through the real NLP defects.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
+#include "driver/solve.h"
 #include "framework/problem.h"
 #include "transcriptions/collocation_nlp.h"
 #include "transcriptions/collocation_scheme.h"
@@ -86,6 +89,93 @@ TEST(HermiteSimpson, IsSimpsonWithTheCubicMidpoint) {
   EXPECT_NEAR(s.E(0, 0), -1.0 / 6, 1e-14);
   EXPECT_NEAR(s.E(0, 1), -4.0 / 6, 1e-14);
   EXPECT_NEAR(s.E(0, 2), -1.0 / 6, 1e-14);
+}
+
+// The separated form of Hermite-Simpson: Simpson's defect on the three states, then the cubic
+// midpoint interpolant, X_m - (X_0 + X_1)/2 - h (F_0 - F_1)/8.
+TEST(SeparatedForm, HermiteSimpsonIsSimpsonThenTheMidpointInterpolant) {
+  const auto s = separated_form(hermite_simpson_scheme());
+  EXPECT_EQ(s.name, "hermite-simpson-separated");
+  ASSERT_EQ(s.nodes, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(s.colloc.empty());
+  ASSERT_EQ(s.defects(), 2);
+  const double d[2][3] = {{-1, 0, 1}, {-0.5, 1, -0.5}},
+               e[2][3] = {{-1.0 / 6, -4.0 / 6, -1.0 / 6}, {-0.125, 0, 0.125}};
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(s.D(j, k), d[j][k], 1e-14) << j << "," << k;
+      EXPECT_NEAR(s.E(j, k), e[j][k], 1e-14) << j << "," << k;
+    }
+  EXPECT_EQ(s.order, 4);
+  EXPECT_EQ(s.quadrature, hermite_simpson_scheme().quadrature);
+  // The trapezoid has no collocation points: nothing to separate.
+  EXPECT_EQ(separated_form(trapezoid_scheme()).name, "trapezoid");
+}
+
+// At a point of the compressed NLP, and the same point with the collocation states from its
+// interpolant, the separated NLP has the same objective and the same values in every row the
+// compressed one has (by name), and its interpolation rows vanish.
+TEST(SeparatedForm, IsTheCompressedNlpWithTheCollocationStatesAsVariables) {
+  for (const char* name : {"orbit-raising", "brachistochrone", "goddard-betts"})
+    for (const auto& compressed_scheme : {hermite_simpson_scheme(), gauss_lobatto7_scheme()}) {
+      SCOPED_TRACE(std::string(name) + " " + compressed_scheme.name);
+      SolveRequest req;
+      req.problem = name;
+      Problem pr = build_problem(req);
+      pr.phase(0).segments(4);
+      CollocationNlp compressed(pr, compressed_scheme), separated(pr, separated_form(compressed_scheme));
+      std::vector<double> xc = compressed.initial_point();
+      for (size_t i = 0; i < xc.size(); ++i)
+        xc[i] *= 1.0 + 0.01 * std::sin(3.0 * i);  // off the guess's lines
+      const Trajectory tr = compressed.trajectory(xc.data());
+      std::map<std::string, double> by_name;
+      for (int i = 0; i < compressed.num_variables(); ++i) by_name[compressed.variable_name(i)] = xc[i];
+      std::vector<double> xs(separated.num_variables());
+      int from_interpolant = 0;
+      for (int i = 0; i < separated.num_variables(); ++i) {
+        const std::string n = separated.variable_name(i);
+        if (by_name.count(n)) {
+          xs[i] = by_name[n];
+          continue;
+        }
+        const auto at = n.find(" at point "), colon = n.find(": ");
+        ASSERT_NE(at, std::string::npos) << n;
+        const int k = std::stoi(n.substr(at + 10));
+        const std::string state = n.substr(colon + 2, at - colon - 2);
+        const auto& names = tr.phases[0].state_names;
+        const int r = static_cast<int>(std::find(names.begin(), names.end(), state) - names.begin());
+        ASSERT_LT(r, static_cast<int>(names.size())) << n;
+        xs[i] = tr.phases[0].states[k][r];
+        ++from_interpolant;
+      }
+      EXPECT_EQ(from_interpolant,
+                4 * static_cast<int>(compressed_scheme.colloc.size()) * pr.phase(0).num_states());
+      EXPECT_NEAR(separated.objective(xs.data()), compressed.objective(xc.data()),
+                  1e-13 * (1 + std::abs(compressed.objective(xc.data()))));
+      std::vector<double> gc(compressed.num_constraints()), gs(separated.num_constraints());
+      compressed.constraints(xc.data(), gc.data());
+      separated.constraints(xs.data(), gs.data());
+      double largest = 0;
+      for (const double v : xs) largest = std::max(largest, std::abs(v));
+      std::map<std::string, double> rows;
+      for (int j = 0; j < compressed.num_constraints(); ++j) rows[compressed.constraint_name(j)] = gc[j];
+      int shared = 0;
+      for (int j = 0; j < separated.num_constraints(); ++j) {
+        // A scheme of one defect a segment names it "in segment s", its separated form "in segment s.0".
+        std::string row = separated.constraint_name(j);
+        if (!rows.count(row) && row.size() > 2 && row.compare(row.size() - 2, 2, ".0") == 0)
+          row.resize(row.size() - 2);
+        const auto it = rows.find(row);
+        if (it == rows.end()) {
+          EXPECT_NEAR(gs[j], 0.0, 1e-14 * (1 + largest)) << separated.constraint_name(j);  // round-off of X_c
+          continue;
+        }
+        ++shared;
+        EXPECT_NEAR(gs[j], it->second, 1e-11 * (1 + std::abs(it->second))) << it->first;
+      }
+      EXPECT_EQ(shared, compressed.num_constraints());
+      EXPECT_EQ(separated.num_constraints() - shared, from_interpolant);
+    }
 }
 
 // x' = p'(t) + (x - p(t)): along x = p the defects vanish exactly when the scheme's interpolant
@@ -217,6 +307,10 @@ TEST(Exactness, EachSchemeIsExactUpToItsDegree) {
   EXPECT_GT(max_defect("hs", hermite_simpson_scheme(), 4), 1e-5);
   EXPECT_LT(max_defect("gl7", gauss_lobatto7_scheme(), 7), 1e-12);
   EXPECT_GT(max_defect("gl7", gauss_lobatto7_scheme(), 8), 1e-8);
+  EXPECT_LT(max_defect("hs separated", separated_form(hermite_simpson_scheme()), 3), 1e-13);
+  EXPECT_GT(max_defect("hs separated", separated_form(hermite_simpson_scheme()), 4), 1e-5);
+  EXPECT_LT(max_defect("gl7 separated", separated_form(gauss_lobatto7_scheme()), 7), 1e-12);
+  EXPECT_GT(max_defect("gl7 separated", separated_form(gauss_lobatto7_scheme()), 8), 1e-8);
 }
 
 }  // namespace

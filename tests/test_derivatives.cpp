@@ -10,6 +10,7 @@
 #include "framework/registry.h"
 #include "framework/solve.h"
 #include "tests/derivative_check.h"
+#include "transcriptions/collocation_nlp.h"
 
 using namespace lobatto;
 
@@ -248,6 +249,41 @@ TEST_P(Derivatives, EveryEntryIsWrittenWhateverTheArrayHeld) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::ValuesIn(all_cases()),
+                         [](const auto& info) {
+                           std::string s = info.param.problem + "_" + info.param.transcription;
+                           for (char& ch : s)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return s;
+                         });
+
+// The separated forms (collocation_scheme.h), studied in docs/solvers.md but not registered: their
+// interpolation rows and the exact Hessian pattern, on every problem.
+class SeparatedDerivatives : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SeparatedDerivatives, MatchFiniteDifferences) {
+  const Case c = GetParam();
+  SolveRequest req;
+  req.problem = c.problem;
+  const ProblemInfo info = find_problem(c.problem);
+  if (!info.cases.empty()) req.case_name = info.cases.front().name;
+  Problem problem = build_problem(req);
+  for (int i = 0; i < problem.num_phases(); ++i) problem.phase(i).segments(2);
+  CollocationScheme scheme = separated_form(
+      c.transcription.rfind("gauss", 0) == 0 ? gauss_lobatto7_scheme() : hermite_simpson_scheme());
+  scheme.exact_pattern = c.transcription.find("exact") != std::string::npos;
+  auto nlp = LocalCollocation(scheme).transcribe(problem);
+  test::expect_derivatives_match_finite_differences(*nlp, c.problem + "/" + c.transcription);
+}
+
+std::vector<Case> separated_cases() {
+  std::vector<Case> r;
+  for (const auto* p : problem_registry().list())
+    for (const char* t : {"hermite-simpson-separated", "gauss-lobatto-7-separated-exact"})
+      r.push_back({p->name, t});
+  return r;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryProblem, SeparatedDerivatives, ::testing::ValuesIn(separated_cases()),
                          [](const auto& info) {
                            std::string s = info.param.problem + "_" + info.param.transcription;
                            for (char& ch : s)

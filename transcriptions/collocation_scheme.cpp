@@ -75,6 +75,35 @@ CollocationScheme hermite_collocation(std::string name, const std::vector<double
   return sc;
 }
 
+CollocationScheme separated_form(const CollocationScheme& c) {
+  if (c.colloc.empty()) return c;
+  const int P = c.points(), nd = c.defects(), nc = static_cast<int>(c.colloc.size());
+  CollocationScheme sc;
+  sc.name = c.name + "-separated";
+  sc.s = c.s;
+  sc.is_node.assign(P, true);
+  for (int k = 0; k < P; ++k) sc.nodes.push_back(k);
+  sc.A.resize(0, P);
+  sc.B.resize(0, P);
+  sc.D.setZero(nd + nc, P);
+  sc.E.setZero(nd + nc, P);
+  for (int j = 0; j < nd; ++j) {
+    for (size_t i = 0; i < c.nodes.size(); ++i) sc.D(j, c.nodes[i]) = c.D(j, static_cast<int>(i));
+    sc.E.row(j) = c.E.row(j);
+  }
+  for (int ci = 0; ci < nc; ++ci) {
+    sc.D(nd + ci, c.colloc[ci]) = 1.0;
+    for (size_t i = 0; i < c.nodes.size(); ++i) {
+      sc.D(nd + ci, c.nodes[i]) = -c.A(ci, static_cast<int>(i));
+      sc.E(nd + ci, c.nodes[i]) = -c.B(ci, static_cast<int>(i));
+    }
+  }
+  sc.quadrature = c.quadrature;
+  sc.order = c.order;
+  sc.exact_pattern = c.exact_pattern;
+  return sc;
+}
+
 CollocationScheme trapezoid_scheme() {
   CollocationScheme sc;
   sc.name = "trapezoid";

@@ -45,6 +45,14 @@ struct CollocationScheme {
 CollocationScheme hermite_collocation(std::string name, const std::vector<double>& s,
                                       const std::vector<bool>& is_node, int order);
 
+// The separated form of a compressed scheme: every point a node, the collocation points' states
+// NLP variables tied to the Hermite interpolant by one more defect each,
+//   X_c - sum_i A(c, i) X_i - h sum_i B(c, i) F_i,
+// after the scheme's own defects. The same discretisation (eliminating X_c gives the compressed
+// NLP back), with more variables and a sparser Jacobian; the KKT study (docs/solvers.md) compares
+// the two. Named "<name>-separated"; a scheme without collocation points comes back unchanged.
+CollocationScheme separated_form(const CollocationScheme& compressed);
+
 CollocationScheme trapezoid_scheme();
 CollocationScheme hermite_simpson_scheme();
 CollocationScheme gauss_lobatto7_scheme();
