@@ -238,8 +238,9 @@ int cmd_solve(const std::vector<std::string>& args) {
       report = true;
     else if (a == "--mesh") {
       const std::string path = value();
-      req.mesh = read_mesh(path);
-      req.mesh_degrees = read_mesh_degrees(path);
+      const nlohmann::json solution = read_solution_file(path);
+      req.mesh = mesh_from_json(solution, path);
+      req.mesh_degrees = mesh_degrees_from_json(solution, path);
     } else if (!a.empty() && a[0] == '-')
       throw InputError("unknown option '" + a + "' for solve; see 'lobatto help'");
     else if (req.problem.empty())

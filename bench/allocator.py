@@ -14,15 +14,9 @@ import sys
 import tempfile
 import time
 
-from bench_tables import arguments, emit, rotated
+from bench_tables import LUNAR_A, ORBIT_RAISING_GL7_100, HARD_LUNAR_POINT, alternating, arguments, emit
 
-CASES = [
-    ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
-    ("orbit raising (GL7, 100 segments)", ["orbit-raising", "--transcription", "gauss-lobatto-7", "--segments", "100"]),
-    ("lunar Isp 2000 s, 1.5 R_M, Gamma0 5e-5, refined to 1e-6 (2 passes)",
-     ["lunar-transfer", "--case", "A", "--set", "isp=2000", "--set", "final_radius=1.5", "--set", "gamma0=5e-5",
-      "--refine", "1e-6", "--refine-passes", "2"]),
-]
+CASES = [LUNAR_A, ORBIT_RAISING_GL7_100, HARD_LUNAR_POINT]
 VARIANTS = [("kept for reuse", {}), ("glibc defaults", {"LOBATTO_KEEP_MALLOC_DEFAULTS": "1"})]
 
 
@@ -52,10 +46,7 @@ def main():
              "| case | allocator | wall s | user s | system s | solve s | iterations | objective | wall / glibc defaults |",
              "|---|---|---|---|---|---|---|---|---|"]
     for label, args in CASES:
-        results = {v: [] for v, _ in VARIANTS}
-        for r in range(a.repeat):
-            for v, env in rotated(VARIANTS, r):
-                results[v].append(run(a.lobatto, args, env, os.path.join(work, "p")))
+        results = alternating(VARIANTS, a.repeat, lambda v: run(a.lobatto, args, v[1], os.path.join(work, "p")))
         base = statistics.median(x["wall"] for x in results["glibc defaults"])
         for v, _ in VARIANTS:
             m = {k: statistics.median(x[k] for x in results[v]) for k in ("wall", "user", "sys", "solve")}

@@ -57,8 +57,8 @@ def main():
     results = {a.build_a: [], a.build_b: []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(a.rounds):
-            for b in (a.build_a, a.build_b):
-                results[b].append(run(b, bench_args, os.path.join(tmp, str(r) + os.path.basename(b))))
+            for i, b in enumerate((a.build_a, a.build_b)):
+                results[b].append(run(b, bench_args, os.path.join(tmp, "%d-%d" % (r, i))))
     print(f"{a.rounds} alternating rounds of `lobatto bench {' '.join(bench_args)} --repeat 3`")
     print("| problem | transcription | build | median s | min s | max s | Jacobian us/seg | Hessian us/seg | "
           "status | iterations | objective | B / A |")

@@ -12,12 +12,9 @@ import os
 import statistics
 import tempfile
 
-from bench_tables import arguments, emit, rotated, solve_record
+from bench_tables import LUNAR_A, ORBIT_RAISING_GL7_100, alternating, arguments, emit, solve_record
 
-CASES = [
-    ("lunar case A (GL7, default mesh)", ["lunar-transfer", "--case", "A"]),
-    ("orbit raising (GL7, 100 segments)", ["orbit-raising", "--transcription", "gauss-lobatto-7", "--segments", "100"]),
-]
+CASES = [LUNAR_A, ORBIT_RAISING_GL7_100]
 VARIANTS = [
     ("default", []),
     ("mu_strategy=adaptive", ["mu_strategy=adaptive"]),
@@ -49,11 +46,8 @@ def main():
              "| case | options | status | iterations | solve s | factorisation s | back solves s | evaluations s | "
              "objective | solve s / default |", "|---|---|---|---|---|---|---|---|---|---|"]
     for label, args in CASES:
-        results = {v: [] for v, _ in VARIANTS}
-        for r in range(a.repeat):
-            order = rotated(VARIANTS, r)
-            for v, options in order:
-                results[v].append(solve_record(a.lobatto, args, options, os.path.join(work, "p")))
+        results = alternating(VARIANTS, a.repeat,
+                              lambda v: solve_record(a.lobatto, args, v[1], os.path.join(work, "p")))
         base = statistics.median(x["seconds"] for x in results["default"])
         for v, _ in VARIANTS:
             m = {k: statistics.median(x[k] for x in results[v])

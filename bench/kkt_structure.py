@@ -23,7 +23,7 @@ import os
 import statistics
 import tempfile
 
-from bench_tables import arguments, emit, rotated, solve_record
+from bench_tables import alternating, arguments, emit, solve_record
 
 GL7 = ["gauss-lobatto-7-exact", "gauss-lobatto-7-separated", "gauss-lobatto-7-separated-exact",
        "gauss-lobatto-7-reversed", "gauss-lobatto-7-shuffled"]
@@ -82,10 +82,7 @@ def main():
     for label, variants in cases(work):
         if a.only and not any(a.only in label + " " + v for v, _ in variants):
             continue
-        results = {v: [] for v, _ in variants}
-        for r in range(a.repeat):
-            for v, args in rotated(variants, r):
-                results[v].append(solve_record(a.lobatto, args, [], os.path.join(work, "p")))
+        results = alternating(variants, a.repeat, lambda v: solve_record(a.lobatto, v[1], [], os.path.join(work, "p")))
         first = statistics.median(x["seconds"] for x in results[variants[0][0]])
         for v, _ in variants:
             m = {k: statistics.median(x[k] for x in results[v]) for k in ("seconds", "factorization", "backsolve")}

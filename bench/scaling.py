@@ -20,7 +20,7 @@ import statistics
 import subprocess
 import tempfile
 
-from bench_tables import arguments, emit, rotated, solve_record
+from bench_tables import alternating, arguments, emit, solve_record
 
 VARIANTS = [
     ("default (lobatto auto, Ipopt gradient-based)", [], []),
@@ -56,10 +56,8 @@ def main():
     for name, extra in problems(a.lobatto):
         for t in TRANSCRIPTIONS:
             args = [name] + extra + ["--transcription", t]
-            runs = {v: [] for v in labels}
-            for r in range(a.repeat):
-                for v, cli, options in rotated(VARIANTS, r):
-                    runs[v].append(solve_record(a.lobatto, args + cli, options + CAP, os.path.join(work, "p")))
+            runs = alternating(VARIANTS, a.repeat,
+                               lambda v: solve_record(a.lobatto, args + v[1], v[2] + CAP, os.path.join(work, "p")))
             cells, base = [], None
             for v in labels:
                 x = runs[v][-1]

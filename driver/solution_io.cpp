@@ -398,8 +398,7 @@ void write_solution_files(const nlohmann::json& solution, const std::string& dir
 }
 }  // namespace
 
-std::vector<std::vector<double>> read_mesh(const std::string& path) {
-  const nlohmann::json j = read_solution_file(path);
+std::vector<std::vector<double>> mesh_from_json(const nlohmann::json& j, const std::string& path) {
   std::vector<std::vector<double>> mesh;
   try {
     for (const auto& ph : j.at("phases")) mesh.push_back(ph.at("mesh").get<std::vector<double>>());
@@ -412,8 +411,7 @@ std::vector<std::vector<double>> read_mesh(const std::string& path) {
   return mesh;
 }
 
-std::vector<std::vector<int>> read_mesh_degrees(const std::string& path) {
-  const nlohmann::json j = read_solution_file(path);
+std::vector<std::vector<int>> mesh_degrees_from_json(const nlohmann::json& j, const std::string& path) {
   std::vector<std::vector<int>> degrees;
   bool any = false;
   try {
@@ -429,6 +427,14 @@ std::vector<std::vector<int>> read_mesh_degrees(const std::string& path) {
     throw InputError("'" + path + "' has no valid mesh degrees: " + e.what());
   }
   return any ? degrees : std::vector<std::vector<int>>{};
+}
+
+std::vector<std::vector<double>> read_mesh(const std::string& path) {
+  return mesh_from_json(read_solution_file(path), path);
+}
+
+std::vector<std::vector<int>> read_mesh_degrees(const std::string& path) {
+  return mesh_degrees_from_json(read_solution_file(path), path);
 }
 
 nlohmann::json read_solution_file(const std::string& path) {

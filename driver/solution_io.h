@@ -25,6 +25,11 @@ void write_solution_json(const nlohmann::json& solution, const std::string& dir)
 std::vector<std::vector<double>> read_mesh(const std::string& path);
 // phases[i].degrees (a Radau solution's degree per segment); empty when no phase has them.
 std::vector<std::vector<int>> read_mesh_degrees(const std::string& path);
+// The same two from a solution.json's content (read_solution_file), read once for both; `origin`
+// names it in messages.
+std::vector<std::vector<double>> mesh_from_json(const nlohmann::json& solution, const std::string& origin);
+std::vector<std::vector<int>> mesh_degrees_from_json(const nlohmann::json& solution,
+                                                     const std::string& origin);
 // A solution.json's content; InputError when it cannot be read or is not JSON. Read it once for
 // both its trajectory and its multipliers (a warm start).
 nlohmann::json read_solution_file(const std::string& path);

@@ -28,6 +28,14 @@ std::vector<Case> all_cases() {
   return r;
 }
 
+// A test name of the case: its problem and transcription, letters and digits only.
+std::string test_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string s = info.param.problem + "_" + info.param.transcription;
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
+
 class Derivatives : public ::testing::TestWithParam<Case> {};
 
 // The case's problem (its first case, if any) with `segments` per phase, transcribed.
@@ -249,12 +257,7 @@ TEST_P(Derivatives, EveryEntryIsWrittenWhateverTheArrayHeld) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryProblemAndTranscription, Derivatives, ::testing::ValuesIn(all_cases()),
-                         [](const auto& info) {
-                           std::string s = info.param.problem + "_" + info.param.transcription;
-                           for (char& ch : s)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return s;
-                         });
+                         test_name);
 
 // The separated forms (collocation_scheme.h), studied in docs/solvers.md but not registered: their
 // interpolation rows and the exact Hessian pattern, on every problem.
@@ -284,12 +287,7 @@ std::vector<Case> separated_cases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryProblem, SeparatedDerivatives, ::testing::ValuesIn(separated_cases()),
-                         [](const auto& info) {
-                           std::string s = info.param.problem + "_" + info.param.transcription;
-                           for (char& ch : s)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return s;
-                         });
+                         test_name);
 
 }  // namespace
 
