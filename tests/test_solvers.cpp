@@ -16,14 +16,9 @@ namespace {
 SolveOutcome run(const std::string& solver, const std::string& problem, const std::string& transcription,
                  int segments, std::vector<std::pair<std::string, std::string>> options = {},
                  const std::string& presolve = "") {
-  SolveRequest r;
-  r.problem = problem;
-  r.transcription = transcription;
-  r.segments = {segments};
+  SolveRequest r = test::quiet_request(problem, transcription, {segments});
   r.solver = solver;
-  r.verify = false;
   r.presolve = presolve;
-  r.solver_options.quiet = true;
   r.solver_options.values = std::move(options);
   return solve(r);
 }
@@ -174,12 +169,7 @@ TEST(SolverStatus, AnNloptRunCutShortIsNotOptimal) {
 // SolverOptions::stop_early: Ipopt asks it once an iteration with its iterate; the first
 // non-empty answer ends the solve there as a failure that says why.
 TEST(SolverStatus, AnIpoptRunStoppedEarlyFailsWithTheReason) {
-  SolveRequest r;
-  r.problem = "orbit-raising";
-  r.transcription = "hermite-simpson";
-  r.segments = {10};
-  r.verify = false;
-  r.solver_options.quiet = true;
+  SolveRequest r = test::quiet_request("orbit-raising", "hermite-simpson", {10});
   int calls = 0;
   size_t finite = 0;
   r.solver_options.stop_early = [&](const double* x, double dual) -> std::string {

@@ -44,16 +44,24 @@ inline SolveOutcome solve_with(const Problem& p, const std::string& transcriptio
   return solve(p, r);
 }
 
-inline SolveOutcome solve_named(const std::string& problem, const std::string& transcription,
-                                std::vector<int> segments = {}, bool verify = false,
-                                const std::string& solver = "ipopt") {
+// A registered problem's request on a transcription and mesh: quiet, without the re-integration.
+inline SolveRequest quiet_request(const std::string& problem, const std::string& transcription,
+                                  std::vector<int> segments = {}) {
   SolveRequest r;
   r.problem = problem;
   r.transcription = transcription;
-  r.solver = solver;
   r.segments = std::move(segments);
-  r.verify = verify;
+  r.verify = false;
   r.solver_options.quiet = true;
+  return r;
+}
+
+inline SolveOutcome solve_named(const std::string& problem, const std::string& transcription,
+                                std::vector<int> segments = {}, bool verify = false,
+                                const std::string& solver = "ipopt") {
+  SolveRequest r = quiet_request(problem, transcription, std::move(segments));
+  r.solver = solver;
+  r.verify = verify;
   return solve(r);
 }
 

@@ -15,19 +15,14 @@
 #include "driver/solution_io.h"
 #include "driver/solve.h"
 #include "framework/multipliers.h"
+#include "tests/test_support.h"
 
 using namespace lobatto;
 
 namespace {
 
 SolveRequest orbit_raising(const std::string& transcription, int segments) {
-  SolveRequest r;
-  r.problem = "orbit-raising";
-  r.transcription = transcription;
-  r.segments = {segments};
-  r.verify = false;
-  r.solver_options.quiet = true;
-  return r;
+  return test::quiet_request("orbit-raising", transcription, {segments});
 }
 
 // A family of point shares (value = density * the point's span) on one grid is carried to another
@@ -212,12 +207,7 @@ TEST(WarmStart, RefinementPasses) {
 // Trapezoid refinement used to stall near its tolerance (segments just below it rising above once
 // their neighbours were split, one or two a pass): the Van der Pol case from 20 segments to 1e-8.
 TEST(Refine, TrapezoidDoesNotStallNearTheTolerance) {
-  SolveRequest r;
-  r.problem = "van-der-pol";
-  r.transcription = "trapezoid";
-  r.segments = {20};
-  r.verify = false;
-  r.solver_options.quiet = true;
+  SolveRequest r = test::quiet_request("van-der-pol", "trapezoid", {20});
   RefineOptions o;
   o.tolerance = 1e-8;
   const RefineResult res = solve_refined(r, o);
