@@ -95,6 +95,7 @@ class RenumberedNlp : public TranscribedNlp {
     }
     xi_.resize(n);
     vi_.resize(n);
+    ci_.resize(n);
     gi_.resize(m);
   }
 
@@ -113,15 +114,11 @@ class RenumberedNlp : public TranscribedNlp {
   }
   bool scaled_jacobian(const double* x, const double* row_scale, const double* col_scale,
                        double* values) override {
-    std::vector<double> cs(var_.size());
-    for (size_t i = 0; i < var_.size(); ++i) cs[i] = col_scale[var_[i]];
-    return inner_->scaled_jacobian(in(x), rows_in(row_scale), cs.data(), values);
+    return inner_->scaled_jacobian(in(x), rows_in(row_scale), columns_in(col_scale), values);
   }
   bool scaled_hessian(const double* x, double sigma, const double* lambda, const double* col_scale,
                       double* values) override {
-    std::vector<double> cs(var_.size());
-    for (size_t i = 0; i < var_.size(); ++i) cs[i] = col_scale[var_[i]];
-    return inner_->scaled_hessian(in(x), sigma, rows_in(lambda), cs.data(), values);
+    return inner_->scaled_hessian(in(x), sigma, rows_in(lambda), columns_in(col_scale), values);
   }
   void expect_hessian_with_jacobian(bool yes) override { inner_->expect_hessian_with_jacobian(yes); }
   std::string variable_name(int i) const override { return inner_->variable_name(var_inv_[i]); }
@@ -151,6 +148,10 @@ class RenumberedNlp : public TranscribedNlp {
     for (size_t i = 0; i < var_.size(); ++i) v[i] = x[var_[i]];
     return v;
   }
+  const double* columns_in(const double* c) {
+    for (size_t i = 0; i < var_.size(); ++i) ci_[i] = c[var_[i]];
+    return ci_.data();
+  }
   const double* rows_in(const double* r) {
     for (size_t j = 0; j < row_.size(); ++j) gi_[j] = r[row_[j]];
     return gi_.data();
@@ -163,7 +164,7 @@ class RenumberedNlp : public TranscribedNlp {
 
   std::unique_ptr<TranscribedNlp> inner_;
   std::vector<int> var_, row_, var_inv_, row_inv_;
-  std::vector<double> xi_, vi_, gi_;
+  std::vector<double> xi_, vi_, ci_, gi_;
 };
 
 class RenumberedTranscription : public Transcription {
